@@ -73,9 +73,9 @@ double wall_seconds() {
 /// Bytes of the particle store's arrays (capacity, not size: what the process holds).
 std::size_t store_bytes(const dem::ParticleStore& p) {
   auto b = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
-  return b(p.x) + b(p.v) + b(p.omega) + b(p.force) + b(p.torque) + b(p.radius) + b(p.mass) +
-         b(p.inertia) + b(p.alpha) + b(p.material) + b(p.id) + b(p.drag_K) + b(p.drag_u) +
-         b(p.extra_force) + b(p.drag_impulse);
+  std::size_t total = 0;
+  p.for_each_array([&](const auto& a) { total += b(a); });
+  return total;
 }
 
 int run(const Options& o) {
@@ -145,15 +145,10 @@ int run(const Options& o) {
       },
       false);
   if (o.sink == "every_step") {
-    sink.attach(sim);
+    // Deleting after every step that has a leaver forces a neighbor rebuild each time.
+    sim.add_post_step([&sink](dem::Simulation& sm) { sink.apply(sm.particles(), sm.time()); });
   } else {
-    // A deletion changes the store's generation and so forces a full neighbor rebuild: do it
-    // only before a step whose rebuild check fires anyway (same test as Simulation's).
-    sim.add_pre_step([&sink](dem::Simulation& sm) {
-      const double moved = sm.neighbors().max_displacement(sm.particles()) +
-                           sm.walls().max_displacement_since_build();
-      if (moved > 0.5 * sm.neighbors().skin()) sink.apply(sm.particles(), sm.time());
-    });
+    sink.attach(sim);  // the library's way: deletion folded into the next rebuild
   }
 
   double particle_steps = 0.0;

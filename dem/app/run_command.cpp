@@ -98,6 +98,7 @@ void fill_summary(RunSummary& s, AssembledCase& a, const Progress& progress,
 
 Checkpoint make_checkpoint(AssembledCase& a) {
   Simulation& sim = *a.sim;
+  sim.flush_sinks();  // what passed a sink since the last rebuild is booked and deleted
   // A list built for an older store generation (particles inserted or deleted since) cannot be
   // read by id; rebuilding carries the history over, as the next step would.
   if (sim.initialised() && sim.neighbors().needs_rebuild(sim.particles())) {
@@ -173,6 +174,7 @@ int run_command(const RunOptions& o) {
   }
   std::signal(SIGINT, SIG_DFL);
   const bool interrupted = g_interrupted != 0;
+  sim.flush_sinks();  // sinks act at rebuilds: book what passed them since the last one
   if (!written_now) snapshots.write(sim);
   if (interrupted || checkpointing) {
     const std::string file = checkpoints.write(make_checkpoint(a));

@@ -35,12 +35,10 @@ std::unique_ptr<ChargingRun> ChargingRun::attach(const ChargingSettings& setting
   run->add_walls();
   ChargingRun* self = run.get();
   self->feeder_.attach(sim);
-  // One post-step hook: the instruments sample first (every sample_interval_s), so that they
-  // see this step's particles before the sink removes those that landed or left. The sink
-  // runs every insert_every_steps steps, on the step just before the feeder's next batch:
-  // every change of the particle store forces a neighbor-list rebuild, and a deletion every
-  // few steps (thousands of landings per second) would rebuild the lists nearly every step;
-  // aligned, one rebuild serves both.
+  // The stock-line sink runs where the neighbor lists are rebuilt (Simulation::add_sink): the
+  // deletion is folded into the rebuild's re-sort, so the thousands of landings per second
+  // never force a rebuild of their own. The instruments sample every sample_interval_s.
+  self->sink_.attach(sim);
   sim.add_post_step([self](Simulation& s) {
     const double half_step = 0.5 * s.time_step();
     if (s.time() + half_step >= self->next_sample_s_) {
@@ -48,8 +46,6 @@ std::unique_ptr<ChargingRun> ChargingRun::attach(const ChargingSettings& setting
       while (self->next_sample_s_ <= s.time() + half_step)
         self->next_sample_s_ += self->settings_.sample_interval_s;
     }
-    const auto every = static_cast<std::uint64_t>(self->settings_.feeder.insert_every_steps);
-    if (s.step_count() % every == 0) self->sink_.apply(s.particles(), s.time());
   });
   return run;
 }
@@ -109,9 +105,9 @@ LandingDistribution ChargingRun::landing() const {
   const double z_s = settings_.sink.z_stock_line_m;
   for (const LandingRecord& r : sink_.records()) {
     if (r.reason != RemovalReason::landed) continue;
-    // The sink removes a particle up to insert_every_steps steps after its centre passed the
-    // stock line: move it back along its velocity to the crossing (gravity's curvature over
-    // those few steps is below a micrometre).
+    // The sink removes a particle at the first neighbor-list rebuild after its centre passed
+    // the stock line (every ~10-50 steps): move it back along its velocity to the crossing
+    // (gravity's curvature over those few steps is below a micrometre).
     const double vz = r.velocity_m_per_s.z();
     const double back_s = vz < 0.0 ? (z_s - r.position_m.z()) / vz : 0.0;  // <= 0
     d.add(Landing{r.time_s + back_s, r.position_m + back_s * r.velocity_m_per_s, r.radius_m,
@@ -163,6 +159,7 @@ nlohmann::json ChargingRun::summary() const {
 }
 
 nlohmann::json ChargingRun::finish(const std::filesystem::path& case_dir) {
+  sim_.flush_sinks();  // particles past the stock line since the last rebuild
   piv_.write_csv(case_dir);
   flow_width_.write_csv(case_dir);
   mass_flow_.write_csv(case_dir);

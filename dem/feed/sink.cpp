@@ -10,14 +10,23 @@ namespace burden::dem {
 DeletionSink::DeletionSink(std::string name, Classifier classify, bool keep_records)
     : name_(std::move(name)), classify_(std::move(classify)), keep_records_(keep_records) {}
 
-std::size_t DeletionSink::apply(ParticleStore& p, double t_s) {
+std::size_t DeletionSink::mark(const ParticleStore& p, double t_s, std::vector<char>& remove) {
+  const auto n = static_cast<std::int64_t>(p.size());
   marks_.assign(p.size(), RemovalReason::keep);
-  bool any = false;
+  // The classification runs threaded (it is the sink's whole cost: one test per particle);
+  // the booking below only visits the few particles it takes out, in index order.
+  std::int64_t flagged = 0;
+#pragma omp parallel for schedule(static) reduction(+ : flagged) if (n >= 4096)
+  for (std::int64_t i = 0; i < n; ++i) {
+    if (remove[i]) continue;
+    marks_[i] = classify_(p, static_cast<std::size_t>(i));
+    if (marks_[i] != RemovalReason::keep) ++flagged;
+  }
+  if (flagged == 0) return 0;
   for (std::size_t i = 0; i < p.size(); ++i) {
-    const RemovalReason r = classify_(p, i);
+    const RemovalReason r = marks_[i];
     if (r == RemovalReason::keep) continue;
-    marks_[i] = r;
-    any = true;
+    remove[i] = 1;
     if (r == RemovalReason::landed) {
       deleted_.add(p.mass[i]);
       ++deleted_count_;
@@ -29,12 +38,19 @@ std::size_t DeletionSink::apply(ParticleStore& p, double t_s) {
       records_.push_back({p.id[i], t_s, p.x[i], p.radius[i], p.mass[i], p.v[i], p.alpha[i],
                           p.material[i], r});
   }
-  if (!any) return 0;  // remove_if would not permute either, but skip the pass
-  return p.remove_if([&](std::size_t i) { return marks_[i] != RemovalReason::keep; });
+  return static_cast<std::size_t>(flagged);
+}
+
+std::size_t DeletionSink::apply(ParticleStore& p, double t_s) {
+  std::vector<char> remove(p.size(), 0);
+  if (mark(p, t_s, remove) == 0) return 0;
+  return p.remove_if([&](std::size_t i) { return remove[i] != 0; });
 }
 
 void DeletionSink::attach(Simulation& sim) {
-  sim.add_post_step([this](Simulation& s) { apply(s.particles(), s.time()); });
+  sim.add_sink([this](const ParticleStore& p, double t_s, std::vector<char>& remove) {
+    mark(p, t_s, remove);
+  });
 }
 
 StockLineSinkSettings StockLineSinkSettings::from_toml(const toml::table& t, const TomlContext& c) {

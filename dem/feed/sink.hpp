@@ -41,7 +41,12 @@ class DeletionSink {
 
   /// Records and removes the marked particles at time t; returns the number removed.
   std::size_t apply(ParticleStore& p, double t_s);
-  /// Registers a post-step hook calling apply(); the sink must outlive the stepping.
+  /// Records the particles it takes out at time t, books their mass and flags them in
+  /// `remove` (one entry per particle); particles already flagged are left to their sink.
+  /// Returns the number flagged.
+  std::size_t mark(const ParticleStore& p, double t_s, std::vector<char>& remove);
+  /// Registers the sink with the simulation (Simulation::add_sink): it then runs at the
+  /// steps where the neighbor lists are rebuilt. The sink must outlive the stepping.
   void attach(Simulation& sim);
 
   const std::string& name() const { return name_; }
@@ -56,7 +61,7 @@ class DeletionSink {
   Classifier classify_;
   bool keep_records_;
   std::vector<LandingRecord> records_;
-  std::vector<RemovalReason> marks_;  // scratch
+  std::vector<RemovalReason> marks_;  // scratch: this sink's verdict per particle
   CompensatedSum deleted_, out_of_domain_;
   std::size_t deleted_count_ = 0, out_of_domain_count_ = 0;
 };

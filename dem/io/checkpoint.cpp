@@ -15,7 +15,7 @@ namespace burden::dem {
 namespace {
 
 constexpr char kMagic[8] = {'B', 'U', 'R', 'D', 'E', 'N', 'C', 'K'};
-constexpr std::uint32_t kFormatVersion = 1;
+constexpr std::uint32_t kFormatVersion = 2;  // 2: rolling torque array, coupling flag
 constexpr std::uint64_t kFnvOffset = 1469598103934665603ULL;
 constexpr std::uint64_t kFnvPrime = 1099511628211ULL;
 static_assert(sizeof(Vec3) == 3 * sizeof(double), "Vec3 must be three packed doubles");
@@ -66,9 +66,9 @@ class Reader {
     return v;
   }
   template <class T>
-  void array(std::vector<T>& a, std::size_t expected) {
+  void array(std::vector<T>& a, std::size_t expected, bool may_be_empty) {
     const auto n = pod<std::uint64_t>();
-    if (n != expected)
+    if (n != expected && !(may_be_empty && n == 0))
       throw InputError(fmt::format("{}: corrupt checkpoint (array of {} entries, expected {})",
                                    source_, n, expected));
     need(n * sizeof(T));
@@ -96,18 +96,12 @@ class Reader {
   std::size_t pos_ = 0;
 };
 
-/// Every array of the store, in one fixed order, for both directions.
-template <class Store, class F>
-void for_each_particle_array(Store& p, F&& f) {
-  f(p.x); f(p.v); f(p.omega); f(p.force); f(p.torque);
-  f(p.radius); f(p.mass); f(p.inertia); f(p.alpha); f(p.material); f(p.id);
-  f(p.drag_K); f(p.drag_u); f(p.extra_force); f(p.drag_impulse);
-}
-// Fails when ParticleStore gains (or loses) an array: add it to for_each_particle_array and
-// bump kFormatVersion, or restarts would silently lose it.
-constexpr std::size_t kStoreArrays = 15;
+// Every array of the store is written in ParticleStore::for_each_array's order. Fails when
+// ParticleStore gains (or loses) a member: check for_each_array and bump kFormatVersion, or
+// restarts would silently lose it.
+constexpr std::size_t kStoreArrays = 16;
 static_assert(sizeof(ParticleStore) ==
-                  kStoreArrays * sizeof(std::vector<double>) + 2 * sizeof(std::uint64_t),
+                  kStoreArrays * sizeof(std::vector<double>) + 4 * sizeof(std::uint64_t),
               "ParticleStore changed: update the checkpoint's list of arrays");
 
 struct PairHash {
@@ -172,7 +166,8 @@ std::string encode_checkpoint(const Checkpoint& c) {
   w.pod(c.step_count);
   w.pod(static_cast<std::uint64_t>(c.particles.next_id()));
   w.pod(static_cast<std::uint64_t>(c.particles.size()));
-  for_each_particle_array(c.particles, [&](const auto& a) { w.array(a); });
+  w.pod(static_cast<std::uint8_t>(c.particles.coupled()));
+  c.particles.for_each_array([&](const auto& a) { w.array(a); });
   w.pod(static_cast<std::uint64_t>(c.history.size()));
   for (const auto& e : c.history) {
     w.pod(e.owner);
@@ -210,7 +205,13 @@ Checkpoint decode_checkpoint(const std::string& bytes, const std::string& source
   c.step_count = r.pod<std::uint64_t>();
   const auto next_id = r.pod<std::uint64_t>();
   const auto n = r.pod<std::uint64_t>();
-  for_each_particle_array(c.particles, [&](auto& a) { r.array(a, n); });
+  const bool coupled = r.pod<std::uint8_t>() != 0;
+  if (coupled) c.particles.enable_coupling();
+  // Only the coupling arrays of an uncoupled store are empty; consistent() checks which.
+  c.particles.for_each_array([&](auto& a) { r.array(a, n, !coupled); });
+  if (!c.particles.consistent())
+    throw InputError(fmt::format("{}: corrupt checkpoint (particle arrays of different sizes)",
+                                 source));
   c.particles.set_next_id(next_id);
   const auto n_history = r.pod<std::uint64_t>();
   c.history.reserve(n_history);

@@ -50,8 +50,9 @@ struct NeighborList::Grid {
   std::int64_t cells() const { return dims[0] * dims[1] * dims[2]; }
 
   /// Grid over the particles' bounding box with cells of the smallest interaction range,
-  /// 2 r_min + skin, grown only when the box would need more cells than the cap.
-  static Grid around(const ParticleStore& p, double skin);
+  /// 2 r_min + skin, grown only when the box would need more cells than the cap. Particles
+  /// flagged in `remove` (may be null) are left out.
+  static Grid around(const ParticleStore& p, double skin, const std::vector<char>* remove);
 
   /// Cell coordinate of position `x` along `d`, clamped to the grid: far-out query points and
   /// stray particles outside the box map to edge cells instead of overflowing.
@@ -83,13 +84,16 @@ double cells_needed(const Vec3& lo, const Vec3& hi, double h, std::array<double,
 
 }  // namespace
 
-NeighborList::Grid NeighborList::Grid::around(const ParticleStore& p, double skin) {
+NeighborList::Grid NeighborList::Grid::around(const ParticleStore& p, double skin,
+                                              const std::vector<char>* remove) {
   Grid g;
-  if (p.empty()) return g;
-  const std::size_t n = p.size();
-  Vec3 lo = p.x[0], hi = p.x[0];
-  double r_min = p.radius[0];
-  for (std::size_t i = 0; i < n; ++i) {
+  const std::size_t n_all = p.size();
+  const auto kept = [&](std::size_t i) { return !remove || !(*remove)[i]; };
+  std::size_t n = 0;
+  Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+  double r_min = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < n_all; ++i) {
+    if (!kept(i)) continue;
     if (!p.x[i].allFinite())
       throw InputError(fmt::format(
           "particle {} has a non-finite position ({}, {}, {}); the time step is probably too "
@@ -98,6 +102,11 @@ NeighborList::Grid NeighborList::Grid::around(const ParticleStore& p, double ski
     lo = lo.cwiseMin(p.x[i]);
     hi = hi.cwiseMax(p.x[i]);
     r_min = std::min(r_min, p.radius[i]);
+    ++n;
+  }
+  if (n == 0) {  // one cell, so that lookups stay in range
+    g.dims = {1, 1, 1};
+    return g;
   }
   // Cell indices are stored as Index too, so the cap also keeps them in range.
   const double cap = std::min(double(std::numeric_limits<Index>::max() - 1),
@@ -109,9 +118,12 @@ NeighborList::Grid NeighborList::Grid::around(const ParticleStore& p, double ski
     // bulk (quantiles per direction) and let the strays fall into the edge cells, which
     // coord() clamps to and gap() treats as unbounded.
     const auto k = static_cast<std::size_t>(kOutlierFraction * double(n - 1));
-    std::vector<double> c(n);
+    std::vector<double> c;
+    c.reserve(n);
     for (int d = 0; d < 3; ++d) {
-      for (std::size_t i = 0; i < n; ++i) c[i] = p.x[i][d];
+      c.clear();
+      for (std::size_t i = 0; i < n_all; ++i)
+        if (kept(i)) c.push_back(p.x[i][d]);
       std::nth_element(c.begin(), c.begin() + k, c.end());
       lo[d] = c[k];
       std::nth_element(c.begin(), c.end() - 1 - k, c.end());
@@ -132,63 +144,85 @@ NeighborList::Grid NeighborList::Grid::around(const ParticleStore& p, double ski
   return g;
 }
 
-void NeighborList::bin(const ParticleStore& p, const Grid& g) {
+NeighborList::NeighborList(double skin_m) : skin_(skin_m) {}
+NeighborList::~NeighborList() = default;
+NeighborList::NeighborList(NeighborList&&) noexcept = default;
+NeighborList& NeighborList::operator=(NeighborList&&) noexcept = default;
+
+void NeighborList::bin(const ParticleStore& p, const Grid& g, const std::vector<char>* remove) {
   const std::size_t n = p.size();
   const auto cells = static_cast<std::size_t>(g.cells());
+  constexpr Index kRemoved = ~Index(0);
   cell_of_.resize(n);
   cell_start_.assign(cells + 1, 0);
-  for (std::size_t i = 0; i < n; ++i) {
-    cell_of_[i] = static_cast<Index>(g.cell(p.x[i]));
-    ++cell_start_[cell_of_[i] + 1];
-  }
+  const auto n_signed = static_cast<std::int64_t>(n);
+#pragma omp parallel for schedule(static) if (n >= 4096)
+  for (std::int64_t i = 0; i < n_signed; ++i)
+    cell_of_[i] = remove && (*remove)[i] ? kRemoved : static_cast<Index>(g.cell(p.x[i]));
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    if (cell_of_[i] != kRemoved) {
+      ++cell_start_[cell_of_[i] + 1];
+      ++kept;
+    }
   std::partial_sum(cell_start_.begin(), cell_start_.end(), cell_start_.begin());
   // Counting sort, stable: within a cell the particles keep their store order. cell_start_[c]
   // serves as the fill cursor of cell c and ends as the start of cell c + 1; shift it back.
-  sorted_.resize(n);
-  for (std::size_t i = 0; i < n; ++i) sorted_[cell_start_[cell_of_[i]]++] = static_cast<Index>(i);
+  sorted_.resize(kept);
+  for (std::size_t i = 0; i < n; ++i)
+    if (cell_of_[i] != kRemoved) sorted_[cell_start_[cell_of_[i]]++] = static_cast<Index>(i);
   for (std::size_t c = cells; c > 0; --c) cell_start_[c] = cell_start_[c - 1];
   cell_start_[0] = 0;
 }
 
-void NeighborList::save_history() {
-  saved_history_.clear();
-  assert(history_.size() == partner_.size());
-  for (std::size_t i = 0; i < rows(); ++i)
-    for (Index e = offsets_[i]; e < offsets_[i + 1]; ++e)
-      if (!history_[e].isZero(0.0))
-        saved_history_.push_back({id_at_build_[i], id_at_build_[partner_[e]], history_[e]});
-  std::sort(saved_history_.begin(), saved_history_.end(),
-            [](const SavedHistory& a, const SavedHistory& b) {
-              return a.owner != b.owner ? a.owner < b.owner : a.partner < b.partner;
-            });
-  // Owner index: a compact array to binary-search instead of the (larger) records.
-  saved_owner_.clear();
-  saved_owner_start_.clear();
-  for (std::size_t k = 0; k < saved_history_.size(); ++k)
-    if (k == 0 || saved_history_[k].owner != saved_history_[k - 1].owner) {
-      saved_owner_.push_back(saved_history_[k].owner);
-      saved_owner_start_.push_back(static_cast<Index>(k));
-    }
-  saved_owner_start_.push_back(static_cast<Index>(saved_history_.size()));
+void NeighborList::map_previous_rows(const ParticleStore& p,
+                                     const std::vector<Index>& old_index,
+                                     std::size_t old_rows, bool layout_known) {
+  const std::size_t n = p.size();
+  previous_row_.assign(n, kNoRow);
+  if (old_rows == 0) return;
+  if (layout_known) {
+    // The store before this build was the listed rows plus appended particles, in order.
+    for (std::size_t k = 0; k < n; ++k)
+      if (old_index[k] < old_rows) previous_row_[k] = old_index[k];
+    return;
+  }
+  // The store was re-sorted or compacted behind the list's back: match the global ids.
+  std::vector<std::pair<ParticleId, Index>> rows;
+  rows.reserve(old_rows);
+  for (std::size_t r = 0; r < old_rows; ++r) rows.push_back({id_at_build_[r], Index(r)});
+  std::sort(rows.begin(), rows.end());
+  for (std::size_t k = 0; k < n; ++k) {
+    const auto it =
+        std::lower_bound(rows.begin(), rows.end(), std::pair<ParticleId, Index>{p.id[k], 0});
+    if (it != rows.end() && it->first == p.id[k]) previous_row_[k] = it->second;
+  }
 }
 
-void NeighborList::restore_history(const ParticleStore& p) {
+void NeighborList::carry_history() {
   history_.assign(partner_.size(), Vec3::Zero());
-  if (saved_history_.empty()) return;
-  const auto n = static_cast<std::int64_t>(p.size());
-  const auto by_partner = [](const SavedHistory& s, ParticleId id) { return s.partner < id; };
-#pragma omp parallel for schedule(static)
+  if (old_partner_.empty()) return;
+  const auto n = static_cast<std::int64_t>(rows());
+  // Entry of the old row `row` whose partner is `partner`, or null.
+  const auto old_entry = [&](Index row, Index partner) -> const Vec3* {
+    for (Index e = old_offsets_[row]; e < old_offsets_[row + 1]; ++e)
+      if (old_partner_[e] == partner) return &old_history_[e];
+    return nullptr;
+  };
+#pragma omp parallel for schedule(static) if (n >= 4096)
   for (std::int64_t i = 0; i < n; ++i) {
-    if (offsets_[i] == offsets_[i + 1]) continue;
-    const auto o = std::lower_bound(saved_owner_.begin(), saved_owner_.end(), p.id[i]);
-    if (o == saved_owner_.end() || *o != p.id[i]) continue;
-    const auto k = static_cast<std::size_t>(o - saved_owner_.begin());
-    const auto first = saved_history_.begin() + saved_owner_start_[k];
-    const auto last = saved_history_.begin() + saved_owner_start_[k + 1];
+    const Index oi = previous_row_[i];
+    if (oi == kNoRow) continue;
     for (Index e = offsets_[i]; e < offsets_[i + 1]; ++e) {
-      const ParticleId partner = p.id[partner_[e]];
-      auto it = std::lower_bound(first, last, partner, by_partner);
-      if (it != last && it->partner == partner) history_[e] = it->value;
+      const Index oj = previous_row_[partner_[e]];
+      if (oj == kNoRow) continue;
+      // The pair was listed in the row of either particle (an appended particle's row may
+      // hold a pair the ownership rule gives to its partner): ξ seen by j is −ξ seen by i.
+      if (const Vec3* h = old_entry(oi, oj)) {
+        history_[e] = *h;
+      } else if (const Vec3* h_ji = old_entry(oj, oi)) {
+        history_[e] = -*h_ji;
+      }
     }
   }
 }
@@ -261,36 +295,113 @@ void NeighborList::search(const ParticleStore& p, const Grid& g) {
                                  n, std::numeric_limits<Index>::max()));
 }
 
-void NeighborList::build(ParticleStore& p, bool resort) {
+void NeighborList::build(ParticleStore& p, bool resort, const std::vector<char>* remove) {
   if (!(skin_ >= 0.0) || !std::isfinite(skin_))
     throw InputError(fmt::format("neighbor-list skin must be a finite length >= 0 m, got {}",
                                  skin_));
   if (p.size() >= std::numeric_limits<Index>::max())
     throw InputError(fmt::format("neighbor list supports fewer than {} particles, got {}",
                                  std::numeric_limits<Index>::max(), p.size()));
-  save_history();
+  if (remove && remove->size() != p.size())
+    throw std::logic_error("NeighborList::build: removal mask does not match the store");
+  const bool layout_known = can_append(p);
+  const std::size_t old_rows = built_ ? rows() : 0;
+  const bool removing = remove && std::find(remove->begin(), remove->end(), char(1)) != remove->end();
 
-  const Grid g = Grid::around(p, skin_);
+  // old_index[k]: the index, before this build, of the particle now at k.
+  std::vector<Index> old_index;
+  if (removing && !resort) {
+    // Compact in store order first; the grid is then binned over the survivors.
+    for (std::size_t i = 0; i < p.size(); ++i)
+      if (!(*remove)[i]) old_index.push_back(static_cast<Index>(i));
+    p.permute(old_index);
+  }
+  const std::vector<char>* mask = removing && resort ? remove : nullptr;
+  const Grid g = Grid::around(p, skin_, mask);
   cell_size_m_ = g.h;
-  bin(p, g);
+  bin(p, g, mask);
 
   if (resort) {
-    bool identity = true;
+    bool identity = sorted_.size() == p.size();
     for (std::size_t k = 0; k < sorted_.size() && identity; ++k) identity = sorted_[k] == k;
     if (!identity) {
       // The store is now in cell order, so the cell ranges of cell_start_ index it directly.
       p.permute(sorted_);
+      old_index = sorted_;
       std::iota(sorted_.begin(), sorted_.end(), Index(0));
     }
   }
+  if (old_index.empty()) {
+    old_index.resize(p.size());
+    std::iota(old_index.begin(), old_index.end(), Index(0));
+  }
+  map_previous_rows(p, old_index, old_rows, layout_known);
 
+  offsets_.swap(old_offsets_);
+  partner_.swap(old_partner_);
+  history_.swap(old_history_);
   search(p, g);
-  restore_history(p);
+  carry_history();
+  old_partner_.clear();
+  old_history_.clear();
 
   x_at_build_ = p.x;
   id_at_build_ = p.id;
   generation_at_build_ = p.generation();
+  layout_at_build_ = p.layout();
+  r_max_ = p.empty() ? 0.0 : *std::max_element(p.radius.begin(), p.radius.end());
+  grid_ = std::make_unique<Grid>(g);
+  built_ = true;
   ++builds_;
+}
+
+void NeighborList::append(const ParticleStore& p, double drift_m) {
+  if (!can_append(p)) throw std::logic_error("NeighborList::append: the list is stale");
+  const std::size_t first = rows(), last = p.size();
+  if (first == last) return;
+  const Grid& g = *grid_;
+  const double skin = skin_;
+  const double drift = std::isfinite(drift_m) ? std::max(0.0, drift_m) : 0.0;
+  double r_max_new = 0.0;
+  for (std::size_t n = first; n < last; ++n) r_max_new = std::max(r_max_new, p.radius[n]);
+  for (std::size_t n = first; n < last; ++n) {
+    const Vec3& xn = p.x[n];
+    const double rn = p.radius[n];
+    const std::size_t before = partner_.size();
+    // A listed particle j has moved up to `drift` since the build and may move skin/2 more
+    // (from its build position) before the next rebuild check fires; n may move skin/2 from
+    // here. So any j closer than r_n + r_j + skin + drift now may touch n before then.
+    const double reach = (rn + r_max_ + skin + drift) * (1.0 + kReachPad) + drift;
+    std::array<std::int64_t, 3> c0{}, c1{};
+    for (int d = 0; d < 3; ++d) {
+      c0[d] = g.coord(xn[d] - reach, d);
+      c1[d] = g.coord(xn[d] + reach, d);
+    }
+    for (std::int64_t cz = c0[2]; cz <= c1[2]; ++cz) {
+      const double dz = g.gap(xn[2], cz, 2);
+      for (std::int64_t cy = c0[1]; cy <= c1[1]; ++cy) {
+        const double dy = g.gap(xn[1], cy, 1);
+        if (dy * dy + dz * dz >= reach * reach) continue;
+        const std::int64_t base = g.dims[0] * (cy + g.dims[1] * cz);
+        const Index k0 = cell_start_[base + c0[0]], k1 = cell_start_[base + c1[0] + 1];
+        for (Index k = k0; k < k1; ++k) {
+          const Index j = sorted_[k];
+          if (within_reach(xn, p.x[j], rn, p.radius[j], skin + drift)) partner_.push_back(j);
+        }
+      }
+    }
+    // The other particles of this batch: few, so directly.
+    for (std::size_t m = n + 1; m < last; ++m)
+      if (within_reach(xn, p.x[m], rn, p.radius[m], skin + drift))
+        partner_.push_back(static_cast<Index>(m));
+    offsets_.push_back(offsets_.back() + static_cast<Index>(partner_.size() - before));
+  }
+  history_.resize(partner_.size(), Vec3::Zero());
+  x_at_build_.insert(x_at_build_.end(), p.x.begin() + first, p.x.end());
+  id_at_build_.insert(id_at_build_.end(), p.id.begin() + first, p.id.end());
+  r_max_ = std::max(r_max_, r_max_new);
+  generation_at_build_ = p.generation();
+  ++appends_;
 }
 
 bool NeighborList::needs_rebuild(const ParticleStore& p) const {
@@ -313,8 +424,8 @@ std::size_t NeighborList::bytes() const {
   const auto held = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
   std::size_t total = held(offsets_) + held(partner_) + held(history_) + held(x_at_build_) +
                       held(id_at_build_) + held(cell_start_) + held(cell_of_) + held(sorted_) +
-                      held(saved_history_) + held(saved_owner_) +
-                      held(saved_owner_start_) + held(thread_partner_);
+                      held(previous_row_) + held(old_offsets_) + held(old_partner_) +
+                      held(old_history_) + held(thread_partner_);
   for (const auto& buffer : thread_partner_) total += held(buffer);
   return total;
 }

@@ -10,7 +10,22 @@
 // Polydispersity without quadratic cost: the grid's cell size follows the *smallest*
 // interaction range; a particle only searches for partners no larger than itself, so a small
 // particle scans a few cells and only the (few) large ones scan wider.
+//
+// Insertion and deletion never force a rebuild by themselves (DESIGN.md, performance):
+//  - particles appended to the store since the last build get rows of their own
+//    (append(): their partners among the listed particles found on the last build's grid with
+//    the current positions and a cut-off widened by how far those have moved since the
+//    build), so a feeder batch costs a search of the batch only. Such a row may hold a pair
+//    the ownership rule would give to the partner; the history is kept with its orientation
+//    and turned round at the next build.
+//  - deletions are folded into the next build (build() with a removal mask): the store is
+//    permuted into cell order and compacted in the same pass. Sinks therefore act at the
+//    steps where the list is rebuilt anyway, as LIGGGHTS drops lost atoms when it re-neighbors.
+// History is carried over a build by the index map of that build (new index -> the row the
+// particle had), without sorting or searching by id; only a store changed behind the list's
+// back (re-sorted or compacted by someone else) falls back to matching global ids.
 #include <cstdint>
+#include <memory>
 #include <utility>
 #include <vector>
 
@@ -21,7 +36,10 @@ namespace burden::dem {
 
 class NeighborList {
  public:
-  explicit NeighborList(double skin_m = 0.0) : skin_(skin_m) {}
+  explicit NeighborList(double skin_m = 0.0);
+  ~NeighborList();
+  NeighborList(NeighborList&&) noexcept;
+  NeighborList& operator=(NeighborList&&) noexcept;
 
   double skin() const { return skin_; }
   void set_skin(double skin_m) { skin_ = skin_m; }
@@ -29,7 +47,24 @@ class NeighborList {
   /// Re-sorts the particles in cell order (ParticleStore::permute) when `resort` is set, then
   /// builds the list of all owned pairs with centre distance < r_i + r_j + skin, and moves the
   /// history of every pair that was in the old list to its new entry (new pairs start at 0).
-  void build(ParticleStore& p, bool resort = true);
+  /// With `remove` (one flag per particle), the flagged particles are deleted from the store
+  /// in the same permutation.
+  void build(ParticleStore& p, bool resort = true, const std::vector<char>* remove = nullptr);
+
+  /// True when the particles appended to the store since the last build (or append) can be
+  /// added in place: the listed prefix of the store is unchanged.
+  bool can_append(const ParticleStore& p) const {
+    return built_ && rows() > 0 && p.layout() == layout_at_build_ && p.size() >= rows();
+  }
+  /// Adds rows for the particles [rows(), p.size()). `drift_m`: the largest displacement of a
+  /// listed particle since the build (the step's displacement check). Requires can_append().
+  /// New particles start without history; the list is valid until the next rebuild check.
+  void append(const ParticleStore& p, double drift_m);
+
+  /// For each particle of the last build (new index), the row it had in the list before that
+  /// build, or kNoRow (inserted since, or no prior list): carries the wall-candidate history.
+  static constexpr Index kNoRow = ~Index(0);
+  const std::vector<Index>& previous_row() const { return previous_row_; }
 
   /// True when the store changed generation since the last build, or any particle moved more
   /// than skin/2 since then.
@@ -50,6 +85,8 @@ class NeighborList {
   std::size_t rows() const { return offsets_.empty() ? 0 : offsets_.size() - 1; }
   std::size_t pairs() const { return partner_.size(); }
   std::size_t builds() const { return builds_; }
+  /// Batches of inserted particles added in place (append) since construction.
+  std::size_t appends() const { return appends_; }
   /// Candidate pairs looked at (distance or ownership tested) by the last build: the search
   /// cost, which must grow linearly with the particle count at fixed density.
   std::uint64_t last_build_checks() const { return last_build_checks_; }
@@ -68,34 +105,38 @@ class NeighborList {
 
  private:
   double skin_;
+  bool built_ = false;
+  std::uint64_t layout_at_build_ = 0;
+  double r_max_ = 0.0;  // largest radius listed (the reach of an appended particle's search)
   std::vector<Index> offsets_;
   std::vector<Index> partner_;
   std::vector<Vec3> history_;
   std::vector<Vec3> x_at_build_;
   std::uint64_t generation_at_build_ = ~std::uint64_t(0);
   std::size_t builds_ = 0;
+  std::size_t appends_ = 0;
   std::uint64_t last_build_checks_ = 0;
   double cell_size_m_ = 0.0;
-  // Global ids of the store at the last build: the old list's indices refer to that store.
+  // Global ids of the rows: the old list's rows refer to these particles.
   std::vector<ParticleId> id_at_build_;
   // Scratch kept between builds to avoid reallocations.
   std::vector<Index> cell_start_, cell_of_, sorted_;
-  // Non-zero histories of the old list keyed by (owner id, partner id), sorted, for the remap.
-  struct SavedHistory {
-    ParticleId owner;
-    ParticleId partner;
-    Vec3 value;
-  };
-  std::vector<SavedHistory> saved_history_;
-  std::vector<ParticleId> saved_owner_;  // distinct owners of saved_history_, ascending
-  std::vector<Index> saved_owner_start_;  // their first record; one past the end last
+  std::vector<Index> previous_row_;
+  // The list before the current build, kept only while its history is carried over.
+  std::vector<Index> old_offsets_, old_partner_;
+  std::vector<Vec3> old_history_;
   // Per-thread partner buffers of the search (thread 0 writes straight into partner_).
   std::vector<std::vector<Index>> thread_partner_;
 
+ public:
   struct Grid;  // cell grid of one build, defined in neighbor_list.cpp
-  void bin(const ParticleStore& p, const Grid& g);
-  void save_history();
-  void restore_history(const ParticleStore& p);
+
+ private:
+  std::unique_ptr<Grid> grid_;  // the last build's grid (appended particles search it)
+  void bin(const ParticleStore& p, const Grid& g, const std::vector<char>* remove);
+  void map_previous_rows(const ParticleStore& p, const std::vector<Index>& old_index,
+                         std::size_t old_rows, bool layout_known);
+  void carry_history();
   void search(const ParticleStore& p, const Grid& g);
 };
 

@@ -2,14 +2,11 @@
 
 #include <fmt/format.h>
 
-namespace burden::dem {
+#include <algorithm>
+#include <cstdint>
+#include <iterator>
 
-template <class F>
-void ParticleStore::for_each_array(F&& f) {
-  f(x); f(v); f(omega); f(force); f(torque);
-  f(radius); f(mass); f(inertia); f(alpha); f(material); f(id);
-  f(drag_K); f(drag_u); f(extra_force); f(drag_impulse);
-}
+namespace burden::dem {
 
 ParticleId ParticleStore::add(const NewParticle& p) {
   if (!(p.radius_m > 0.0))
@@ -26,16 +23,19 @@ ParticleId ParticleStore::add(const NewParticle& p) {
   omega.push_back(p.angular_velocity);
   force.push_back(Vec3::Zero());
   torque.push_back(Vec3::Zero());
+  rolling_torque.push_back(0.0);
   radius.push_back(p.radius_m);
   mass.push_back(m);
   inertia.push_back(0.4 * m * p.radius_m * p.radius_m);
   alpha.push_back(p.rolling_friction);
   material.push_back(p.material);
   id.push_back(next_id_);
-  drag_K.push_back(0.0);
-  drag_u.push_back(Vec3::Zero());
-  extra_force.push_back(Vec3::Zero());
-  drag_impulse.push_back(Vec3::Zero());
+  if (coupled_) {
+    drag_K.push_back(0.0);
+    drag_u.push_back(Vec3::Zero());
+    extra_force.push_back(Vec3::Zero());
+    drag_impulse.push_back(Vec3::Zero());
+  }
   ++generation_;
   return next_id_++;
 }
@@ -52,17 +52,51 @@ std::size_t ParticleStore::remove_if(const std::function<bool(std::size_t)>& rem
 }
 
 void ParticleStore::permute(const std::vector<Index>& order) {
+  const std::size_t n = size();
+  const auto m = static_cast<std::int64_t>(order.size());
   for_each_array([&](auto& a) {
-    std::remove_reference_t<decltype(a)> b;
-    b.reserve(order.size());
-    for (Index k : order) b.push_back(a[k]);
+    if (a.size() != n) return;  // an unused (empty) coupling array
+    std::remove_reference_t<decltype(a)> b(order.size());
+#pragma omp parallel for schedule(static) if (m >= 4096)
+    for (std::int64_t k = 0; k < m; ++k) b[k] = a[order[k]];
     a.swap(b);
   });
   ++generation_;
+  ++layout_;
+}
+
+void ParticleStore::enable_coupling() {
+  coupled_ = true;
+  drag_K.resize(size(), 0.0);
+  drag_u.resize(size(), Vec3::Zero());
+  extra_force.resize(size(), Vec3::Zero());
+  drag_impulse.resize(size(), Vec3::Zero());
+}
+
+bool ParticleStore::consistent() const {
+  const std::size_t n = size();
+  const bool coupling_sized = drag_K.size() == n && drag_u.size() == n &&
+                              extra_force.size() == n && drag_impulse.size() == n;
+  const bool coupling_empty =
+      drag_K.empty() && drag_u.empty() && extra_force.empty() && drag_impulse.empty();
+  bool ok = coupled_ ? coupling_sized : coupling_empty;
+  const void* coupling[] = {&drag_K, &drag_u, &extra_force, &drag_impulse};
+  for_each_array([&](const auto& a) {
+    if (std::find(std::begin(coupling), std::end(coupling), static_cast<const void*>(&a)) ==
+        std::end(coupling))
+      ok = ok && a.size() == n;
+  });
+  return ok;
 }
 
 void ParticleStore::reserve(std::size_t n) {
-  for_each_array([&](auto& a) { a.reserve(n); });
+  const void* coupling[] = {&drag_K, &drag_u, &extra_force, &drag_impulse};
+  for_each_array([&](auto& a) {
+    if (!coupled_ && std::find(std::begin(coupling), std::end(coupling),
+                               static_cast<const void*>(&a)) != std::end(coupling))
+      return;
+    a.reserve(n);
+  });
 }
 
 }  // namespace burden::dem

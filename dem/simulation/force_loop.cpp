@@ -10,7 +10,7 @@
 namespace burden::dem {
 
 std::size_t ForceScratch::bytes() const {
-  std::size_t b = rolling_total.capacity() * sizeof(double);
+  std::size_t b = 0;
   for (const auto& v : force) b += v.capacity() * sizeof(Vec3);
   for (const auto& v : torque) b += v.capacity() * sizeof(Vec3);
   for (const auto& v : rolling) b += v.capacity() * sizeof(double);
@@ -31,37 +31,41 @@ void force_loop(ForceLoopInput& in, ForceScratch& s) {
   s.force.resize(threads);
   s.torque.resize(threads);
   s.rolling.resize(threads);
-  s.rolling_total.resize(n);
   for (int u = 1; u < threads; ++u) {
     s.force[u].resize(n);
     s.torque[u].resize(n);
-    s.rolling[u].resize(n);
+    if constexpr (Rolling::enabled) s.rolling[u].resize(n);
   }
+  if (p.rolling_torque.size() != n) p.rolling_torque.assign(n, 0.0);
   const auto& off = in.neighbors.offsets();
   const auto& partner = in.neighbors.partner();
   auto& history = in.neighbors.history();
   const double dt = in.dt;
+  const bool walls = in.walls.size() > 0;
+  const HalfKick* kick = in.kick;
 
 #pragma omp parallel num_threads(threads)
   {
     const int t = omp_get_thread_num();
     Vec3* F = t == 0 ? p.force.data() : s.force[t].data();
     Vec3* T = t == 0 ? p.torque.data() : s.torque[t].data();
-    double* R = t == 0 ? s.rolling_total.data() : s.rolling[t].data();
+    double* R = t == 0 ? p.rolling_torque.data() : s.rolling[t].data();
     // Every thread zeroes a slice of every accumulator (the store's and the per-thread
     // blocks), so no thread waits while another clears a whole block.
 #pragma omp for schedule(static)
     for (std::size_t i = 0; i < n; ++i) {
       p.force[i].setZero();
       p.torque[i].setZero();
-      s.rolling_total[i] = 0.0;
+      p.rolling_torque[i] = 0.0;
       for (int u = 1; u < threads; ++u) {
         s.force[u][i].setZero();
         s.torque[u][i].setZero();
-        s.rolling[u][i] = 0.0;
+        if constexpr (Rolling::enabled) s.rolling[u][i] = 0.0;
       }
     }
-    // Particle-particle contacts over the half list.
+    // Contacts of row i: its half-list pairs, then its walls (which touch only i). Each thread
+    // writes only its own block, so no barrier is needed before the reduction's.
+    WallTouch touch[kMaxWallTouches];
 #pragma omp for schedule(static)
     for (std::size_t i = 0; i < n; ++i) {
       for (Index e = off[i]; e < off[i + 1]; ++e) {
@@ -98,37 +102,34 @@ void force_loop(ForceLoopInput& in, ForceScratch& s) {
           R[j] += Rolling::magnitude(p.alpha[j], nr);
         }
       }
-    }
-    // Particle-wall contacts: each touches only particle i, so rows can be split freely.
-    if (in.walls.size() > 0) {
-      WallTouch touch[kMaxWallTouches];
-#pragma omp for schedule(static)
-      for (std::size_t i = 0; i < n; ++i) {
-        const int k = in.walls.touches(static_cast<Index>(i), p, touch, kMaxWallTouches);
-        for (int c = 0; c < k; ++c) {
-          const WallTouch& w = touch[c];
-          const double ri_c = p.radius[i] - w.overlap_m;
-          const Vec3 v_rel = p.v[i] - ri_c * p.omega[i].cross(w.normal) - w.wall_velocity;
-          const double v_n = v_rel.dot(w.normal);
-          const auto& pp = in.pairs(p.material[i], w.material);
-          const contact::NormalResult nr =
-              Normal::eval(pp, w.overlap_m, v_n, p.mass[i], p.radius[i]);
-          const Vec3 v_t = v_rel - v_n * w.normal;
-          const Vec3 Ft = Tangential::eval(pp, nr, w.normal, v_t, *w.history, p.mass[i], dt);
-          F[i] += nr.force * w.normal + Ft;
-          T[i] -= ri_c * w.normal.cross(Ft);
-          if constexpr (Rolling::enabled) R[i] += Rolling::magnitude(p.alpha[i], nr);
-        }
+      if (!walls) continue;
+      const int k = in.walls.touches(static_cast<Index>(i), p, touch, kMaxWallTouches);
+      for (int c = 0; c < k; ++c) {
+        const WallTouch& w = touch[c];
+        const double ri_c = p.radius[i] - w.overlap_m;
+        const Vec3 v_rel = p.v[i] - ri_c * p.omega[i].cross(w.normal) - w.wall_velocity;
+        const double v_n = v_rel.dot(w.normal);
+        const auto& pp = in.pairs(p.material[i], w.material);
+        const contact::NormalResult nr = Normal::eval(pp, w.overlap_m, v_n, p.mass[i], p.radius[i]);
+        const Vec3 v_t = v_rel - v_n * w.normal;
+        const Vec3 Ft = Tangential::eval(pp, nr, w.normal, v_t, *w.history, p.mass[i], dt);
+        F[i] += nr.force * w.normal + Ft;
+        T[i] -= ri_c * w.normal.cross(Ft);
+        if constexpr (Rolling::enabled) R[i] += Rolling::magnitude(p.alpha[i], nr);
       }
     }
-    // Reduction of the per-thread blocks in thread order (deterministic for fixed threads);
-    // the implicit barrier of the loops above has every block complete.
+    // Reduction of the per-thread blocks in thread order (deterministic for fixed threads),
+    // then the second half kick of the particle; the implicit barrier of the loop above has
+    // every block complete.
+    if (threads > 1 || kick) {
 #pragma omp for schedule(static)
-    for (std::size_t i = 0; i < n; ++i) {
-      for (int u = 1; u < threads; ++u) {
-        p.force[i] += s.force[u][i];
-        p.torque[i] += s.torque[u][i];
-        s.rolling_total[i] += s.rolling[u][i];
+      for (std::size_t i = 0; i < n; ++i) {
+        for (int u = 1; u < threads; ++u) {
+          p.force[i] += s.force[u][i];
+          p.torque[i] += s.torque[u][i];
+          if constexpr (Rolling::enabled) p.rolling_torque[i] += s.rolling[u][i];
+        }
+        if (kick) half_kick_one(p, i, *kick);
       }
     }
   }

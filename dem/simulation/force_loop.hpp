@@ -5,6 +5,7 @@
 #include "dem/contact/contact_models.hpp"
 #include "dem/neighbor/neighbor_list.hpp"
 #include "dem/particles/particle_store.hpp"
+#include "dem/simulation/integrator.hpp"
 #include "dem/simulation/pair_table.hpp"
 #include "dem/walls/wall_set.hpp"
 
@@ -18,7 +19,6 @@ namespace burden::dem {
 struct ForceScratch {
   std::vector<std::vector<Vec3>> force, torque;
   std::vector<std::vector<double>> rolling;  // Σ 3/8 α b |F_n| of eq. (6) per particle
-  std::vector<double> rolling_total;
   std::size_t bytes() const;
 };
 
@@ -28,11 +28,15 @@ struct ForceLoopInput {
   WallSet& walls;
   const PairTable& pairs;
   double dt;
+  /// The second half kick of velocity Verlet, applied to each particle as soon as its forces
+  /// are summed (same parallel region); nullptr: forces only.
+  const HalfKick* kick = nullptr;
 };
 
 /// Computes all contact forces/torques into p.force/p.torque (zeroed first) and the
-/// rolling-torque magnitudes into scratch.rolling_total. Returns nothing: dispatch by name
-/// happens in make_force_loop.
+/// rolling-torque magnitudes into p.rolling_torque, then applies `kick` when given. One
+/// parallel region: zero, contacts (pairs and walls of a row together), reduction + kick.
+/// Dispatch by name happens in make_force_loop.
 using ForceLoopFn = void (*)(ForceLoopInput&, ForceScratch&);
 
 /// Throws InputError (with the valid names) on unknown model names.

@@ -14,7 +14,7 @@
 namespace burden::dem {
 
 // Loops over particles run threaded only above this size: below it, starting the threads
-// costs more than the loop body.
+// costs more than the loop body (the force loop uses the same bound).
 constexpr std::size_t kMinParticlesPerThreadedLoop = 256;
 
 struct Simulation::ForceKernel {
@@ -73,6 +73,7 @@ void Simulation::initialise() {
   }
   const double skin = settings_.skin_m > 0 ? settings_.skin_m : 0.2 * scale.min_radius_m;
   neighbors_.set_skin(skin);
+  walls_.set_radius_bound(scale.max_radius_m);
   initialised_ = true;
 }
 
@@ -84,51 +85,69 @@ double Simulation::time_step() const { return dt_; }
 
 void Simulation::rebuild_if_needed(double moved_m) {
   if (moved_m + walls_.max_displacement_since_build() > 0.5 * neighbors_.skin()) {
-    neighbors_.build(particles_, true);
-    walls_.build_candidates(particles_, neighbors_.skin());
-  }
-}
-
-namespace {
-
-// Half kick of velocity Verlet for particle i: v += h (F/m + g) with the coupling drag
-// K (u − v) taken implicitly (v at the end of the half kick), so any K is stable; the impulse
-// it applied is recorded. ω += h T/I, then eq. (6)'s rolling torque −M ω̂, limited so that it
-// stops the spin but never reverses it.
-inline void half_kick_one(ParticleStore& p, std::size_t i, double h, const Vec3& g,
-                          const double* rolling) {
-  const double inv_m = 1.0 / p.mass[i];
-  const Vec3 a = (p.force[i] + p.extra_force[i]) * inv_m + g;
-  const double K = p.drag_K[i];
-  if (K > 0) {
-    const double c = h * K * inv_m;
-    const Vec3 v_new = (p.v[i] + h * a + c * p.drag_u[i]) / (1.0 + c);
-    p.drag_impulse[i] += h * K * (p.drag_u[i] - v_new);
-    p.v[i] = v_new;
+    rebuild();
   } else {
-    p.v[i] += h * a;
-  }
-  const double h_over_I = h / p.inertia[i];
-  p.omega[i] += h_over_I * p.torque[i];
-  if (rolling && rolling[i] > 0) {
-    const double w = p.omega[i].norm();
-    if (w > 0) p.omega[i] *= std::max(0.0, w - h_over_I * rolling[i]) / w;
+    drift_m_ = moved_m;
   }
 }
 
-}  // namespace
+void Simulation::rebuild() {
+  const std::size_t n = particles_.size();
+  const std::vector<char>* remove = nullptr;
+  if (!sinks_.empty()) {
+    remove_.assign(n, 0);
+    for (auto& sink : sinks_) sink(particles_, time_s_, remove_);
+    remove = &remove_;
+  }
+  neighbors_.build(particles_, true, remove);
+  walls_.build_candidates(particles_, neighbors_.skin(), &neighbors_.previous_row());
+  drift_m_ = 0.0;
+}
 
-const double* Simulation::rolling_magnitudes() const {
-  const auto& r = kernel_->scratch.rolling_total;
-  return r.size() == particles_.size() ? r.data() : nullptr;
+std::size_t Simulation::flush_sinks() {
+  if (sinks_.empty()) return 0;
+  const std::size_t before = particles_.size();
+  remove_.assign(before, 0);
+  for (auto& sink : sinks_) sink(particles_, time_s_, remove_);
+  if (std::find(remove_.begin(), remove_.end(), char(1)) == remove_.end()) return 0;
+  if (!initialised_) {
+    particles_.remove_if([&](std::size_t i) { return remove_[i] != 0; });
+    return before - particles_.size();
+  }
+  const std::vector<char> remove = remove_;
+  neighbors_.build(particles_, true, &remove);
+  walls_.build_candidates(particles_, neighbors_.skin(), &neighbors_.previous_row());
+  drift_m_ = 0.0;
+  return before - particles_.size();
+}
+
+void Simulation::absorb_insertions() {
+  // A batch larger than this fraction of the listed particles is cheaper in a full rebuild
+  // (the batch's own pairs are searched directly, quadratic in its size).
+  constexpr std::size_t kMaxAppendBatch = 4096;
+  ParticleStore& p = particles_;
+  if (!neighbors_.can_append(p) || p.size() == neighbors_.rows()) return;
+  const std::size_t batch = p.size() - neighbors_.rows();
+  if (batch > kMaxAppendBatch) return;  // the stale list makes this step rebuild
+  neighbors_.append(p, drift_m_);
+  walls_.append_candidates(p, neighbors_.skin());
+}
+
+HalfKick Simulation::half_kick() const {
+  HalfKick k;
+  k.h = 0.5 * dt_;
+  k.g = settings_.gravity_m_per_s2;
+  k.drag = particles_.coupled();
+  k.rolling = settings_.contact.rolling != "none";
+  return k;
 }
 
 double Simulation::kick_and_drift() {
   ParticleStore& p = particles_;
   const std::size_t n = p.size();
-  const Vec3 g = settings_.gravity_m_per_s2;
-  const double h = 0.5 * dt_, dt = dt_;
-  const double* rolling = rolling_magnitudes();
+  const HalfKick kick = half_kick();
+  const double dt = dt_;
+  if (p.rolling_torque.size() != n) p.rolling_torque.assign(n, 0.0);
   // The displacement since the last neighbor build is taken in the same pass (one sweep
   // over the positions instead of two); +inf when the list is stale anyway.
   const bool aligned = neighbors_.built_for(p);
@@ -136,43 +155,29 @@ double Simulation::kick_and_drift() {
   double max_sq = 0.0;
 #pragma omp parallel for schedule(static) reduction(max : max_sq) if (n >= kMinParticlesPerThreadedLoop)
   for (std::size_t i = 0; i < n; ++i) {
-    half_kick_one(p, i, h, g, rolling);
+    half_kick_one(p, i, kick);
     p.x[i] += dt * p.v[i];
     if (x0) max_sq = std::max(max_sq, (p.x[i] - x0[i]).squaredNorm());
   }
   return aligned ? std::sqrt(max_sq) : std::numeric_limits<double>::infinity();
 }
 
-void Simulation::second_half_kick() {
-  ParticleStore& p = particles_;
-  const std::size_t n = p.size();
-  const Vec3 g = settings_.gravity_m_per_s2;
-  const double h = 0.5 * dt_;
-  const double* rolling = rolling_magnitudes();
-#pragma omp parallel for schedule(static) if (n >= kMinParticlesPerThreadedLoop)
-  for (std::size_t i = 0; i < n; ++i) half_kick_one(p, i, h, g, rolling);
-}
-
-void Simulation::compute_forces() {
+void Simulation::compute_forces(bool kick) {
   // The force loop zeroes the accumulators itself (in its own threaded pass).
-  ForceLoopInput in{particles_, neighbors_, walls_, kernel_->pairs, dt_};
+  const HalfKick k = half_kick();
+  ForceLoopInput in{particles_, neighbors_, walls_, kernel_->pairs, dt_, kick ? &k : nullptr};
   kernel_->loop(in, kernel_->scratch);
 }
 
 void Simulation::step() {
   for (auto& h : pre_step_) h(*this);
   if (!initialised_) initialise();
-  if (kernel_->scratch.rolling_total.size() != particles_.size()) {
-    // Particles were inserted or deleted since the forces were computed: the stored forces
-    // of survivors are still valid (arrays move together); new particles start at zero.
-    kernel_->scratch.rolling_total.assign(particles_.size(), 0.0);
-  }
+  absorb_insertions();
   const double moved_m = kick_and_drift();
   time_s_ += dt_;
   walls_.update(time_s_);
   rebuild_if_needed(moved_m);
-  compute_forces();
-  second_half_kick();
+  compute_forces(true);  // and the second half kick
   ++steps_;
   for (auto& h : post_step_) h(*this);
 }

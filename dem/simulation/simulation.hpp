@@ -1,8 +1,12 @@
 #pragma once
 // The DEM time loop. One step (DESIGN.md, data flow 2):
-//   pre-step hooks (feed) -> rebuild neighbor + wall candidates when needed -> half kick ->
-//   drift -> move walls -> contact forces (particle-particle, particle-wall) -> external
-//   forces (gravity, coupling drag) -> second half kick -> post-step hooks (sinks, instruments).
+//   pre-step hooks (feed) -> inserted particles added to the neighbor and wall lists in place
+//   -> half kick + drift (with the displacement check) -> move walls -> when any particle or
+//   wall moved more than skin/2: sinks mark their particles, which the rebuild deletes while
+//   it re-sorts the store -> contact forces (particle-particle, particle-wall), their
+//   reduction and the second half kick (gravity, coupling drag) in one parallel region ->
+//   post-step hooks (instruments).
+// An insertion or a deletion never forces a rebuild by itself.
 #include <functional>
 #include <memory>
 #include <vector>
@@ -12,6 +16,7 @@
 #include "dem/neighbor/neighbor_list.hpp"
 #include "dem/particles/material.hpp"
 #include "dem/particles/particle_store.hpp"
+#include "dem/simulation/integrator.hpp"
 #include "dem/walls/wall_set.hpp"
 
 namespace burden::dem {
@@ -65,9 +70,20 @@ class Simulation {
   void step();
   void run(std::uint64_t n_steps);
 
-  /// Called at the start of every step (insertion) and at its end (deletion, sampling).
+  /// Called at the start of every step (insertion) and at its end (sampling).
   void add_pre_step(Hook h) { pre_step_.push_back(std::move(h)); }
   void add_post_step(Hook h) { post_step_.push_back(std::move(h)); }
+
+  /// A sink flags (remove[i] = 1) the particles it takes out, records them and books their
+  /// mass; it must skip particles already flagged. Sinks run at the steps where the neighbor
+  /// list is rebuilt (the deletion is folded into that rebuild's permutation), so a particle
+  /// stays in the store for up to one rebuild interval after it passed a sink — with no
+  /// partner that matters there — and the step it is taken out is recorded with it.
+  using Sink = std::function<void(const ParticleStore&, double t_s, std::vector<char>& remove)>;
+  void add_sink(Sink s) { sinks_.push_back(std::move(s)); }
+  /// Runs the sinks now and deletes what they flag (end of a run, checkpoints). Returns the
+  /// number deleted.
+  std::size_t flush_sinks();
 
   /// Total kinetic energy (translation + rotation) [J], for tests and logs.
   double kinetic_energy() const;
@@ -80,12 +96,16 @@ class Simulation {
 
  private:
   void rebuild_if_needed(double moved_m);
+  /// Rebuilds the neighbor list and wall candidates, deleting what the sinks flag.
+  void rebuild();
+  /// Adds the particles inserted since the last step to the lists in place, when they can be.
+  void absorb_insertions();
   /// First half kick and drift in one pass; returns the largest displacement since the last
   /// neighbor build (+inf when the store changed since).
   double kick_and_drift();
-  void second_half_kick();
-  const double* rolling_magnitudes() const;  // eq. (6) per particle, or nullptr
-  void compute_forces();
+  HalfKick half_kick() const;
+  /// Contact forces, their reduction and (with `kick`) the second half kick.
+  void compute_forces(bool kick);
   bool initialised_ = false;
   MaterialTable materials_;
   SimulationSettings settings_;
@@ -96,6 +116,9 @@ class Simulation {
   double time_s_ = 0.0;
   std::uint64_t steps_ = 0;
   std::vector<Hook> pre_step_, post_step_;
+  std::vector<Sink> sinks_;
+  std::vector<char> remove_;  // the sinks' flags, scratch
+  double drift_m_ = 0.0;      // largest displacement since the last build, after this step
   struct ForceKernel;
   std::unique_ptr<ForceKernel> kernel_;
 };

@@ -18,24 +18,6 @@ constexpr double kCellGrowth = 1.25;       // cell size factor per try when over
 constexpr double kMinCell_m = 1e-9;
 constexpr std::size_t kParallelMinParticles = 512;  // below this a thread team costs more
 
-struct TriangleGrid {
-  Vec3 lo = Vec3::Zero();
-  double h = 1.0;
-  std::array<long long, 3> n{0, 0, 0};
-  std::vector<Index> start;         // CSR over cells
-  std::vector<std::uint32_t> tris;  // triangle indices per cell
-
-  long long cell(const Vec3& x) const {
-    std::array<long long, 3> c;
-    for (int k = 0; k < 3; ++k) {
-      const double f = std::floor((x[k] - lo[k]) / h);
-      if (!(f >= 0.0) || f >= static_cast<double>(n[k])) return -1;
-      c[k] = static_cast<long long>(f);
-    }
-    return (c[2] * n[1] + c[1]) * n[0] + c[0];
-  }
-};
-
 // Bins every triangle into each cell whose centre is within reach + half a cell diagonal of
 // it: a particle centre within `reach` of the triangle then finds it in its own cell.
 TriangleGrid build_grid(const TriangleMesh& m, double reach, const Eigen::AlignedBox3d& where,
@@ -100,97 +82,51 @@ SurfacePoint primitive_point(const WallData& w, const Vec3& x) {
   }
 }
 
-}  // namespace
 
-void WallSet::build_candidates(const ParticleStore& p, double skin_m) {
-  Impl& s = impl();
-  const std::size_t n = p.size();
-  double r_max = 0.0;
-  Eigen::AlignedBox3d particle_box;
-  for (std::size_t i = 0; i < n; ++i) {
-    r_max = std::max(r_max, p.radius[i]);
-    particle_box.extend(p.x[i]);
-  }
-  const double reach = r_max + skin_m;
-
-  std::vector<TriangleGrid> grids(s.walls.size());
+// Calls emit(wall, element) for every candidate of the particle at x with contact range
+// `range` (radius + skin + margin), walls in order; a particle outside a mesh's grid tests all
+// of that mesh's triangles within reach of its bounding sphere.
+template <class Impl, class Emit>
+void visit_candidates(const Impl& s, const Vec3& x, double range, Emit&& emit) {
   for (std::size_t w = 0; w < s.walls.size(); ++w) {
-    WallData& wall = s.walls[w];
-    place_wall(wall, s.time_s);
-    wall.pose_at_build = wall.pose;
-    if (wall.kind == WallKind::Mesh) {
-      Eigen::AlignedBox3d where = particle_box;
-      if (!where.isEmpty()) {
-        where.min().array() -= reach;
-        where.max().array() += reach;
-      }
-      grids[w] = build_grid(wall.world_mesh, reach, where, n);
-    } else if (n > 0) {
-      // Surface points that can touch a particle before the next rebuild lie within the
-      // particles' box, grown by a radius and twice the skin (half a skin of particle motion
-      // plus the wall's own).
-      wall.reach_centre = wall.pose.R.transpose() * (particle_box.center() - wall.pose.T);
-      wall.reach_radius_m = 0.5 * particle_box.diagonal().norm() + r_max + 2.0 * skin_m;
+    const WallData& wall = s.walls[w];
+    if (wall.kind != WallKind::Mesh) {
+      const double gap = primitive_point(wall, x).gap;
+      if (gap > -range && gap < range) emit(w, 0);
+      continue;
     }
-  }
-
-  // Calls emit(wall, element) for every candidate of particle i, walls in order.
-  auto visit = [&](std::size_t i, auto&& emit) {
-    const Vec3& x = p.x[i];
-    const double range = p.radius[i] + skin_m;
-    for (std::size_t w = 0; w < s.walls.size(); ++w) {
-      const WallData& wall = s.walls[w];
-      if (wall.kind != WallKind::Mesh) {
-        const double gap = primitive_point(wall, x).gap;
-        if (gap > -range && gap < range) emit(w, 0);
-        continue;
-      }
-      const TriangleGrid& g = grids[w];
-      if (g.start.empty()) continue;
-      const long long c = g.cell(x);
-      if (c < 0) continue;
-      const TriangleMesh& m = wall.world_mesh;
-      for (Index k = g.start[c]; k < g.start[c + 1]; ++k) {
-        const auto& t = m.triangles[g.tris[k]];
-        if (distance_to_triangle(x, m.vertices[t[0]], m.vertices[t[1]], m.vertices[t[2]]) < range)
-          emit(w, g.tris[k]);
-      }
+    const TriangleMesh& m = wall.world_mesh;
+    const auto test = [&](std::uint32_t f) {
+      const auto& t = m.triangles[f];
+      if (distance_to_triangle(x, m.vertices[t[0]], m.vertices[t[1]], m.vertices[t[2]]) < range)
+        emit(w, f);
+    };
+    const TriangleGrid& g = s.grids[w];
+    const long long c = g.start.empty() ? -1 : g.cell(x);
+    if (c >= 0) {
+      for (Index k = g.start[c]; k < g.start[c + 1]; ++k) test(g.tris[k]);
+      continue;
     }
-  };
-
-  // The old lists, looked up by global id: particles may have been re-sorted since.
-  std::vector<Index> old_offsets = std::move(s.offsets);
-  std::vector<WallCandidate> old = std::move(s.candidates);
-  std::vector<std::pair<ParticleId, Index>> old_rows;
-  if (s.built) {
-    old_rows.reserve(s.row_id.size());
-    for (std::size_t r = 0; r < s.row_id.size(); ++r)
-      old_rows.push_back({s.row_id[r], static_cast<Index>(r)});
-    std::sort(old_rows.begin(), old_rows.end());
+    // Outside the grid (appended far from the particles of the last build).
+    const Vec3 centre = wall.pose.R * wall.reach_centre + wall.pose.T;
+    if ((x - centre).norm() > wall.reach_radius_m + range) continue;
+    for (std::size_t f = 0; f < m.triangles.size(); ++f) test(static_cast<std::uint32_t>(f));
   }
+}
 
-  s.offsets.assign(n + 1, 0);
-#pragma omp parallel for schedule(dynamic, 256) if (n >= kParallelMinParticles)
-  for (std::size_t i = 0; i < n; ++i) {
-    Index count = 0;
-    visit(i, [&](std::size_t, std::size_t) { ++count; });
-    s.offsets[i + 1] = count;
-  }
-  for (std::size_t i = 0; i < n; ++i) s.offsets[i + 1] += s.offsets[i];
-  s.candidates.resize(s.offsets[n]);
-
-#pragma omp parallel for schedule(dynamic, 256) if (n >= kParallelMinParticles)
-  for (std::size_t i = 0; i < n; ++i) {
-    const WallCandidate* old_begin = nullptr;
-    const WallCandidate* old_end = nullptr;
-    auto it = std::lower_bound(old_rows.begin(), old_rows.end(),
-                               std::pair<ParticleId, Index>{p.id[i], 0});
-    if (it != old_rows.end() && it->first == p.id[i]) {
-      old_begin = old.data() + old_offsets[it->second];
-      old_end = old.data() + old_offsets[it->second + 1];
-    }
+// Fills the candidates of rows [first, n) of s.offsets (already holding the counts' prefix
+// sums); old_run(i) returns the particle's previous candidates [begin, end) for the history.
+template <class Impl, class OldRun>
+void fill_candidates(Impl& s, const ParticleStore& p, std::size_t first, double range_extra,
+                     OldRun&& old_run) {
+  const std::size_t n = p.size();
+  const auto count = static_cast<std::int64_t>(n - first);
+#pragma omp parallel for schedule(dynamic, 256) if (count >= std::int64_t(kParallelMinParticles))
+  for (std::int64_t q = 0; q < count; ++q) {
+    const std::size_t i = first + static_cast<std::size_t>(q);
+    const auto [old_begin, old_end] = old_run(i);
     Index k = s.offsets[i];
-    visit(i, [&](std::size_t w, std::size_t e) {
+    visit_candidates(s, p.x[i], p.radius[i] + range_extra, [&](std::size_t w, std::size_t e) {
       WallCandidate c{static_cast<std::uint32_t>(w), static_cast<std::uint32_t>(e),
                       Vec3::Zero()};
       for (const WallCandidate* o = old_begin; o != old_end; ++o)
@@ -201,8 +137,111 @@ void WallSet::build_candidates(const ParticleStore& p, double skin_m) {
       s.candidates[k++] = c;
     });
   }
+}
+
+// Counts the candidates of rows [first, n) into s.offsets[i + 1] and turns them into prefix
+// sums from s.offsets[first]; sizes s.candidates.
+template <class Impl>
+void count_candidates(Impl& s, const ParticleStore& p, std::size_t first,
+                      double range_extra) {
+  const std::size_t n = p.size();
+  const auto count = static_cast<std::int64_t>(n - first);
+#pragma omp parallel for schedule(dynamic, 256) if (count >= std::int64_t(kParallelMinParticles))
+  for (std::int64_t q = 0; q < count; ++q) {
+    const std::size_t i = first + static_cast<std::size_t>(q);
+    Index c = 0;
+    visit_candidates(s, p.x[i], p.radius[i] + range_extra, [&](std::size_t, std::size_t) { ++c; });
+    s.offsets[i + 1] = c;
+  }
+  for (std::size_t i = first; i < n; ++i) s.offsets[i + 1] += s.offsets[i];
+  s.candidates.resize(s.offsets[n]);
+}
+
+}  // namespace
+
+void WallSet::set_radius_bound(double r_max_m) { impl().radius_bound_m = r_max_m; }
+
+std::size_t WallSet::candidate_rows() const {
+  const Impl& s = impl();
+  return s.built && !s.offsets.empty() ? s.offsets.size() - 1 : 0;
+}
+
+void WallSet::build_candidates(const ParticleStore& p, double skin_m,
+                               const std::vector<Index>* previous_row) {
+  Impl& s = impl();
+  const std::size_t n = p.size();
+  double r_max = s.radius_bound_m;
+  Eigen::AlignedBox3d particle_box;
+  for (std::size_t i = 0; i < n; ++i) {
+    r_max = std::max(r_max, p.radius[i]);
+    particle_box.extend(p.x[i]);
+  }
+  // Binned for the largest radius plus two skins: a particle appended before the next build
+  // (range r + skin, walls moved up to skin/2 each way) still finds its triangles.
+  const double reach = r_max + 2.0 * skin_m;
+
+  s.grids.resize(s.walls.size());
+  for (std::size_t w = 0; w < s.walls.size(); ++w) {
+    WallData& wall = s.walls[w];
+    place_wall(wall, s.time_s);
+    wall.pose_at_build = wall.pose;
+    if (wall.kind == WallKind::Mesh) {
+      Eigen::AlignedBox3d where = particle_box;
+      if (!where.isEmpty()) {
+        where.min().array() -= reach;
+        where.max().array() += reach;
+      }
+      s.grids[w] = build_grid(wall.world_mesh, reach, where, n);
+    } else if (n > 0) {
+      // Surface points that can touch a particle before the next rebuild lie within the
+      // particles' box, grown by a radius and twice the skin (half a skin of particle motion
+      // plus the wall's own).
+      wall.reach_centre = wall.pose.R.transpose() * (particle_box.center() - wall.pose.T);
+      wall.reach_radius_m = 0.5 * particle_box.diagonal().norm() + r_max + 2.0 * skin_m;
+    }
+  }
+
+  // The old lists: by the neighbor list's index map, or (without one) by global id.
+  std::vector<Index> old_offsets = std::move(s.offsets);
+  std::vector<WallCandidate> old = std::move(s.candidates);
+  const std::size_t old_rows = s.built && !old_offsets.empty() ? old_offsets.size() - 1 : 0;
+  std::vector<std::pair<ParticleId, Index>> old_rows_by_id;
+  if (!previous_row && old_rows > 0) {
+    old_rows_by_id.reserve(old_rows);
+    for (std::size_t r = 0; r < old_rows; ++r)
+      old_rows_by_id.push_back({s.row_id[r], static_cast<Index>(r)});
+    std::sort(old_rows_by_id.begin(), old_rows_by_id.end());
+  }
+  const auto old_row_of = [&](std::size_t i) -> Index {
+    if (previous_row) return (*previous_row)[i];
+    const auto it = std::lower_bound(old_rows_by_id.begin(), old_rows_by_id.end(),
+                                     std::pair<ParticleId, Index>{p.id[i], 0});
+    return it != old_rows_by_id.end() && it->first == p.id[i] ? it->second : ~Index(0);
+  };
+  const auto old_run = [&](std::size_t i) -> std::pair<const WallCandidate*, const WallCandidate*> {
+    const Index r = old_rows > 0 ? old_row_of(i) : ~Index(0);
+    if (r >= old_rows) return {nullptr, nullptr};
+    return {old.data() + old_offsets[r], old.data() + old_offsets[r + 1]};
+  };
+
+  s.offsets.assign(n + 1, 0);
+  count_candidates(s, p, 0, skin_m);
+  fill_candidates(s, p, 0, skin_m, old_run);
   s.row_id.assign(p.id.begin(), p.id.end());
   s.built = true;
+}
+
+void WallSet::append_candidates(const ParticleStore& p, double skin_m) {
+  Impl& s = impl();
+  const std::size_t first = candidate_rows(), n = p.size();
+  if (!s.built || first >= n) return;
+  const double range_extra = skin_m + max_displacement_since_build();
+  s.offsets.resize(n + 1, 0);
+  count_candidates(s, p, first, range_extra);
+  fill_candidates(s, p, first, range_extra, [](std::size_t) {
+    return std::pair<const WallCandidate*, const WallCandidate*>{nullptr, nullptr};
+  });
+  s.row_id.insert(s.row_id.end(), p.id.begin() + static_cast<std::ptrdiff_t>(first), p.id.end());
 }
 
 std::vector<std::pair<int, int>> WallSet::candidates_of(Index i) const {

@@ -66,7 +66,19 @@ class WallSet {
 
   /// Rebuilds candidate lists for all particles (skin as the neighbor list) and carries the
   /// history over. Call after NeighborList::build (particles may have been re-sorted).
-  void build_candidates(const ParticleStore& p, double skin_m);
+  /// `previous_row` (NeighborList::previous_row()): for each particle the row it had in the
+  /// last lists, or NeighborList::kNoRow; without it the history is matched by global id.
+  void build_candidates(const ParticleStore& p, double skin_m,
+                        const std::vector<Index>* previous_row = nullptr);
+  /// Candidate lists for the particles appended since the last build (rows [rows, p.size())),
+  /// without touching the others. Their range is widened by how far the walls moved since
+  /// the build, so the lists stay valid until the next rebuild check.
+  void append_candidates(const ParticleStore& p, double skin_m);
+  /// Rows of the candidate lists (particles at the last build or append).
+  std::size_t candidate_rows() const;
+  /// Largest particle radius the case can insert: the mesh grids are binned for it, so that
+  /// a particle appended between builds finds its triangles [m].
+  void set_radius_bound(double r_max_m);
   /// Largest distance any wall point moved since the last build_candidates [m] (bounded).
   double max_displacement_since_build() const;
 

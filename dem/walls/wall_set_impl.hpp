@@ -1,5 +1,7 @@
 #pragma once
 // Internal state of WallSet (dem/walls only): the walls and the per-particle candidate lists.
+#include <array>
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -36,8 +38,30 @@ struct WallCandidate {
   Vec3 history;
 };
 
+/// Triangles of one mesh binned on a uniform grid at the last build (wall_candidates.cpp).
+struct TriangleGrid {
+  Vec3 lo = Vec3::Zero();
+  double h = 1.0;
+  std::array<long long, 3> n{0, 0, 0};
+  std::vector<Index> start;         // CSR over cells
+  std::vector<std::uint32_t> tris;  // triangle indices per cell
+
+  /// Cell of x, or -1 outside the grid.
+  long long cell(const Vec3& x) const {
+    std::array<long long, 3> c;
+    for (int k = 0; k < 3; ++k) {
+      const double f = std::floor((x[k] - lo[k]) / h);
+      if (!(f >= 0.0) || f >= static_cast<double>(n[k])) return -1;
+      c[k] = static_cast<long long>(f);
+    }
+    return (c[2] * n[1] + c[1]) * n[0] + c[0];
+  }
+};
+
 struct WallSet::Impl {
   std::vector<WallData> walls;
+  std::vector<TriangleGrid> grids;  // one per wall (empty for primitives), last build
+  double radius_bound_m = 0.0;
   double time_s = 0.0;
   bool built = false;
   // CSR: candidates of row i are candidates[offsets[i] .. offsets[i+1]); row_id[i] is the

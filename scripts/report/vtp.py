@@ -24,6 +24,13 @@ def number_of_points(path):
 
 def read_particles(path):
     """Returns (points [n, 3], diameters [n] or None)."""
+    arrays = read_point_arrays(path, ("diameter",))
+    return arrays["Points"], arrays.get("diameter")
+
+
+def read_point_arrays(path, names):
+    """Returns {"Points": [n, 3]} plus each point-data array of `names` that the file holds,
+    shaped [n] or [n, components], as float."""
     raw = _read(path)
     split = raw.find(b"<AppendedData")
     xml = raw[: split if split >= 0 else len(raw)].decode("latin-1")
@@ -47,18 +54,16 @@ def read_particles(path):
         attrs = dict(_ATTR.findall(m.group(1)))
         is_points = points_section.start() <= m.start() < points_section.end()
         name = "Points" if is_points else attrs.get("Name", "")
-        if name in ("Points", "diameter"):
-            arrays[name] = _decode(attrs, m.group(3), appended, header_type, path)
+        if name == "Points" or name in names:
+            values = _decode(attrs, m.group(3), appended, header_type, path).astype(float)
+            components = int(attrs.get("NumberOfComponents", "1"))
+            if values.size != components * n:
+                raise BadInput(f"{path}: '{name}' holds {values.size} values, expected "
+                               f"{components} x {n}")
+            arrays[name] = values.reshape(n, components) if components > 1 else values
     if "Points" not in arrays:
         raise BadInput(f"{path}: expected a DataArray inside <Points>")
-    points = arrays["Points"]
-    if points.size != 3 * n:
-        raise BadInput(f"{path}: Points holds {points.size} values, expected 3 x {n}")
-    diameters = arrays.get("diameter")
-    if diameters is not None and diameters.size != n:
-        raise BadInput(f"{path}: 'diameter' holds {diameters.size} values, expected {n}")
-    return points.reshape(n, 3).astype(float), None if diameters is None else diameters.astype(
-        float)
+    return arrays
 
 
 def _read(path):

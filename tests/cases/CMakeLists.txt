@@ -32,3 +32,12 @@ add_test(NAME charging_demo_run
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/charging_smoke.py ${BURDEN_EXE}
                  ${PROJECT_SOURCE_DIR}/cases/demo ${WORK}/charging)
 set_tests_properties(charging_demo_run PROPERTIES TIMEOUT 600 ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE")
+
+# Physics regression of the step loop, insertion, deletion and neighbor lists (issue 7): the
+# inclined-trough case through the binary, hold-up and exit-slab velocity against the values
+# of the code before the speed work, within the seed-to-seed scatter (trough_regression.py).
+find_program(BURDEN_NUMPY_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+add_test(NAME trough_regression
+         COMMAND ${BURDEN_NUMPY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/trough_regression.py check
+                 ${BURDEN_EXE} ${PROJECT_SOURCE_DIR}/bench/cases/trough ${WORK}/trough)
+set_tests_properties(trough_regression PROPERTIES TIMEOUT 600 ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE")

@@ -34,6 +34,7 @@ ParticleStore random_store(std::size_t n, unsigned seed) {
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   ParticleStore p;
+  p.enable_coupling();  // the drag arrays are part of the round trip
   for (std::size_t i = 0; i < n; ++i) {
     NewParticle np;
     np.position = Vec3(u(rng), u(rng), u(rng));
@@ -48,6 +49,7 @@ ParticleStore random_store(std::size_t n, unsigned seed) {
   for (std::size_t i = 0; i < n; ++i) {
     p.force[i] = Vec3(u(rng), u(rng), u(rng));
     p.torque[i] = Vec3(u(rng), u(rng), u(rng));
+    p.rolling_torque[i] = u(rng) + 1.0;
     p.drag_K[i] = u(rng) + 1.0;
     p.drag_u[i] = Vec3(u(rng), u(rng), u(rng));
     p.extra_force[i] = Vec3(u(rng), u(rng), u(rng));
@@ -302,6 +304,7 @@ TEST(Checkpoint, RoundTripIsBitExact) {
   EXPECT_TRUE(same_bits(a.omega, b.omega));
   EXPECT_TRUE(same_bits(a.force, b.force));
   EXPECT_TRUE(same_bits(a.torque, b.torque));
+  EXPECT_TRUE(same_bits(a.rolling_torque, b.rolling_torque));
   EXPECT_TRUE(same_bits(a.radius, b.radius));
   EXPECT_TRUE(same_bits(a.mass, b.mass));
   EXPECT_TRUE(same_bits(a.inertia, b.inertia));

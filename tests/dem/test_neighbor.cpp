@@ -324,5 +324,140 @@ TEST(Neighbor, EmptyStoreAndBadSkin) {
   EXPECT_THROW(list.build(p, true), InputError);
 }
 
+/// The listed pairs as sorted unordered (smaller id, larger id) pairs, whatever the row: an
+/// appended particle's row may hold a pair the ownership rule gives to its partner.
+PairSet unordered_pairs(const NeighborList& list, const ParticleStore& p) {
+  PairSet out;
+  EXPECT_EQ(list.rows(), p.size());
+  for (std::size_t i = 0; i < list.rows(); ++i)
+    for (Index e = list.offsets()[i]; e < list.offsets()[i + 1]; ++e) {
+      const ParticleId a = p.id[i], b = p.id[list.partner()[e]];
+      out.emplace_back(std::min(a, b), std::max(a, b));
+    }
+  std::sort(out.begin(), out.end());
+  EXPECT_EQ(std::adjacent_find(out.begin(), out.end()), out.end()) << "a pair listed twice";
+  return out;
+}
+
+PairSet unordered(PairSet pairs) {
+  for (auto& [a, b] : pairs)
+    if (a > b) std::swap(a, b);
+  std::sort(pairs.begin(), pairs.end());
+  return pairs;
+}
+
+/// Moves particle i by a random step of up to `max_m`, keeping it within `bound_m` of x0[i].
+void wander(ParticleStore& p, std::size_t i, const Vec3& x0, double max_m, double bound_m,
+            std::mt19937_64& rng) {
+  std::normal_distribution<double> g(0.0, 1.0);
+  const Vec3 step = Vec3(g(rng), g(rng), g(rng)).normalized() * max_m;
+  Vec3 x = p.x[i] + step;
+  if ((x - x0).norm() > bound_m) x = x0 + (x - x0).normalized() * bound_m;
+  p.x[i] = x;
+}
+
+// Insertion between builds: the appended rows hold every pair that can touch before the next
+// rebuild check fires, with the listed particles already moved up to `drift` and everyone
+// moving on to skin/2 from where the list knows them.
+TEST(Neighbor, AppendedParticlesFindEveryPartnerUntilTheNextRebuild) {
+  std::mt19937_64 rng(9);
+  ParticleStore p = table1_store(3000, 0.2, rng);
+  NeighborList list(kSkin_m);
+  list.build(p, true);
+  const std::vector<Vec3> x_build = p.x;
+  const double drift = jiggle(p, 0.3 * kSkin_m, rng);
+  EXPECT_LE(list.max_displacement(p), 0.5 * kSkin_m);
+
+  std::uniform_real_distribution<double> u(0.0, 0.2);
+  std::uniform_int_distribution<std::size_t> size(0, kTable1Diameters_m.size() - 1);
+  for (int k = 0; k < 300; ++k)
+    add_particle(p, Vec3(u(rng), u(rng), u(rng)), 0.5 * kTable1Diameters_m[size(rng)]);
+  EXPECT_TRUE(list.needs_rebuild(p));
+  ASSERT_TRUE(list.can_append(p));
+  list.append(p, list.max_displacement(p) > 0 ? drift : 0.0);
+  EXPECT_EQ(list.rows(), p.size());
+  EXPECT_FALSE(list.needs_rebuild(p));
+  EXPECT_EQ(list.builds(), 1u);
+  EXPECT_EQ(list.appends(), 1u);
+  EXPECT_EQ(list.history().size(), list.pairs());
+  const PairSet listed = unordered_pairs(list, p);
+  // Now: every pair of an inserted particle (ids from 3000) within reach + skin is listed.
+  PairSet near_now = unordered(reference_pairs(p, kSkin_m));
+  near_now.erase(std::remove_if(near_now.begin(), near_now.end(),
+                                [](const auto& q) { return q.second < 3000; }),
+                 near_now.end());
+  ASSERT_GT(near_now.size(), 50u);
+  EXPECT_TRUE(std::includes(listed.begin(), listed.end(), near_now.begin(), near_now.end()));
+
+  // Everyone wanders up to skin/2 from where the list knows them (build or insertion
+  // position): still no rebuild needed, and every touching pair is listed.
+  const std::vector<Vec3> x_known = list.positions_at_build();
+  for (int round = 0; round < 4; ++round)
+    for (std::size_t i = 0; i < p.size(); ++i)
+      wander(p, i, x_known[i], 0.3 * kSkin_m, 0.499 * kSkin_m, rng);
+  EXPECT_FALSE(list.needs_rebuild(p));
+  const PairSet touching = unordered(reference_pairs(p, 0.0));
+  ASSERT_GT(touching.size(), 100u);
+  EXPECT_TRUE(std::includes(listed.begin(), listed.end(), touching.begin(), touching.end()));
+  (void)x_build;
+}
+
+// History written in appended rows (either orientation) survives the next build, turned to
+// the owner's view; a removal mask deletes particles in that build and the list is exact.
+TEST(Neighbor, AppendedHistoryAndRemovalMaskSurviveTheBuild) {
+  std::mt19937_64 rng(10);
+  ParticleStore p = table1_store(2500, 0.2, rng);
+  NeighborList list(kSkin_m);
+  list.build(p, true);
+  std::uniform_real_distribution<double> u(0.0, 0.2);
+  for (int k = 0; k < 400; ++k) add_particle(p, Vec3(u(rng), u(rng), u(rng)), 0.5 * 0.020);
+  list.append(p, 0.0);
+  // ξ of the pair {a, b} as seen by a: a tag of the pair, negated when seen from the other side.
+  const auto seen_by = [](ParticleId a, ParticleId b) {
+    const ParticleId lo = std::min(a, b), hi = std::max(a, b);
+    const Vec3 tag{double(lo), double(hi), double(lo) * 1000.0 + double(hi)};
+    return a == lo ? tag : Vec3(-tag);
+  };
+  std::set<std::pair<ParticleId, ParticleId>> old_pairs;
+  std::size_t against_rule = 0;
+  for (std::size_t i = 0; i < list.rows(); ++i)
+    for (Index e = list.offsets()[i]; e < list.offsets()[i + 1]; ++e) {
+      const Index j = list.partner()[e];
+      const ParticleId a = p.id[i], b = p.id[j];
+      list.history()[e] = seen_by(a, b);
+      old_pairs.insert({std::min(a, b), std::max(a, b)});
+      if (p.radius[i] < p.radius[j] || (p.radius[i] == p.radius[j] && a > b)) ++against_rule;
+    }
+  EXPECT_GT(against_rule, 50u);  // appended large particles hold pairs with smaller ones
+
+  std::vector<char> remove(p.size(), 0);
+  std::size_t removed = 0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (p.id[i] % 9 == 4) {
+      remove[i] = 1;
+      ++removed;
+    }
+  const std::size_t before = p.size();
+  list.build(p, true, &remove);
+  EXPECT_EQ(p.size(), before - removed);
+  for (ParticleId id : p.id) EXPECT_NE(id % 9, 4u);
+  EXPECT_EQ(listed_pairs(list, p), reference_pairs(p, kSkin_m));
+  std::size_t survived = 0;
+  for (std::size_t i = 0; i < list.rows(); ++i)
+    for (Index e = list.offsets()[i]; e < list.offsets()[i + 1]; ++e) {
+      const ParticleId a = p.id[i], b = p.id[list.partner()[e]];
+      if (old_pairs.count({std::min(a, b), std::max(a, b)})) {
+        ++survived;
+        EXPECT_EQ(list.history()[e], seen_by(a, b)) << "pair " << a << ", " << b;
+      } else {
+        EXPECT_TRUE(list.history()[e].isZero(0.0));
+      }
+    }
+  EXPECT_GT(survived, 1000u);
+  // The index map of the build: every particle's row before it, none for the removed.
+  ASSERT_EQ(list.previous_row().size(), p.size());
+  for (Index r : list.previous_row()) EXPECT_NE(r, NeighborList::kNoRow);
+}
+
 }  // namespace
 }  // namespace burden::dem

@@ -91,6 +91,7 @@ std::unique_ptr<DemBridge> DemBridge::from_case_file(const std::string& case_pat
                                                      const std::string& placement_path) {
   auto impl = std::make_unique<Impl>();
   impl->a = app::assemble_case(case_path, overrides);
+  impl->sim().particles().enable_coupling();  // drag arrays (a gas-off run has none)
   if (!placement_path.empty()) place_particles(impl->sim(), impl->frozen, placement_path);
   if (!impl->frozen.empty()) {
     Impl* self = impl.get();

@@ -1,0 +1,81 @@
+#!/usr/bin/env python3
+"""Physics regression of the inclined-trough flow through the real binary (issue 7, item 8).
+
+    trough_regression.py measure BURDEN CASE WORK [--set k=v ...]  prints the two numbers
+    trough_regression.py check   BURDEN CASE WORK                  runs and compares
+
+Runs `burden run CASE` (bench/cases/trough, shortened to END_TIME_S) and measures
+  - hold-up: the sinter mass in the trough at the end (summary.json mass_kg.in_system) [kg];
+  - exit-slab velocity: the mean velocity along the trough of the particles whose centre is in
+    the last SLAB_M of the trough at the end [m/s].
+`check` compares both with REFERENCE, measured with the code before the speed work (commit
+463c129, seed 86028121), within TOLERANCE: the seed-to-seed scatter of each number measured
+with that code (REFERENCE_SCATTER, 4 seeds), so a change of the step loop, insertion, deletion
+or neighbor lists that alters the physics beyond the randomness of the feed fails it."""
+import json
+import os
+import subprocess
+import sys
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "scripts"))
+from report import vtp  # noqa: E402
+
+END_TIME_S = 0.6
+LENGTH_M = 1.2
+SLAB_M = 0.2
+
+# Measured with the code of commit 463c129 (before the speed work), 1 thread, the case's seed
+# 86028121: 13673 particles in the trough, 1898 in the exit slab.
+REFERENCE = {"hold_up_kg": 12.8359, "exit_velocity_m_per_s": 2.4951}
+# The same code with seeds 1, 2, 3: hold-up 12.8133, 12.7843, 12.8042 kg, exit velocity
+# 2.5276, 2.5015, 2.4875 m/s. The tolerance is the largest distance of another seed's value
+# from the reference: a change smaller than that cannot be told from the feed's randomness.
+REFERENCE_SCATTER = {"hold_up_kg": 0.052, "exit_velocity_m_per_s": 0.033}
+
+
+def run(burden, case, work, extra):
+    cmd = [burden, "run", case, "--out", work, "--force",
+           "--set", f"simulation.end_time_s={END_TIME_S}", "--set", "simulation.threads=1"]
+    for s in extra:
+        cmd += ["--set", s]
+    env = dict(os.environ, OMP_WAIT_POLICY="PASSIVE")
+    subprocess.run(cmd, check=True, env=env, stdout=subprocess.DEVNULL)
+    with open(os.path.join(work, "summary.json")) as f:
+        summary = json.load(f)
+    if summary["status"] != "completed":
+        sys.exit(f"run ended with status {summary['status']}")
+    folder = os.path.join(work, "VTK")
+    last = max((f for f in os.listdir(folder) if f.startswith("particles_") and f.endswith(".vtp")),
+               key=lambda f: int(f[len("particles_"):-len(".vtp")]))
+    arrays = vtp.read_point_arrays(os.path.join(folder, last), ("velocity",))
+    x, v = arrays["Points"], arrays["velocity"]
+    in_slab = x[:, 0] > LENGTH_M - SLAB_M
+    if in_slab.sum() < 100:
+        sys.exit(f"only {in_slab.sum()} particles in the exit slab at t = {END_TIME_S} s")
+    return {"hold_up_kg": summary["mass_kg"]["in_system"],
+            "exit_velocity_m_per_s": float(v[in_slab, 0].mean()),
+            "particles_in_slab": int(in_slab.sum()),
+            "particles": summary["particles"]["in_system"]}
+
+
+def main():
+    if len(sys.argv) < 5 or sys.argv[1] not in ("measure", "check"):
+        sys.exit(__doc__)
+    mode, burden, case, work = sys.argv[1:5]
+    extra = [a for a in sys.argv[5:] if a != "--set"]
+    got = run(burden, case, work, extra)
+    print(json.dumps(got))
+    if mode == "measure":
+        return
+    failed = False
+    for key, ref in REFERENCE.items():
+        tol = REFERENCE_SCATTER[key]
+        ok = abs(got[key] - ref) <= tol
+        failed |= not ok
+        print(f"{key}: {got[key]:.4f} vs reference {ref:.4f} +- {tol:.4f} "
+              f"({'ok' if ok else 'FAILED'})")
+    sys.exit(1 if failed else 0)
+
+
+if __name__ == "__main__":
+    main()
