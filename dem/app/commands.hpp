@@ -20,6 +20,9 @@ struct RunOptions {
 
 int run_command(const RunOptions& options);
 int check_command(const std::string& case_path, const std::vector<std::string>& overrides);
+/// Writes the case as a LIGGGHTS 3.8 input deck into dir (in.burden + STL files).
+int export_liggghts_command(const std::string& case_path, const std::string& dir,
+                            const std::vector<std::string>& overrides);
 /// verb "report" (args: RUN... [--out DIR] ...) or "compare" (RUN_A RUN_B [--out DIR]).
 int report_command(const std::string& verb, const std::vector<std::string>& args);
 

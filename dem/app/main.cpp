@@ -1,4 +1,5 @@
-// burden: DEM of blast-furnace top charging. `burden run CASE`, `burden check CASE`.
+// burden: DEM of blast-furnace top charging. `burden run CASE`, `burden check CASE`,
+// `burden export-liggghts CASE DIR`.
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
@@ -39,6 +40,16 @@ int main(int argc, char** argv) {
       ->expected(1)
       ->take_all();
 
+  std::string export_case, export_dir;
+  std::vector<std::string> export_overrides;
+  CLI::App* export_cmd =
+      cli.add_subcommand("export-liggghts", "Write the case as a LIGGGHTS 3.8 input deck");
+  export_cmd->add_option("case", export_case, "Case file or folder holding case.toml")->required();
+  export_cmd->add_option("dir", export_dir, "Folder for in.burden and the STL files")->required();
+  export_cmd->add_option("--set", export_overrides, "Override a case-file key: key=value")
+      ->expected(1)
+      ->take_all();
+
   // Everything after `report` / `compare` goes unchanged to scripts/burden_report.py, which
   // parses it (and answers --help).
   CLI::App* report_cmd = cli.add_subcommand(
@@ -59,6 +70,7 @@ int main(int argc, char** argv) {
   try {
     if (*run_cmd) return run_command(run);
     if (*check_cmd) return check_command(check_case, check_overrides);
+    if (*export_cmd) return export_liggghts_command(export_case, export_dir, export_overrides);
     if (*report_cmd) return report_command("report", report_cmd->remaining());
     if (*compare_cmd) return report_command("compare", compare_cmd->remaining());
   } catch (const burden::dem::InputError& e) {
