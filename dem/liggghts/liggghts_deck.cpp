@@ -80,10 +80,14 @@ void add_charging_walls(const ChargingSettings& cs, WallExporter& walls,
   const FurnaceGeometry& g = cs.furnace;
   const ChuteKinematics k = cs.kinematics();
   const double tilt = cs.motion.matrix.front().tilt_angle_deg;
-  const Eigen::AngleAxisd azimuth(k.azimuth_rad(0.0), Vec3::UnitZ());
-  TriangleMesh chute = g.chute_mesh();
-  for (Vec3& v : chute.vertices) v = azimuth * g.body_point_at_tilt(v, tilt);
-  chute.finalize();
+  // World pose at t = 0 (chute_kinematics.hpp): x_w = Rz(φ0) [p + Rtilt (x − p)], with Rtilt
+  // read off the geometry's own body_point_at_tilt (so the tilt convention lives there only).
+  const Mat3 Rz = Eigen::AngleAxisd(k.azimuth_rad(0.0), Vec3::UnitZ()).toRotationMatrix();
+  const Vec3 p = g.pivot_position();
+  Mat3 Rtilt;
+  for (int c = 0; c < 3; ++c) Rtilt.col(c) = g.body_point_at_tilt(p + Vec3::Unit(c), tilt) - p;
+  const Vec3 tilted_origin = g.body_point_at_tilt(Vec3::Zero(), tilt);  // p − Rtilt p
+  TriangleMesh chute = g.chute_mesh().transformed(Rz * Rtilt, Rz * tilted_origin);
   RigidMotion spin;
   spin.rpm = cs.motion.rotation_speed_rpm;
   walls.add_mesh("chute", std::move(chute), cs.liner_material, spin);

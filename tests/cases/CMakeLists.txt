@@ -32,3 +32,12 @@ add_test(NAME charging_demo_run
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/charging_smoke.py ${BURDEN_EXE}
                  ${PROJECT_SOURCE_DIR}/cases/demo ${WORK}/charging)
 set_tests_properties(charging_demo_run PROPERTIES TIMEOUT 600 ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE")
+
+# `burden export-liggghts`: key lines of the trough and demo decks, and (when LIGGGHTS is
+# installed; otherwise skipped) 200 LIGGGHTS steps of the trough deck that insert particles.
+foreach(mode deck run)
+  add_test(NAME export_liggghts_${mode}
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/export_liggghts_smoke.py
+                   ${mode} ${BURDEN_EXE} ${PROJECT_SOURCE_DIR} ${WORK}/export-liggghts)
+  set_tests_properties(export_liggghts_${mode} PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77)
+endforeach()
