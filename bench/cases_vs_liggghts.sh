@@ -1,0 +1,88 @@
+#!/usr/bin/env bash
+# Ordinary case files, burden vs LIGGGHTS 3.8: throughput past the filling, per core.
+#
+#   bench/cases_vs_liggghts.sh                     (from the repository root, after the build)
+#   CASES=trough REPEATS=1 TIME_SCALE=0.01 bench/cases_vs_liggghts.sh      (a quick try)
+#
+# For each case under bench/cases/ (trough: the inclined trough, [pour] at 24 kg/s; rig: the
+# 1/3-scale rig's charging case, rotating tilted chute, all Table 1 sizes), burden runs the
+# case file itself (`burden run`, 1 and 2 threads via --set simulation.threads=N) and LIGGGHTS
+# runs the deck `burden export-liggghts` writes from the same file (one process). Timed is the
+# window [FILL, END] of simulated time, after the chute or trough has filled:
+#  - LIGGGHTS: the deck runs FILL, then one window to END between CPU-time stamps
+#    (bench/cpustamp.sh); particle-steps from its thermo rows (atoms every 500 steps);
+#  - burden: a run to FILL and a run to END; the window is their difference (summary.json's
+#    particle_steps and wall_time_s; CPU time user + sys of /usr/bin/time -v). One thread is
+#    deterministic, so the two runs share the fill exactly; with two, statistically.
+# Peak RSS from /usr/bin/time -v of the run to END. REPEATS runs each, medians; the summary is
+# bench/cases_report.py's: `case NAME: burden X, liggghts Y, ratio R` (Mpart-steps per CPU-s,
+# one core each) and last `throughput ratio burden/liggghts per core: R`, R the smallest.
+#
+# Environment: CASES ("trough rig"), REPEATS (3), TIME_SCALE (1: scales FILL and END),
+# BURDEN (build/bin/burden), WORK (build-bench/cases).
+set -euo pipefail
+
+ROOT=$(cd "$(dirname "$0")/.." && pwd)
+BURDEN=${BURDEN:-$ROOT/build/bin/burden}
+WORK=${WORK:-$ROOT/build-bench/cases}
+CASES=${CASES:-trough rig}
+REPEATS=${REPEATS:-3}
+TIME_SCALE=${TIME_SCALE:-1}
+LIGGGHTS=$(dpkg -L liggghts 2>/dev/null | grep -m1 '/bin/liggghts$' || command -v liggghts)
+
+# Timed window per case [s of simulated time]: steady trough flow after 0.8 s (docs/
+# performance.md); the rig's chute is full and discharging after ~0.8 s (cases/onethird-scale).
+declare -A FILL=([trough]=0.8 [rig]=1.0)
+declare -A END=([trough]=1.0 [rig]=1.5)
+
+[[ -x "$BURDEN" ]] || { echo "no burden binary at $BURDEN (build first, or set BURDEN)" >&2; exit 2; }
+[[ -n "$LIGGGHTS" ]] || { echo "LIGGGHTS not found (Debian package liggghts)" >&2; exit 2; }
+scaled() { python3 -c "print(f'{$1 * $TIME_SCALE:.9g}')"; }
+
+echo "machine: $(lscpu | sed -n 's/^Model name: *//p'), $(nproc) cores; load $(cut -d' ' -f1-3 /proc/loadavg)"
+for name in $CASES; do
+  [[ -n "${FILL[$name]:-}" ]] || { echo "unknown case '$name' (known: ${!FILL[*]})" >&2; exit 2; }
+  case_dir=$ROOT/bench/cases/$name
+  fill=$(scaled "${FILL[$name]}")
+  end=$(scaled "${END[$name]}")
+  dir=$WORK/$name
+  rm -rf "$dir"
+  mkdir -p "$dir"
+  echo "case $name: window $fill ... $end s, $REPEATS repeat(s)"
+  printf '%s %s %s\n' "$fill" "$end" "$REPEATS" > "$dir/window.txt"
+
+  # --- LIGGGHTS, one process ---------------------------------------------------------------
+  "$BURDEN" export-liggghts "$case_dir" "$dir/deck" --set "simulation.end_time_s=$end" \
+    > "$dir/export.txt" 2> "$dir/export.err"
+  dt=$(sed -n 's/^timestep //p' "$dir/deck/in.burden")
+  total=$(sed -n 's/^variable fill_steps index //p' "$dir/deck/in.burden")
+  fill_steps=$(python3 -c "print(round($fill / $dt))")
+  window_steps=$((total - fill_steps > 0 ? total - fill_steps : 1))
+  for r in $(seq 1 "$REPEATS"); do
+    run=$dir/liggghts_$r
+    cp -r "$dir/deck" "$run"
+    cp "$ROOT/bench/cpustamp.sh" "$run/"
+    echo "  LIGGGHTS run $r: $fill_steps + $window_steps timed steps ..."
+    # exec keeps the PID, so the deck's cpustamp calls read this very process's CPU time.
+    (cd "$run" && /usr/bin/time -v -o liggghts.time bash -c \
+      'exec "$0" -var lpid $$ -var stamps 1 -var fill_steps "$1" -var windows 1 -var window_steps "$2" -in in.burden -echo none -log log.liggghts' \
+      "$LIGGGHTS" "$fill_steps" "$window_steps" > screen.liggghts 2>&1)
+  done
+
+  # --- burden, 1 and 2 threads: a run to FILL and a run to END -----------------------------
+  for t in 1 2; do
+    for r in $(seq 1 "$REPEATS"); do
+      for part in fill end; do
+        stop=$fill
+        [[ $part == end ]] && stop=$end
+        out=$dir/burden_${t}t_${r}_$part
+        echo "  burden, $t thread(s), run $r to $stop s ..."
+        OMP_NUM_THREADS=$t /usr/bin/time -v -o "$out.time" "$BURDEN" run "$case_dir" --out "$out" \
+          --set "simulation.end_time_s=$stop" --set "simulation.threads=$t" \
+          --set simulation.write_interval_s=0 > "$out.log" 2>&1
+      done
+    done
+  done
+done
+echo "load at the end: $(cut -d' ' -f1-3 /proc/loadavg)"
+python3 "$ROOT/bench/cases_report.py" "$WORK" $CASES
