@@ -7,6 +7,10 @@
 //   v_rel    velocity of i's contact point relative to j's
 //   history  tangential spring displacement ξ, oriented as seen by i
 // The force returned acts on i; j receives its negative.
+// A normal force below zero (the damped end of a contact, eq. (4)) is kept in the force, but
+// what it bounds, the Coulomb slider of eq. (5) and the rolling torque of eq. (6), sees only
+// its compressive part max(F_n, 0): an attractive force presses nothing together.
+#include <algorithm>
 #include <cmath>
 
 #include "dem/core/types.hpp"
@@ -23,6 +27,9 @@ struct PairParams {
   double friction = 0.0;      // μ of the Coulomb slider, eq. (5)
   double kt_over_kn = 2.0 / 7.0;
   double tangential_damping_ratio = 1.0;
+  /// E* of the physical moduli [Pa] when a modulus of the pair is reduced: eq. (6)'s contact
+  /// radius then comes from it, not from the softened overlap. 0: b is the stiffness model's.
+  double rolling_E_eff_Pa = 0.0;
 };
 
 /// What a normal sub-model hands to the tangential one.
@@ -32,13 +39,31 @@ struct NormalResult {
   double elastic = 0.0;     // the spring part only (for the energy check) [N]
   double k_n = 0.0;         // current normal stiffness (dF/dδ of the spring) [N/m]
   double eta_n = 0.0;       // current normal dashpot [N s/m]
-  double contact_radius = 0.0;  // b of eq. (6) [m]
+  double contact_radius = 0.0;  // sqrt(R* δ) of the stiffness contact (Mindlin's S_t) [m]
+  double rolling_contact_radius = 0.0;  // b of eq. (6) [m], see eq6_contact_radius
 };
+
+/// The part of a normal force that presses the bodies together [N].
+inline double compressive(double normal_force) { return std::max(normal_force, 0.0); }
+
+/// Hertz contact radius at normal force F: b = (3 F R* / (4 E*))^(1/3) [m].
+inline double hertz_contact_radius(double normal_force, double R_eff, double E_eff) {
+  return std::cbrt(3.0 * compressive(normal_force) * R_eff / (4.0 * E_eff));
+}
+
+/// b of eq. (6): under a reduced modulus the Hertz radius of the physical modulus at the
+/// current normal force, whatever sets the stiffness; otherwise the stiffness contact's own
+/// radius sqrt(R* δ) (unchanged from the unreduced model).
+inline double eq6_contact_radius(const PairParams& p, double normal_force, double R_eff,
+                                 double stiffness_contact_radius) {
+  return p.rolling_E_eff_Pa > 0 ? hertz_contact_radius(normal_force, R_eff, p.rolling_E_eff_Pa)
+                                : stiffness_contact_radius;
+}
 
 // --- normal sub-models ---------------------------------------------------------------------
 
 /// Eq. (4): Voigt spring–dashpot with constant K_n; η_n = 2 ζ sqrt(m* K_n) gives restitution e
-/// exactly for a binary collision. The contact radius b = sqrt(R* δ) is the geometric one.
+/// exactly for a binary collision. The contact radius sqrt(R* δ) is the geometric one.
 struct LinearNormal {
   static NormalResult eval(const PairParams& p, double overlap, double v_n, double m_eff,
                            double R_eff) {
@@ -49,6 +74,7 @@ struct LinearNormal {
     // v_n = v_rel · n < 0 while approaching: the dashpot then pushes apart.
     r.force = r.elastic - r.eta_n * v_n;
     r.contact_radius = std::sqrt(R_eff * overlap);
+    r.rolling_contact_radius = eq6_contact_radius(p, r.force, R_eff, r.contact_radius);
     return r;
   }
 };
@@ -66,6 +92,7 @@ struct HertzNormal {
     r.elastic = 4.0 / 3.0 * p.E_eff * a * overlap;
     r.force = r.elastic - r.eta_n * v_n;
     r.contact_radius = a;
+    r.rolling_contact_radius = eq6_contact_radius(p, r.force, R_eff, a);
     return r;
   }
 };
@@ -81,8 +108,9 @@ inline void project_history(Vec3& xi, const Vec3& n) {
   const double after = xi.squaredNorm();
   if (after > 0.0) xi *= std::sqrt(before / after);
 }
-/// Eq. (5): spring–dashpot, capped by the Coulomb slider μ|F_n|. While sliding, the spring is
-/// reset so that it alone carries the capped force (the dashpot does no work in the slider).
+/// Eq. (5): spring–dashpot, capped by the Coulomb slider mu_Fn = μ max(F_n, 0). While sliding,
+/// the spring is reset so that it alone carries the capped force (the dashpot does no work in
+/// the slider).
 inline Vec3 spring_dashpot_slider(Vec3& xi, const Vec3& v_t, double k_t, double eta_t,
                                   double mu_Fn, double dt) {
   xi += v_t * dt;
@@ -104,7 +132,8 @@ struct LinearHistoryTangential {
     detail::project_history(xi, n);
     const double k_t = p.kt_over_kn * nr.k_n;
     const double eta_t = p.tangential_damping_ratio * 2.0 * p.damping_ratio * std::sqrt(m_eff * k_t);
-    return detail::spring_dashpot_slider(xi, v_t, k_t, eta_t, p.friction * std::abs(nr.force), dt);
+    const double mu_Fn = p.friction * compressive(nr.force);
+    return detail::spring_dashpot_slider(xi, v_t, k_t, eta_t, mu_Fn, dt);
   }
 };
 
@@ -116,7 +145,8 @@ struct MindlinTangential {
     detail::project_history(xi, n);
     const double S_t = 8.0 * p.G_eff * nr.contact_radius;
     const double eta_t = -2.0 * std::sqrt(5.0 / 6.0) * p.beta * std::sqrt(S_t * m_eff);
-    return detail::spring_dashpot_slider(xi, v_t, S_t, eta_t, p.friction * std::abs(nr.force), dt);
+    const double mu_Fn = p.friction * compressive(nr.force);
+    return detail::spring_dashpot_slider(xi, v_t, S_t, eta_t, mu_Fn, dt);
   }
 };
 
@@ -131,14 +161,15 @@ struct NoTangential {
 
 // --- rolling sub-models --------------------------------------------------------------------
 
-/// Eq. (6): M_r,i = −3/8 α_i b |F_n| ω_i/|ω_i|. Returned is the magnitude 3/8 α b |F_n|; the
-/// direction −ω̂_i is applied at integration, where the total is limited so that it can stop
-/// the particle's spin within a step but never reverse it (eq. (6) is a constant-magnitude
-/// torque; without that limit it makes a resting sphere jitter).
+/// Eq. (6): M_r,i = −3/8 α_i b |F_n| ω_i/|ω_i|. Returned is the magnitude 3/8 α b max(F_n, 0),
+/// b = NormalResult::rolling_contact_radius; the direction −ω̂_i is applied at integration,
+/// where the total is limited so that it can stop the particle's spin within a step but never
+/// reverse it (eq. (6) is a constant-magnitude torque; without that limit it makes a resting
+/// sphere jitter).
 struct Eq6Rolling {
   static constexpr bool enabled = true;
   static double magnitude(double alpha, const NormalResult& nr) {
-    return 0.375 * alpha * nr.contact_radius * std::abs(nr.force);
+    return 0.375 * alpha * nr.rolling_contact_radius * compressive(nr.force);
   }
 };
 struct NoRolling {

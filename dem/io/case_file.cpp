@@ -24,8 +24,8 @@ const std::vector<std::string>& simulation_keys() {
 const std::vector<std::string>& material_keys() {
   static const std::vector<std::string> k{
       "name",        "density_kg_per_m3", "youngs_modulus_Pa", "youngs_modulus_reduced",
-      "poisson_ratio", "restitution",     "friction",          "friction_wall",
-      "is_wall"};
+      "physical_youngs_modulus_Pa", "poisson_ratio", "restitution", "friction",
+      "friction_wall", "is_wall"};
   return k;
 }
 
@@ -124,6 +124,28 @@ SimulationSettings simulation_from_toml(const toml::table& s, const TomlContext&
   return out;
 }
 
+/// A reduced modulus sets the stiffness only; eq. (6)'s contact radius needs the real one.
+void read_physical_modulus(const toml::table& t, const TomlContext& c, Material& m) {
+  const char* key = "physical_youngs_modulus_Pa";
+  if (!m.youngs_modulus_reduced) {
+    if (t.contains(key))
+      throw_input_error(c, key,
+                        "no such key while youngs_modulus_reduced = false (youngs_modulus_Pa is "
+                        "then the physical modulus): remove it, or set youngs_modulus_reduced = "
+                        "true",
+                        "the key");
+    return;
+  }
+  if (!t.contains(key))
+    throw_input_error(c, key,
+                      "the physical (unreduced) Young's modulus in Pa, required with "
+                      "youngs_modulus_reduced = true because eq. (6)'s contact radius comes "
+                      "from it (the report's sinter: physical_youngs_modulus_Pa = 3.5e9)",
+                      "nothing (the key is missing)");
+  m.physical_youngs_modulus_Pa = require_double_in(t, key, 0.0, kUnbounded, c);
+  if (!(m.physical_youngs_modulus_Pa > 0)) throw_input_error(c, key, "a modulus > 0 Pa", "0");
+}
+
 }  // namespace
 
 const std::vector<std::string>& known_case_sections() {
@@ -164,7 +186,8 @@ Material material_from_toml(const toml::table& t, const TomlContext& c) {
                       "true or false, stating whether youngs_modulus_Pa is a reduced (softened) "
                       "modulus (the report's sinter: 3.5e9 Pa, not reduced)",
                       "nothing (the key is missing)");
-  get_bool(t, "youngs_modulus_reduced", false, c);
+  m.youngs_modulus_reduced = get_bool(t, "youngs_modulus_reduced", false, c);
+  read_physical_modulus(t, c, m);
   m.poisson_ratio = get_double_in(t, "poisson_ratio", m.poisson_ratio, -1.0, 0.5, c);
   if (!(m.poisson_ratio > -1.0 && m.poisson_ratio < 0.5))
     throw_input_error(c, "poisson_ratio", "a ratio in (-1, 0.5)", fmt::format("{}", m.poisson_ratio));

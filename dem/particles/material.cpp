@@ -6,6 +6,14 @@
 
 namespace burden::dem {
 
+namespace {
+/// 1/E* = (1-ν_A²)/E_A + (1-ν_B²)/E_B.
+double effective_modulus(const Material& A, double E_A, const Material& B, double E_B) {
+  return 1.0 / ((1 - A.poisson_ratio * A.poisson_ratio) / E_A +
+                (1 - B.poisson_ratio * B.poisson_ratio) / E_B);
+}
+}  // namespace
+
 double damping_ratio_from_restitution(double e) {
   if (!(e > 0.0 && e <= 1.0))
     throw InputError(fmt::format("restitution coefficient must be in (0, 1], got {}", e));
@@ -20,6 +28,9 @@ int MaterialTable::add(const Material& m) {
   };
   if (!m.is_wall && !(m.density_kg_per_m3 > 0)) throw bad("density_kg_per_m3", m.density_kg_per_m3, "> 0");
   if (!(m.youngs_modulus_Pa > 0)) throw bad("youngs_modulus_Pa", m.youngs_modulus_Pa, "> 0");
+  if (m.youngs_modulus_reduced && !(m.physical_youngs_modulus_Pa > 0))
+    throw bad("physical_youngs_modulus_Pa", m.physical_youngs_modulus_Pa,
+              "> 0: the physical modulus of a reduced material");
   if (!(m.poisson_ratio > -1 && m.poisson_ratio < 0.5)) throw bad("poisson_ratio", m.poisson_ratio, "in (-1, 0.5)");
   if (!(m.restitution > 0 && m.restitution <= 1)) throw bad("restitution", m.restitution, "in (0, 1]");
   if (!(m.friction >= 0)) throw bad("friction", m.friction, ">= 0");
@@ -49,8 +60,10 @@ void MaterialTable::rebuild_pairs() {
       const Material& A = materials_[a];
       const Material& B = materials_[b];
       PairCoefficients& c = pairs_[a * n + b];
-      c.effective_modulus_Pa = 1.0 / ((1 - A.poisson_ratio * A.poisson_ratio) / A.youngs_modulus_Pa +
-                                      (1 - B.poisson_ratio * B.poisson_ratio) / B.youngs_modulus_Pa);
+      c.effective_modulus_Pa = effective_modulus(A, A.youngs_modulus_Pa, B, B.youngs_modulus_Pa);
+      c.physical_effective_modulus_Pa =
+          effective_modulus(A, A.physical_modulus_Pa(), B, B.physical_modulus_Pa());
+      c.modulus_reduced = A.youngs_modulus_reduced || B.youngs_modulus_reduced;
       const double GA = A.youngs_modulus_Pa / (2 * (1 + A.poisson_ratio));
       const double GB = B.youngs_modulus_Pa / (2 * (1 + B.poisson_ratio));
       c.effective_shear_modulus_Pa =

@@ -33,6 +33,9 @@ PairTable::PairTable(const MaterialTable& materials, const ContactSettings& cont
       contact::PairParams& p = params_[a * n_ + b];
       p.E_eff = c.effective_modulus_Pa;
       p.G_eff = c.effective_shear_modulus_Pa;
+      // Eq. (6)'s b from the physical moduli when one is reduced (DESIGN.md: a reduced modulus
+      // changes the contact stiffness only).
+      p.rolling_E_eff_Pa = c.modulus_reduced ? c.physical_effective_modulus_Pa : 0.0;
       p.friction = c.friction;
       p.damping_ratio = damping_ratio_from_restitution(c.restitution);
       const double le = std::log(c.restitution);

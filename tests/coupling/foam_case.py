@@ -106,7 +106,8 @@ class BoxCase:
               "[simulation]\nend_time_s = 1000.0\ntime_step_s = %r\n" % time_step +
               "gravity_m_per_s2 = [0.0, 0.0, %r]\nthreads = 1\n\n" % (-gravity) +
               '[[materials]]\nname = "solid"\ndensity_kg_per_m3 = %r\n' % density +
-              "youngs_modulus_Pa = 1e5\nyoungs_modulus_reduced = true\n\n"
+              "youngs_modulus_Pa = 1e5\nyoungs_modulus_reduced = true\n"
+              "physical_youngs_modulus_Pa = 3.5e9\n\n"
               '[contact]\nnormal = "linear"\ntangential = "none"\nrolling = "none"\n'
               "normal_stiffness_N_per_m = 1e-3\n")
         write(self.folder / "particles.toml", particles + lattices)

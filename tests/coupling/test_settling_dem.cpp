@@ -31,6 +31,7 @@ std::string write_case(const std::string& name, double diameter, double gravity,
       << "\ngravity_m_per_s2 = [0.0, 0.0, " << -gravity
       << "]\nthreads = 1\n[[materials]]\nname = \"sinter\"\ndensity_kg_per_m3 = " << kSinterDensity
       << "\nyoungs_modulus_Pa = 1e5\nyoungs_modulus_reduced = true\n"
+      << "physical_youngs_modulus_Pa = 3.5e9\n"
       << "[contact]\nnormal = \"linear\"\ntangential = \"none\"\nrolling = \"none\"\n"
       << "normal_stiffness_N_per_m = 1e-4\n";
   std::ofstream place(dir / "particles.toml");

@@ -137,6 +137,31 @@ TEST(CaseFile, ReducedModulusMustBeStated) {
   EXPECT_NE(e.find("materials[0].youngs_modulus_reduced"), std::string::npos) << e;
 }
 
+TEST(CaseFile, ReducedModulusNeedsThePhysicalOne) {
+  // Eq. (6)'s contact radius comes from the physical modulus (issue 8, item 1).
+  const std::string reduced = "materials[0].youngs_modulus_reduced=true";
+  const std::string e = error_of(kBase, {reduced});
+  EXPECT_NE(e.find("case.toml"), std::string::npos) << e;
+  EXPECT_NE(e.find("materials[0].physical_youngs_modulus_Pa"), std::string::npos) << e;
+  EXPECT_NE(e.find("physical_youngs_modulus_Pa = 3.5e9"), std::string::npos) << e;  // the fix
+  EXPECT_NE(error_of(kBase, {reduced, "materials[0].physical_youngs_modulus_Pa=0.0"})
+                .find("materials[0].physical_youngs_modulus_Pa"),
+            std::string::npos);
+  // Given without a reduced modulus it would be ambiguous: refused.
+  EXPECT_NE(error_of(kBase, {"materials[0].physical_youngs_modulus_Pa=3.5e9"})
+                .find("youngs_modulus_reduced = true"),
+            std::string::npos);
+  const fs::path f = write_case("ok", kBase);
+  const CaseFile cf =
+      read_case(f.string(), {reduced, "materials[0].youngs_modulus_Pa=1e7",
+                             "materials[0].physical_youngs_modulus_Pa=3.5e9"});
+  const Material& m = cf.materials[0];
+  EXPECT_TRUE(m.youngs_modulus_reduced);
+  EXPECT_DOUBLE_EQ(m.youngs_modulus_Pa, 1e7);
+  EXPECT_DOUBLE_EQ(m.physical_modulus_Pa(), 3.5e9);
+  EXPECT_DOUBLE_EQ(cf.materials[1].physical_modulus_Pa(), 2e11);  // not reduced: the same
+}
+
 TEST(CaseFile, MissingFileAndSyntaxError) {
   try {
     read_case("/nonexistent/case.toml");

@@ -31,6 +31,7 @@ name = "sinter"
 density_kg_per_m3 = 3300.0
 youngs_modulus_Pa = 1.0e7
 youngs_modulus_reduced = true
+physical_youngs_modulus_Pa = 3.5e9   # report section 4: sinter; eq. (6)'s contact radius uses it
 poisson_ratio = 0.25
 restitution = 0.3
 friction = 0.5

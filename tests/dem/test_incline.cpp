@@ -2,10 +2,13 @@
 //  - a block (sphere with rotation suppressed) slides at a = g (sin θ − μ cos θ), within 0.5 %;
 //    it stays stuck when tan θ < μ;
 //  - a sphere rolling without slip accelerates at 5/7 g sin θ, within 0.5 %;
-//  - with eq. (6) the rolling sphere decelerates at M r_c / (I + m r_c²), M = 3/8 α b |F_n|.
+//  - with eq. (6) the rolling sphere decelerates at M r_c / (I + m r_c²), M = 3/8 α b |F_n|;
+//  - under a reduced (stiffness) modulus b comes from the physical one, so that deceleration
+//    is the same at E = 1e7, 1e8 and 1e9 Pa, within 1 % (VALIDATION.md B).
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <vector>
 
 #include "test_support.hpp"
 
@@ -121,6 +124,47 @@ TEST(Roll, RollingFrictionEq6DeceleratesAsItImplies) {
   while (sim.time() < 1.2 * t_stop) sim.step();
   EXPECT_LT(sim.particles().v[0].norm(), 1e-4);
   EXPECT_LT(sim.particles().omega[0].norm(), 1e-2);
+}
+
+TEST(Roll, RollingFrictionEq6IsTheSameAtAnyStiffnessModulus) {
+  // Hertz stiffness from E (reduced), eq. (6)'s b from the physical 3.5 GPa of sinter: b =
+  // (3 F_n R* / (4 E*_phys))^(1/3). A sphere rolls down a 0.2° slope against the rolling torque.
+  const double alpha = 4.0, v0 = 0.05, E_phys = 3.5e9, th = 0.2 * kPi / 180;
+  const Incline in = incline(th);
+  std::vector<double> decelerations;
+  for (double E : {1e7, 1e8, 1e9}) {
+    TestSetup s;
+    s.normal = "hertz";
+    s.rolling = "eq6";
+    s.friction_wall = 0.8;
+    s.restitution = 0.3;
+    s.min_radius_m = s.max_radius_m = kR;
+    s.youngs_modulus_Pa = E;
+    s.youngs_modulus_reduced = true;
+    s.physical_youngs_modulus_Pa = E_phys;
+    Simulation sim = make_simulation(s);
+    sim.walls().add_plane({Vec3::Zero(), in.normal}, kSteel);
+    const double m = 3300 * 4.0 / 3.0 * kPi * kR * kR * kR;
+    const double F_n = m * kG * std::cos(th);
+    auto E_eff = [](double E_sinter) {  // sinter (ν 0.25) on steel (210 GPa, ν 0.3)
+      return 1.0 / ((1 - 0.25 * 0.25) / E_sinter + (1 - 0.3 * 0.3) / 210e9);
+    };
+    const double sag = std::pow(3.0 * F_n / (4.0 * E_eff(E) * std::sqrt(kR)), 2.0 / 3.0);  // Hertz
+    NewParticle p = sphere(in.normal * (kR - sag), kR, v0 * in.down_slope);
+    p.rolling_friction = alpha;
+    p.angular_velocity = in.normal.cross(v0 * in.down_slope) / (kR - sag);
+    sim.particles().add(p);
+    const double I = sim.particles().inertia[0];
+    const double b = std::cbrt(3.0 * F_n * kR / (4.0 * E_eff(E_phys)));
+    const double M = 0.375 * alpha * b * F_n;  // eq. (6)
+    const double r_c = kR - sag;
+    const double expected = (m * kG * std::sin(th) * r_c - M) * r_c / (I + m * r_c * r_c);
+    const double a = measured_acceleration(sim, in.down_slope, 0.02, 0.2);
+    EXPECT_NEAR(a, expected, 0.01 * std::abs(expected)) << "E " << E;
+    decelerations.push_back(a);
+  }
+  for (double a : decelerations)
+    EXPECT_NEAR(a, decelerations.front(), 0.01 * std::abs(decelerations.front()));
 }
 
 }  // namespace

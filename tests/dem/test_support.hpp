@@ -14,16 +14,22 @@ struct TestSetup {
   double time_step_s = 0.0;
   double min_radius_m = 0.005, max_radius_m = 0.005;
   double density = 3300.0;
+  double youngs_modulus_Pa = 3.5e9;  // sinter (report section 4); Hertz stiffness
+  bool youngs_modulus_reduced = false;
+  double physical_youngs_modulus_Pa = 0.0;  // with youngs_modulus_reduced only
   Vec3 gravity = Vec3(0, 0, -9.81);
   int threads = 1;
 };
 
-inline Simulation make_simulation(const TestSetup& s) {
+/// The sinter (index 0) and steel wall (index 1) materials of a set-up.
+inline MaterialTable make_materials(const TestSetup& s) {
   MaterialTable m;
   Material sinter;
   sinter.name = "sinter";
   sinter.density_kg_per_m3 = s.density;
-  sinter.youngs_modulus_Pa = 3.5e9;
+  sinter.youngs_modulus_Pa = s.youngs_modulus_Pa;
+  sinter.youngs_modulus_reduced = s.youngs_modulus_reduced;
+  sinter.physical_youngs_modulus_Pa = s.physical_youngs_modulus_Pa;
   sinter.poisson_ratio = 0.25;
   sinter.restitution = s.restitution;
   sinter.friction = s.friction;
@@ -35,6 +41,11 @@ inline Simulation make_simulation(const TestSetup& s) {
   steel.youngs_modulus_Pa = 210e9;
   steel.poisson_ratio = 0.3;
   m.add(steel);
+  return m;
+}
+
+inline Simulation make_simulation(const TestSetup& s) {
+  MaterialTable m = make_materials(s);
   SimulationSettings set;
   set.time_step_s = s.time_step_s;
   set.gravity_m_per_s2 = s.gravity;
