@@ -154,7 +154,53 @@ OutletWindow read_window(const toml::table& t, const TomlContext& c, const Furna
   return w;
 }
 
-void read_outlet(const CaseFile& cf, ChargingSettings& s) {
+/// The PIV camera's default (docs/instruments.md): on the throat wall, on the line through the
+/// outlet centre along the camera side s = cos β n + sin β lateral of the chute standing at
+/// the camera azimuth and the case's first tilt, aimed back along −s at the outlet centre.
+struct CameraDefault {
+  Vec3 outlet_centre_m;  // of the chute beside the camera
+  Vec3 position_m;
+  Vec3 direction;
+};
+
+CameraDefault default_camera(const ChuteKinematics& k, const ChargingSettings& s) {
+  const FurnaceGeometry& g = s.furnace;
+  const double tilt_deg = s.motion.matrix.front().tilt_angle_deg;
+  const double az = s.piv.gate.centre_rad, beta = s.piv.view_angle_rad;
+  const Vec3 o_body = k.outlet_centre_body();
+  const Vec3 o = g.body_point_at_tilt(o_body, tilt_deg);
+  // Body frame of the chute (ChuteKinematics::frame): flow along −z, chute normal along +x.
+  const Vec3 flow = g.body_point_at_tilt(o_body - Vec3::UnitZ(), tilt_deg) - o;
+  const Vec3 normal = g.body_point_at_tilt(o_body + Vec3::UnitX(), tilt_deg) - o;
+  const Mat3 Rz = Eigen::AngleAxisd(az, Vec3::UnitZ()).toRotationMatrix();
+  const ChuteFrame f = ChuteFrame::make(Rz * o, Rz * flow, Rz * normal, az);
+  const Vec3 side = std::cos(beta) * f.chute_normal + std::sin(beta) * f.lateral;
+  // |(O + L s)_xy| = R: the root L > 0 (the outlet lies inside the throat, so c < 0).
+  const Eigen::Vector2d O = f.outlet_centre.head<2>(), S = side.head<2>();
+  const double R = g.throat.radius_m;
+  const double qa = S.squaredNorm(), qb = 2.0 * O.dot(S), qc = O.squaredNorm() - R * R;
+  const double L =
+      qa > 0.0 && qc < 0.0 ? (-qb + std::sqrt(qb * qb - 4.0 * qa * qc)) / (2.0 * qa) : 0.0;
+  return {f.outlet_centre, f.outlet_centre + L * side, -side};
+}
+
+void read_camera(const toml::table& t, const TomlContext& c, const ChuteKinematics& k,
+                 ChargingSettings& s) {
+  const CameraDefault cam = default_camera(k, s);
+  s.piv.camera_position_m = get_vec3(t, "camera_position_m", cam.position_m, c);
+  const Vec3 d = get_vec3(t, "camera_view_direction", cam.direction, c);
+  if (!(d.norm() > 0.0))
+    throw_input_error(c, "camera_view_direction",
+                      "a non-zero direction (the camera's optical axis)", "[0, 0, 0]");
+  s.piv.camera_view_direction = d.normalized();
+  if (!((cam.outlet_centre_m - s.piv.camera_position_m).dot(s.piv.camera_view_direction) > 0.0))
+    throw_input_error(c, "camera_view_direction",
+                      "a camera that looks towards the chute outlet at the camera azimuth "
+                      "(camera_azimuth_deg)",
+                      "the outlet behind the camera");
+}
+
+void read_outlet(const CaseFile& cf, const ChuteKinematics& k, ChargingSettings& s) {
   const TomlContext root = cf.context(), c = root.child("outlet");
   static const toml::table empty;
   const toml::table* found = find_table(cf.table, "outlet", root);
@@ -163,7 +209,8 @@ void read_outlet(const CaseFile& cf, ChargingSettings& s) {
       t,
       {"camera_azimuth_deg", "gate_half_width_deg", "view_angle_deg", "slab_half_thickness_m",
        "lateral_half_width_m", "normal_min_m", "normal_max_m", "surface_depth_m",
-       "surface_bin_width_m", "min_particles", "straggler_fraction", "flow_width_min_particles"},
+       "surface_bin_width_m", "min_particles", "straggler_fraction", "flow_width_min_particles",
+       "camera_position_m", "camera_view_direction"},
       c);
   const double d_max = s.feeder.sizes.max_diameter_m();
   const OutletWindow window = read_window(t, c, s.furnace, d_max);
@@ -183,6 +230,7 @@ void read_outlet(const CaseFile& cf, ChargingSettings& s) {
   s.piv.surface_depth_m = get_double_in(t, "surface_depth_m", 0.0, 0.0, kInf, c);
   s.piv.surface_bin_width_m = get_double_in(t, "surface_bin_width_m", 0.0, 0.0, kInf, c);
   s.piv.min_particles = get_count(t, "min_particles", kDefaultPIVMinParticles, c);
+  read_camera(t, c, k, s);
 
   s.flow_width.window = window;
   s.flow_width.gate = gate;
@@ -279,7 +327,7 @@ void read_instruments(const CaseFile& cf, const ChuteKinematics& kinematics, Cha
                       fmt::format("{}", s.sample_interval_s));
   s.mass_flow.bin_width_s = get_positive(t, "mass_flow_bin_width_s", kDefaultMassFlowBin_s, c);
   read_trajectory(find_table(t, "trajectory", c), c.child("trajectory"), kinematics, s);
-  read_outlet(cf, s);
+  read_outlet(cf, kinematics, s);
   read_landing(cf, s);
 }
 

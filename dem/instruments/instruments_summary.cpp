@@ -10,6 +10,13 @@ nlohmann::json outlet_summary(const OutletPIV* piv, const FlowWidth* width,
     out["surface_velocity_m_per_s"] = r.surface_velocity_m_per_s;
     out["surface_velocity_std_m_per_s"] = r.surface_velocity_std_m_per_s;
     out["mean_velocity_m_per_s"] = r.mean_velocity_m_per_s;
+    // The same surface layer and slab, speed in the camera's image plane (docs/instruments.md).
+    out["surface_image_speed_m_per_s"] = r.surface_image_speed_m_per_s;
+    out["mean_image_speed_m_per_s"] = r.mean_image_speed_m_per_s;
+    const Vec3& C = piv->settings().camera_position_m;
+    const Vec3& d = piv->settings().camera_view_direction;
+    out["piv_camera_position_m"] = {C.x(), C.y(), C.z()};
+    out["piv_camera_view_direction"] = {d.x(), d.y(), d.z()};
     out["piv_frames"] = r.frames;
   }
   if (width) {

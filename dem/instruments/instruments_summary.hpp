@@ -11,7 +11,9 @@
 namespace burden::dem {
 
 /// The "outlet" object: {surface_velocity_m_per_s, surface_velocity_std_m_per_s,
-/// mean_velocity_m_per_s, piv_frames, flow_width_m, flow_width_frames, mass_flow_kg_per_s}.
+/// mean_velocity_m_per_s (along the chute), surface_image_speed_m_per_s,
+/// mean_image_speed_m_per_s (in the camera's image plane), piv_camera_position_m,
+/// piv_camera_view_direction, piv_frames, flow_width_m, flow_width_frames, mass_flow_kg_per_s}.
 /// Keys of an instrument that is absent (nullptr) are left out.
 nlohmann::json outlet_summary(const OutletPIV* piv, const FlowWidth* width,
                               const OutletMassFlow* mass_flow);

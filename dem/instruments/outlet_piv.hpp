@@ -12,6 +12,14 @@
 // view_angle_rad = 0 (default): the camera sees the free surface (the top of the chute flow),
 // which is the report's "flow surface (camera side)"; π/2: the camera is on the +lateral side
 // (the side of increasing azimuth, see ChuteFrame), −π/2 the other side; π: the chute bottom.
+//
+// Two velocities (VALIDATION.md A, "open readings"): the component along the chute,
+// v · flow_direction, and the speed in the image plane of a pinhole camera fixed in the
+// furnace at camera_position_m with optical axis camera_view_direction. For a particle at x
+// with velocity v (furnace frame, so it holds the chute's circumferential speed), X = x − C:
+//     v_image = v − (v·d) X / (X·d)
+// the image motion scaled to metres at the particle's depth X·d (zero for motion along the
+// line of sight, v − (v·d) d on the optical axis). Particles behind the camera are not imaged.
 #include <cstddef>
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -31,7 +39,13 @@ struct OutletPIVSettings {
   double surface_bin_width_m = 0.0;  // image bin across the stream; 0: largest diameter in slab
   double surface_depth_m = 0.0;      // surface-layer depth; 0: largest diameter in slab
   std::size_t min_particles = 1;     // frames with fewer particles in the slab are skipped
+  Vec3 camera_position_m = Vec3::Zero();      // fixed in the furnace frame [m]
+  Vec3 camera_view_direction = Vec3::Zero();  // optical axis; zero: no image-plane speed
 };
+
+/// Speed in the image plane of a pinhole camera at C looking along unit d (see above) of a
+/// particle at x moving at v; NaN when the particle is not in front of the camera.
+double image_plane_speed(const Vec3& x, const Vec3& v, const Vec3& C, const Vec3& d);
 
 /// One accepted frame.
 struct PIVFrame {
@@ -44,6 +58,8 @@ struct PIVFrame {
   double mean_velocity_m_per_s = 0.0;     // mass-weighted mean of v·flow_direction, whole slab
   double mean_speed_m_per_s = 0.0;        // mass-weighted mean of |v|, whole slab
   double slab_mass_kg = 0.0;
+  double surface_image_speed_m_per_s = 0.0;  // number mean of |v_image|, surface layer
+  double mean_image_speed_m_per_s = 0.0;     // mass-weighted mean of |v_image|, whole slab
 };
 
 /// Averages over accepted frames, each frame weighing the same ("the mean velocity of
@@ -57,6 +73,8 @@ struct PIVResults {
   double surface_speed_m_per_s = 0.0;
   double mean_velocity_m_per_s = 0.0;
   double mean_speed_m_per_s = 0.0;
+  double surface_image_speed_m_per_s = 0.0;  // NaN without a camera
+  double mean_image_speed_m_per_s = 0.0;
 };
 
 class OutletPIV {
@@ -69,8 +87,9 @@ class OutletPIV {
 
   const std::vector<PIVFrame>& frames() const { return frames_; }
   PIVResults results() const;
-  /// {surface_velocity_m_per_s, surface_speed_m_per_s, mean_velocity_m_per_s,
-  ///  mean_speed_m_per_s, frames}
+  /// {surface_velocity_m_per_s, surface_velocity_std_m_per_s, surface_speed_m_per_s,
+  ///  mean_velocity_m_per_s, mean_speed_m_per_s, surface_image_speed_m_per_s,
+  ///  mean_image_speed_m_per_s, camera_position_m, camera_view_direction, frames}
   nlohmann::json summary() const;
   /// Writes frames.csv under postProcessing/burden/<name>/<first sample time>/.
   void write_csv(const std::filesystem::path& case_root) const;

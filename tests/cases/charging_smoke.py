@@ -24,7 +24,8 @@ def main(burden, case, work):
     assert abs(balance) <= 1e-9 * m["inserted"], f"mass ledger open by {balance} kg"
     assert m["inserted"] > 10.0, f"fed only {m['inserted']} kg"
     assert s["particles"]["deleted"] > 0, "no particle reached the stock line"
-    for key in ("surface_velocity_m_per_s", "mean_velocity_m_per_s", "flow_width_m"):
+    for key in ("surface_velocity_m_per_s", "mean_velocity_m_per_s", "surface_image_speed_m_per_s",
+                "mean_image_speed_m_per_s", "flow_width_m"):
         assert key in s["outlet"], f"outlet.{key} missing"
     assert len(s["rods"]) >= 1 and all(len(r["band_m"]) == 3 for r in s["rods"])
     post = os.path.join(work, "postProcessing", "burden")

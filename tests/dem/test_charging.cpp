@@ -218,6 +218,31 @@ TEST(ChargingSettings, EndTimeAndEstimatedParticles) {
   EXPECT_DOUBLE_EQ(matrix.motion.matrix[1].rotations, 0.5);
 }
 
+TEST(ChargingSettings, DefaultPIVCameraStandsOnTheThroatWallFacingTheFreeSurface) {
+  // Rig at 51.1°, camera azimuth 0, view angle 0 (docs/instruments.md): on the throat wall
+  // (r = 1.60 m) on the line from the outlet centre along the chute normal, looking back along
+  // it; at azimuth 0 the normal is (cos θ, 0, sin θ), θ the tilt from the vertical.
+  const fs::path rig = fmt::format("{}/cases/onethird-scale", BURDEN_SOURCE_DIR);
+  const ChargingSettings s = settings_of(rig);
+  const Vec3 C = s.piv.camera_position_m, d = s.piv.camera_view_direction;
+  const double th = 51.1 * kPi / 180.0;
+  EXPECT_NEAR(std::hypot(C.x(), C.y()), 1.60, 1e-9);
+  EXPECT_NEAR(C.y(), 0.0, 1e-9);
+  EXPECT_NEAR((d - Vec3(-std::cos(th), 0.0, -std::sin(th))).norm(), 0.0, 1e-9);
+  // The outlet centre of the chute beside the camera lies on the optical axis.
+  const ChuteKinematics k = s.kinematics();
+  const Vec3 o = s.furnace.body_point_at_tilt(k.outlet_centre_body(), 51.1);
+  EXPECT_NEAR((o - C).cross(d).norm(), 0.0, 1e-9);
+  EXPECT_GT((o - C).dot(d), 0.0);
+  EXPECT_LT(C.z(), s.furnace.throat.z_max_m);  // inside the throat's height
+  // Given keys override the default; the direction is made unit.
+  const ChargingSettings given =
+      settings_of(rig, {"outlet.camera_position_m=[1.6, 0.0, 1.0]",
+                        "outlet.camera_view_direction=[-2.0, 0.0, 0.0]"});
+  EXPECT_NEAR((given.piv.camera_position_m - Vec3(1.6, 0.0, 1.0)).norm(), 0.0, 1e-12);
+  EXPECT_NEAR((given.piv.camera_view_direction - Vec3(-1.0, 0.0, 0.0)).norm(), 0.0, 1e-12);
+}
+
 // --- bad case files -----------------------------------------------------------------------
 
 struct BadCase {
@@ -282,6 +307,16 @@ TEST(ChargingBadInput, EveryBadCaseStopsNamingTheKey) {
        "",
        "",
        "'outlet.camera_azimuth'"},
+      {"PIV camera without a view direction",
+       {"outlet.camera_view_direction=[0.0, 0.0, 0.0]"},
+       "",
+       "",
+       "'outlet.camera_view_direction'"},
+      {"PIV camera facing away from the outlet",
+       {"outlet.camera_view_direction=[1.0, 0.0, 0.0]"},
+       "",
+       "",
+       "'outlet.camera_view_direction'"},
       {"unknown key in [[rods]]", {"rods[0].angle_deg=10.0"}, "", "", "'rods[0].angle_deg'"},
       {"unknown key in [instruments]",
        {"instruments.interval_s=0.1"},
@@ -452,6 +487,13 @@ TEST(ChargingRun, ParticlesAreFedSlideDownTheChuteCrossTheInstrumentsAndLand) {
                    piv.surface_velocity_m_per_s);
   ASSERT_TRUE(j["outlet"].contains("flow_width_m"));
   ASSERT_TRUE(j["outlet"].contains("mean_velocity_m_per_s"));
+  // Both definitions of the PIV velocity (docs/instruments.md): along the chute and in the
+  // camera's image plane.
+  EXPECT_GT(piv.surface_image_speed_m_per_s, 0.5);  // the case's default camera
+  EXPECT_DOUBLE_EQ(j["outlet"]["surface_image_speed_m_per_s"].get<double>(),
+                   piv.surface_image_speed_m_per_s);
+  ASSERT_TRUE(j["outlet"].contains("mean_image_speed_m_per_s"));
+  ASSERT_EQ(j["outlet"]["piv_camera_view_direction"].size(), 3u);
   ASSERT_EQ(j["rods"].size(), 1u);
   EXPECT_EQ(j["rods"][0]["name"], "rodA");
   const auto band = j["rods"][0]["band_m"].get<std::vector<double>>();

@@ -190,6 +190,61 @@ TEST(InstrumentPIV, AzimuthGateCountsOnlyFramesBesideTheCamera) {
   EXPECT_NEAR(r.surface_velocity_std_m_per_s, std::sqrt(4.5), 1e-12);
 }
 
+TEST(InstrumentPIV, ImagePlaneSpeedOfSingleParticles) {
+  // Camera at the origin looking along +x (issue 8, item 5: what PIV measures).
+  const Vec3 C = Vec3::Zero(), d = Vec3::UnitX();
+  EXPECT_NEAR(image_plane_speed({2, 0, 0}, {3, 4, 0}, C, d), 4.0, 1e-12);    // v − (v·d) d
+  EXPECT_NEAR(image_plane_speed({2, 1, 0}, {-4, -2, 0}, C, d), 0.0, 1e-12);  // towards C
+  EXPECT_NEAR(image_plane_speed({2, 1, 0}, {0, 0, 1.5}, C, d), 1.5, 1e-12);  // in the plane
+  // Off the axis, receding along x: the image drifts towards the centre, −(v·d) X/(X·d).
+  EXPECT_NEAR(image_plane_speed({2, 1, 0}, {1, 0, 0}, C, d), 0.5, 1e-12);
+  EXPECT_TRUE(std::isnan(image_plane_speed({-1, 0, 0}, {0, 1, 0}, C, d)));  // behind
+}
+
+TEST(InstrumentPIV, ImagePlaneSpeedHoldsTheLateralSpeedTheAlongChuteValueLeavesOut) {
+  const ChuteFrame f = tilted_frame(deg(20));
+  const ParticleStore s = designed_stream(f);
+  OutletPIVSettings set = piv_settings(0.0);
+  set.camera_position_m = f.outlet_centre + 2.0 * f.chute_normal;  // facing the free surface
+  set.camera_view_direction = -3.0 * f.chute_normal;               // made unit by the PIV
+  OutletPIV piv(set);
+  ASSERT_TRUE(piv.sample(s, 0.0, f));
+  const PIVFrame& fr = piv.frames().at(0);
+  // Every velocity lies in the free-surface plane (v·d = 0): v_image = v for every particle.
+  double surface = 0.0, slab = 0.0, mass = 0.0;
+  for (int j = -kHalfColumns; j <= kHalfColumns; ++j) {
+    surface += std::hypot(profile(kLayers - 1, j), kLateralVelocity) / (2 * kHalfColumns + 1);
+    for (int k = 0; k < kLayers; ++k) {
+      slab += layer_density(k) * std::hypot(profile(k, j), kLateralVelocity);
+      mass += layer_density(k);
+    }
+  }
+  EXPECT_NEAR(fr.surface_image_speed_m_per_s, surface, 1e-12);
+  EXPECT_NEAR(fr.mean_image_speed_m_per_s, slab / mass, 1e-12);
+  EXPECT_NEAR(fr.surface_velocity_m_per_s, 3.0, 1e-12);  // along the chute: unchanged
+  EXPECT_GT(piv.results().surface_image_speed_m_per_s, 3.0 + 0.01);
+  EXPECT_NEAR(piv.summary()["camera_view_direction"][2].get<double>(), -f.chute_normal.z(), 1e-12);
+}
+
+TEST(InstrumentPIV, StreamComingStraightAtTheCameraHasNoImageSpeed) {
+  const ChuteFrame f = tilted_frame(deg(-60));
+  const Vec3 C = f.outlet_centre + 3.0 * f.flow_direction;  // downstream, in the stream's path
+  ParticleStore s;
+  for (int k = 0; k < kLayers; ++k)
+    for (int j = -kHalfColumns; j <= kHalfColumns; ++j) {
+      const Vec3 x = at(f, 0.0, kLateralOffset + j * kPitch, 0.5 * kD + k * kPitch);
+      add(s, x, 3.0 * (C - x).normalized(), 0.5 * kD);
+    }
+  OutletPIVSettings set = piv_settings(0.0);
+  set.camera_position_m = C;
+  set.camera_view_direction = -f.flow_direction;
+  OutletPIV piv(set);
+  ASSERT_TRUE(piv.sample(s, 0.0, f));
+  EXPECT_NEAR(piv.results().surface_image_speed_m_per_s, 0.0, 1e-12);
+  EXPECT_NEAR(piv.results().mean_image_speed_m_per_s, 0.0, 1e-12);
+  EXPECT_GT(piv.results().surface_velocity_m_per_s, 2.9);
+}
+
 // ---------------------------------------------------------------------------- flow width
 TEST(InstrumentFlowWidth, UniformStreamOfKnownWidthAndHeight) {
   // N = 20000 centres uniform over a W × H section; f = 1 % stragglers each side.
@@ -504,6 +559,11 @@ TEST(InstrumentOutput, CsvFollowsOpenFoamLayoutAndSummaryHasHeadlineKeys) {
   const nlohmann::json outlet = outlet_summary(&piv, &width, nullptr);
   EXPECT_NEAR(outlet["surface_velocity_m_per_s"].get<double>(), 3.0, 1e-12);
   EXPECT_TRUE(outlet.contains("mean_velocity_m_per_s"));
+  // Both definitions of what the PIV measures; no camera set: the image-plane speed is null.
+  EXPECT_TRUE(outlet.contains("surface_image_speed_m_per_s"));
+  EXPECT_TRUE(outlet["surface_image_speed_m_per_s"].is_null() ||
+              std::isnan(outlet["surface_image_speed_m_per_s"].get<double>()));
+  EXPECT_TRUE(outlet.contains("mean_image_speed_m_per_s"));
   EXPECT_TRUE(outlet.contains("flow_width_m"));
   EXPECT_FALSE(outlet.contains("mass_flow_kg_per_s"));
   std::filesystem::remove_all(root);
