@@ -27,6 +27,15 @@ void fill_case_summary(RunSummary& s, AssembledCase& a, const std::string& statu
   s.set("energy_J.kinetic", sim.kinetic_energy());
   s.set("energy_J.potential", sim.potential_energy());
   s.set("energy_J.contact_elastic", sim.contact_elastic_energy());
+  // Neighbor-list work, as LIGGGHTS reports "Neighbor list builds": full rebuilds (with the
+  // re-sort and the sinks' deletions) and insertion batches added in place.
+  s.set("neighbor.builds", sim.neighbors().builds());
+  s.set("neighbor.appends", sim.neighbors().appends());
+  s.set("neighbor.pairs", sim.neighbors().pairs());
+  s.set("memory.bytes_per_particle",
+        sim.particles().empty() ? 0.0
+                                : double(sim.bytes() + sim.particles_bytes()) /
+                                      double(sim.particles().size()));
   if (a.charging) {
     // The charging run's own ledger replaces the one above (same numbers, more detail).
     const nlohmann::json pieces =

@@ -26,7 +26,7 @@ bool read_pour(const CaseFile& cf, PourSettings& s) {
   if (!t) return false;
   const TomlContext c = root.child("pour");
   reject_unknown_keys(*t, {"material", "count", "mass_kg", "rate_per_s", "mass_rate_kg_per_s",
-                           "start_time_s", "velocity_m_per_s", "max_attempts", "region",
+                           "start_time_s", "velocity_m_per_s", "max_attempts", "insert_every_steps", "region",
                            "sizes", "rolling_friction"}, c);
   const std::string material = require_string(*t, "material", c);
   s.material = cf.materials.find(material);
@@ -62,6 +62,10 @@ bool read_pour(const CaseFile& cf, PourSettings& s) {
   if (attempts <= 0)
     throw_input_error(c, "max_attempts", "an integer > 0", std::to_string(attempts));
   s.max_attempts = static_cast<int>(attempts);
+  const long long every = get_int(*t, "insert_every_steps", 1, c);
+  if (every <= 0 || every > 1000000000)
+    throw_input_error(c, "insert_every_steps", "an integer in [1, 1e9]", std::to_string(every));
+  s.insert_every_steps = static_cast<int>(every);
 
   const TomlContext rc = c.child("region");
   const toml::table& r = require_table(*t, "region", c);
@@ -90,7 +94,12 @@ bool read_pour(const CaseFile& cf, PourSettings& s) {
 Pour::Pour(PourSettings s, std::uint64_t seed) : s_(std::move(s)), rng_(seed) {}
 
 void Pour::attach(Simulation& sim) {
-  sim.add_pre_step([this](Simulation& sm) { insert_due(sm.particles(), sm.time()); });
+  // Each batch gathers the particles near the region (one pass over the store), so batching
+  // saves that pass in the steps between; the rate decides the mass, not the batch size.
+  sim.add_pre_step([this](Simulation& sm) {
+    if (sm.step_count() % static_cast<std::uint64_t>(s_.insert_every_steps) != 0) return;
+    insert_due(sm.particles(), sm.time());
+  });
 }
 
 bool Pour::finished() const {

@@ -25,7 +25,8 @@ struct PourSettings {
   double mass_rate_kg_per_s = 0.0;
   double start_time_s = 0.0;
   Vec3 velocity_m_per_s = Vec3::Zero();
-  int max_attempts = 100;         // random tries per particle and step before it waits
+  int max_attempts = 100;         // random tries per particle and batch before it waits
+  int insert_every_steps = 1;     // a batch every this many steps (what is due by then)
   InsertionRegion region;
   SizeDistribution sizes;
   RollingFrictionDistribution rolling_friction = RollingFrictionDistribution::constant(0.0);

@@ -122,6 +122,8 @@ ParticleSource pour_source(const PourSettings& p, const CaseFile& cf) {
   s.total_count = p.count;
   if (p.count == 0) s.total_mass_kg = p.mass_kg;
   s.max_attempts = p.max_attempts;
+  // Every step (the default) is exported as batches chosen there; a set batch interval as is.
+  s.insert_every_steps = p.insert_every_steps > 1 ? p.insert_every_steps : 0;
   return s;
 }
 

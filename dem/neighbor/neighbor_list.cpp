@@ -244,10 +244,17 @@ void NeighborList::search(const ParticleStore& p, const Grid& g) {
     const std::size_t begin = n * t / nt, end = n * (t + 1) / nt;
     std::vector<Index>& out = t == 0 ? partner_ : thread_partner_[t];
     out.clear();
+    // Raw pointers: the pushes into `out` would otherwise make the compiler reload the
+    // arrays' data pointers for every candidate.
+    const Vec3* X = p.x.data();
+    const double* R = p.radius.data();
+    const ParticleId* ids = p.id.data();
+    const Index* sorted = sorted_.data();
+    const Index* cell_start = cell_start_.data();
     for (std::size_t i = begin; i < end; ++i) {
-      const Vec3& xi = p.x[i];
-      const double ri = p.radius[i];
-      const ParticleId idi = p.id[i];
+      const Vec3 xi = X[i];
+      const double ri = R[i];
+      const ParticleId idi = ids[i];
       // Partners are no larger than i, so none lies beyond 2 r_i + skin.
       const double reach = (2.0 * ri + skin) * (1.0 + kReachPad);
       const std::size_t before = out.size();
@@ -263,12 +270,13 @@ void NeighborList::search(const ParticleStore& p, const Grid& g) {
           if (dy * dy + dz * dz >= reach * reach) continue;
           // Cells c0[0]..c1[0] of this row are contiguous in the sorted order.
           const std::int64_t base = g.dims[0] * (cy + g.dims[1] * cz);
-          const Index k0 = cell_start_[base + c0[0]], k1 = cell_start_[base + c1[0] + 1];
+          const Index k0 = cell_start[base + c0[0]], k1 = cell_start[base + c1[0] + 1];
           checks += k1 - k0;
           for (Index k = k0; k < k1; ++k) {
-            const Index j = sorted_[k];
-            if (!owns(ri, idi, p.radius[j], p.id[j])) continue;
-            if (within_reach(xi, p.x[j], ri, p.radius[j], skin)) out.push_back(j);
+            const Index j = sorted[k];
+            const double rj = R[j];
+            if (rj > ri || !owns(ri, idi, rj, ids[j])) continue;
+            if (within_reach(xi, X[j], ri, rj, skin)) out.push_back(j);
           }
         }
       }

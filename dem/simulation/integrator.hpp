@@ -2,6 +2,7 @@
 // The half kick of velocity Verlet, shared by the step's first pass (kick + drift) and the
 // force loop's last pass (reduction + second kick).
 #include <algorithm>
+#include <cmath>
 
 #include "dem/particles/particle_store.hpp"
 
@@ -20,30 +21,46 @@ struct HalfKick {
 // kick), so any K is stable, and the impulse it applied recorded. ω += h T/I, then eq. (6)'s
 // rolling torque −M ω̂ (M = p.rolling_torque), limited so that it stops the spin but never
 // reverses it.
-inline void half_kick_one(ParticleStore& p, std::size_t i, const HalfKick& k) {
+[[gnu::always_inline]] inline void half_kick_one(ParticleStore& p, std::size_t i,
+                                                 const HalfKick& k) {
   const double inv_m = 1.0 / p.mass[i];
   const double h = k.h;
+  Vec3& v = p.v[i];
+  const Vec3& F = p.force[i];
   if (k.drag) {
-    const Vec3 a = (p.force[i] + p.extra_force[i]) * inv_m + k.g;
+    const Vec3 a = (F + p.extra_force[i]) * inv_m + k.g;
     const double K = p.drag_K[i];
     if (K > 0) {
       const double c = h * K * inv_m;
-      const Vec3 v_new = (p.v[i] + h * a + c * p.drag_u[i]) / (1.0 + c);
+      const Vec3 v_new = (v + h * a + c * p.drag_u[i]) / (1.0 + c);
       p.drag_impulse[i] += h * K * (p.drag_u[i] - v_new);
-      p.v[i] = v_new;
+      v = v_new;
     } else {
-      p.v[i] += h * a;
+      v += h * a;
     }
   } else {
-    p.v[i] += h * (p.force[i] * inv_m + k.g);
+    // Written per component: the compiler keeps it in registers (Eigen's expression here was
+    // left as an out-of-line call in the hot loops).
+    v[0] += h * (F[0] * inv_m + k.g[0]);
+    v[1] += h * (F[1] * inv_m + k.g[1]);
+    v[2] += h * (F[2] * inv_m + k.g[2]);
   }
   const double h_over_I = h / p.inertia[i];
-  p.omega[i] += h_over_I * p.torque[i];
+  Vec3& w = p.omega[i];
+  const Vec3& T = p.torque[i];
+  w[0] += h_over_I * T[0];
+  w[1] += h_over_I * T[1];
+  w[2] += h_over_I * T[2];
   if (k.rolling) {
     const double M = p.rolling_torque[i];
     if (M > 0) {
-      const double w = p.omega[i].norm();
-      if (w > 0) p.omega[i] *= std::max(0.0, w - h_over_I * M) / w;
+      const double wn = std::sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
+      if (wn > 0) {
+        const double f = std::max(0.0, wn - h_over_I * M) / wn;
+        w[0] *= f;
+        w[1] *= f;
+        w[2] *= f;
+      }
     }
   }
 }

@@ -156,8 +156,12 @@ double Simulation::kick_and_drift() {
 #pragma omp parallel for schedule(static) reduction(max : max_sq) if (n >= kMinParticlesPerThreadedLoop)
   for (std::size_t i = 0; i < n; ++i) {
     half_kick_one(p, i, kick);
-    p.x[i] += dt * p.v[i];
-    if (x0) max_sq = std::max(max_sq, (p.x[i] - x0[i]).squaredNorm());
+    Vec3& x = p.x[i];
+    const Vec3& v = p.v[i];
+    x[0] += dt * v[0];
+    x[1] += dt * v[1];
+    x[2] += dt * v[2];
+    if (x0) max_sq = std::max(max_sq, (x - x0[i]).squaredNorm());
   }
   return aligned ? std::sqrt(max_sq) : std::numeric_limits<double>::infinity();
 }
@@ -222,6 +226,12 @@ double Simulation::contact_elastic_energy() {
            touch[c].overlap_m;
   }
   return e;
+}
+
+std::size_t Simulation::particles_bytes() const {
+  std::size_t total = 0;
+  particles_.for_each_array([&](const auto& a) { total += a.capacity() * sizeof(a[0]); });
+  return total;
 }
 
 std::size_t Simulation::bytes() const {

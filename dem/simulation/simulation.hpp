@@ -93,6 +93,8 @@ class Simulation {
   double contact_elastic_energy();
   /// Bytes held by neighbor list, wall candidates and force scratch (not the particle store).
   std::size_t bytes() const;
+  /// Bytes held by the particle store's arrays (capacity).
+  std::size_t particles_bytes() const;
 
  private:
   void rebuild_if_needed(double moved_m);

@@ -157,7 +157,8 @@ void mesh_contacts(const WallData& w, WallCandidate* run, std::size_t n, const V
 }  // namespace
 
 int WallSet::touches(Index i, const ParticleStore& p, WallTouch* out, int max_out) {
-  Impl& s = impl();
+  if (!impl_) return 0;  // no walls (called per particle per step: no out-of-line impl())
+  Impl& s = *impl_;
   if (!s.built || std::size_t(i) + 1 >= s.offsets.size()) return 0;
   assert(s.row_id[i] == p.id[i] && "wall candidates are stale: rebuild after a re-sort");
   const Vec3& x = p.x[i];

@@ -34,8 +34,10 @@ REFERENCE_SCATTER = {"hold_up_kg": 0.052, "exit_velocity_m_per_s": 0.033}
 
 
 def run(burden, case, work, extra):
+    # The reference code inserted in every step (it had no pour.insert_every_steps).
     cmd = [burden, "run", case, "--out", work, "--force",
-           "--set", f"simulation.end_time_s={END_TIME_S}", "--set", "simulation.threads=1"]
+           "--set", f"simulation.end_time_s={END_TIME_S}", "--set", "simulation.threads=1",
+           "--set", "pour.insert_every_steps=1"]
     for s in extra:
         cmd += ["--set", s]
     env = dict(os.environ, OMP_WAIT_POLICY="PASSIVE")
