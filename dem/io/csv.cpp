@@ -2,10 +2,13 @@
 
 #include <fmt/format.h>
 
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
 #include <stdexcept>
 
 #include "dem/core/types.hpp"
+#include "dem/io/atomic_file.hpp"
 
 namespace burden::dem {
 
@@ -19,12 +22,14 @@ CsvWriter::CsvWriter(const std::string& path, std::vector<CsvColumn> columns,
   const std::filesystem::path p(path);
   if (p.has_parent_path()) std::filesystem::create_directories(p.parent_path());
   out_.open(path, std::ios::trunc);
-  if (!out_) throw InputError(fmt::format("{}: cannot open for writing", path));
+  if (!out_)
+    throw WriteError(fmt::format("{}: cannot open for writing: {}", path, std::strerror(errno)));
   for (const auto& c : comments) out_ << "# " << c << '\n';
   for (std::size_t k = 0; k < columns_.size(); ++k)
     out_ << (k ? "," : "") << csv_header_cell(columns_[k]);
   out_ << '\n';
   out_.flush();
+  check_stream();
 }
 
 void CsvWriter::row(const std::vector<double>& values) {
@@ -39,6 +44,12 @@ void CsvWriter::row(const std::vector<double>& values) {
   }
   out_ << line << '\n';
   out_.flush();
+  check_stream();
+}
+
+void CsvWriter::check_stream() {
+  // The stream sets failbit when the file system refuses bytes (disk full, size limit).
+  if (!out_) throw WriteError(fmt::format("{}: write failed: {}", path_, std::strerror(errno)));
 }
 
 }  // namespace burden::dem

@@ -18,12 +18,14 @@ class CsvWriter {
   /// Creates the parent folders, truncates the file and writes comments and the header.
   CsvWriter(const std::string& path, std::vector<CsvColumn> columns,
             const std::vector<std::string>& comments = {});
-  /// Appends one row; throws std::invalid_argument when the column count differs.
+  /// Appends one row; throws std::invalid_argument when the column count differs, WriteError
+  /// when the file system refuses it.
   void row(const std::vector<double>& values);
   const std::string& path() const { return path_; }
   std::size_t columns() const { return columns_.size(); }
 
  private:
+  void check_stream();
   std::string path_;
   std::vector<CsvColumn> columns_;
   std::ofstream out_;
