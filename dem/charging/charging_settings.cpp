@@ -19,6 +19,9 @@ constexpr double kRegionDepthDiameters = 4.0;   // region depth in largest diame
 // The derived out-of-domain box reaches this many largest diameters beyond the throat and the
 // feeder pipe's top: a particle out there has left the furnace (through a gap or a bug).
 constexpr double kDomainMarginDiameters = 5.0;
+// The largest blast furnaces charge ~1e3 kg/s while a hopper discharges; ten times that is a
+// typo (1e300) or a unit mistake (t/h typed as kg/s is 3.6x smaller, not larger).
+constexpr double kMaxMassFlow_kg_per_s = 1e4;
 
 /// A [[materials]] entry that must be a wall material (chute liner, feeder pipe, throat).
 int wall_material(const CaseFile& cf, const std::string& name, const TomlContext& c,
@@ -92,6 +95,8 @@ void check_tilts(const toml::table& t, const TomlContext& c, const FurnaceGeomet
 void read_feed(const CaseFile& cf, ChargingSettings& s) {
   const TomlContext root = cf.context(), fc = root.child("feed");
   toml::table feed = require_table(cf.table, "feed", root);
+  if (feed.contains("mass_flow_kg_per_s"))
+    require_double_in(feed, "mass_flow_kg_per_s", 0.0, kMaxMassFlow_kg_per_s, fc);
   // Sizes first: the derived region's depth depends on the largest particle.
   const SizeSchedule sizes = SizeSchedule::from_toml(feed, fc);
   // Refused before step 0: a particle that cannot pass the feeder pipe or the chute.

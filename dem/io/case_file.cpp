@@ -12,6 +12,18 @@ namespace {
 constexpr double kUnbounded = std::numeric_limits<double>::max();
 constexpr double kDefaultGravityZ_m_per_s2 = -9.81;
 
+// Plausible ranges: generous bounds that no real case reaches but that catch a unit mistake or
+// a typed exponent (1e300) before it becomes a run of 0 or 1e300 steps.
+constexpr double kMaxEndTime_s = 1e5;        // 28 h of simulated charging; DEM runs minutes
+constexpr double kMinTimeStep_s = 1e-9;      // a 1 mm steel sphere's contact lasts ~1e-6 s
+constexpr double kMaxTimeStep_s = 1.0;       // the contact check refuses far less already
+constexpr double kMaxGravity_m_per_s2 = 1e3; // 100 g per component
+constexpr double kMaxSkin_m = 1.0;           // skins are a fraction of a diameter
+constexpr double kMaxSpeed_m_per_s = 1e3;    // charged burden moves at a few m/s
+constexpr double kMaxDensity_kg_per_m3 = 1e5;  // osmium, the densest element: 22 590
+constexpr double kMaxModulus_Pa = 1e13;        // diamond: 1.2e12
+constexpr double kMaxStiffness_N_per_m = 1e12; // a linear K_n is 1e3-1e8 in practice
+
 const std::vector<std::string>& simulation_keys() {
   static const std::vector<std::string> k{
       "end_time_s",         "time_step_s",           "gravity_m_per_s2",
@@ -87,23 +99,34 @@ SimulationSettings simulation_from_toml(const toml::table& s, const TomlContext&
                                         RunSettings& run) {
   reject_unknown_keys(s, simulation_keys(), c);
   SimulationSettings out;
-  run.end_time_s = require_double_in(s, "end_time_s", 0.0, kUnbounded, c);
+  run.end_time_s = require_double_in(s, "end_time_s", 0.0, kMaxEndTime_s, c);
   if (!(run.end_time_s > 0)) throw_input_error(c, "end_time_s", "a time > 0 s", "0");
-  out.time_step_s = get_double_in(s, "time_step_s", 0.0, 0.0, kUnbounded, c);
+  out.time_step_s = get_double_in(s, "time_step_s", 0.0, 0.0, kMaxTimeStep_s, c);
+  if (out.time_step_s != 0.0 && out.time_step_s < kMinTimeStep_s)
+    throw_input_error(c, "time_step_s",
+                      fmt::format("0 (automatic) or a step in [{:g}, {:g}] s", kMinTimeStep_s,
+                                  kMaxTimeStep_s),
+                      fmt::format("{:g} s", out.time_step_s));
   out.gravity_m_per_s2 =
       get_vec3(s, "gravity_m_per_s2", Vec3(0, 0, kDefaultGravityZ_m_per_s2), c);
-  out.skin_m = get_double_in(s, "skin_m", 0.0, 0.0, kUnbounded, c);
+  if (!(out.gravity_m_per_s2.cwiseAbs().maxCoeff() <= kMaxGravity_m_per_s2))
+    throw_input_error(c, "gravity_m_per_s2",
+                      fmt::format("components within +-{:g} m/s^2", kMaxGravity_m_per_s2),
+                      fmt::format("[{}, {}, {}]", out.gravity_m_per_s2.x(),
+                                  out.gravity_m_per_s2.y(), out.gravity_m_per_s2.z()));
+  out.skin_m = get_double_in(s, "skin_m", 0.0, 0.0, kMaxSkin_m, c);
   const long long threads = get_int(s, "threads", 0, c);
   if (threads < 0)
     throw_input_error(c, "threads", "an integer >= 0 (0: all cores)", std::to_string(threads));
   out.threads = static_cast<int>(threads);
   out.impact_velocity_m_per_s =
-      get_double_in(s, "impact_velocity_m_per_s", out.impact_velocity_m_per_s, 0.0, kUnbounded, c);
+      get_double_in(s, "impact_velocity_m_per_s", out.impact_velocity_m_per_s, 0.0, kMaxSpeed_m_per_s, c);
   const long long seed = get_int(s, "seed", 1, c);
   if (seed < 0) throw_input_error(c, "seed", "an integer >= 0", std::to_string(seed));
   run.seed = static_cast<std::uint64_t>(seed);
-  run.write_interval_s = get_double_in(s, "write_interval_s", 0.0, 0.0, kUnbounded, c);
-  run.checkpoint_interval_s = get_double_in(s, "checkpoint_interval_s", 0.0, 0.0, kUnbounded, c);
+  run.write_interval_s = get_double_in(s, "write_interval_s", 0.0, 0.0, kMaxEndTime_s, c);
+  run.checkpoint_interval_s =
+      get_double_in(s, "checkpoint_interval_s", 0.0, 0.0, kMaxEndTime_s, c);
   const long long every = get_int(s, "checkpoint_every_steps", 0, c);
   if (every < 0)
     throw_input_error(c, "checkpoint_every_steps", "an integer >= 0", std::to_string(every));
@@ -150,12 +173,14 @@ Material material_from_toml(const toml::table& t, const TomlContext& c) {
   m.name = require_string(t, "name", c);
   m.is_wall = get_bool(t, "is_wall", false, c);
   if (m.is_wall)
-    m.density_kg_per_m3 = get_double_in(t, "density_kg_per_m3", 0.0, 0.0, kUnbounded, c);
+    m.density_kg_per_m3 =
+        get_double_in(t, "density_kg_per_m3", 0.0, 0.0, kMaxDensity_kg_per_m3, c);
   else
-    m.density_kg_per_m3 = require_double_in(t, "density_kg_per_m3", 0.0, kUnbounded, c);
+    m.density_kg_per_m3 =
+        require_double_in(t, "density_kg_per_m3", 0.0, kMaxDensity_kg_per_m3, c);
   if (!m.is_wall && !(m.density_kg_per_m3 > 0))
     throw_input_error(c, "density_kg_per_m3", "a density > 0 kg/m^3", "0");
-  m.youngs_modulus_Pa = require_double_in(t, "youngs_modulus_Pa", 0.0, kUnbounded, c);
+  m.youngs_modulus_Pa = require_double_in(t, "youngs_modulus_Pa", 0.0, kMaxModulus_Pa, c);
   if (!(m.youngs_modulus_Pa > 0))
     throw_input_error(c, "youngs_modulus_Pa", "a modulus > 0 Pa", "0");
   // A softened modulus buys a larger time step but changes the physics: the case must say it.
@@ -184,7 +209,8 @@ ContactSettings contact_from_toml(const toml::table* t, const TomlContext& c) {
   s.tangential = get_string(*t, "tangential", s.tangential, c);
   s.rolling = get_string(*t, "rolling", s.rolling, c);
   s.normal_stiffness_N_per_m =
-      get_double(*t, "normal_stiffness_N_per_m", s.normal_stiffness_N_per_m, c);
+      get_double_in(*t, "normal_stiffness_N_per_m", s.normal_stiffness_N_per_m, 0.0,
+                    kMaxStiffness_N_per_m, c);
   s.tangential_stiffness_ratio =
       get_double(*t, "tangential_stiffness_ratio", s.tangential_stiffness_ratio, c);
   s.tangential_damping_ratio =

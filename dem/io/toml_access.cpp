@@ -3,6 +3,8 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 #include <filesystem>
 #include <sstream>
 
@@ -34,6 +36,16 @@ std::optional<double> as_number(const toml::node& n) {
 }
 }  // namespace
 
+std::string describe_range(double lo, double hi) {
+  // An open end is no bound at all: "[0, inf]" or "[0, 1.79769e+308]" tells the user nothing.
+  const bool open_lo = !(lo > std::numeric_limits<double>::lowest());
+  const bool open_hi = !(hi < std::numeric_limits<double>::max());
+  if (open_lo && open_hi) return "a finite number";
+  if (open_hi) return fmt::format("a finite number >= {:g}", lo);
+  if (open_lo) return fmt::format("a number <= {:g}", hi);
+  return fmt::format("a number in [{:g}, {:g}]", lo, hi);
+}
+
 std::string TomlContext::where(const std::string& key) const {
   const std::string full = path.empty() ? key : path + "." + key;
   return fmt::format("{}: key '{}'", file, full);
@@ -49,6 +61,9 @@ double require_double(const toml::table& t, const std::string& key, const TomlCo
   if (!n) throw_input_error(c, key, "a number", "nothing (the key is missing)");
   auto v = as_number(*n);
   if (!v) throw_input_error(c, key, "a number", shown(*n));
+  // TOML admits inf and nan; no case-file quantity is infinite, and a range check with
+  // comparisons would let nan through.
+  if (!std::isfinite(*v)) throw_input_error(c, key, "a finite number", fmt::format("{}", *v));
   return *v;
 }
 
@@ -60,8 +75,7 @@ double get_double(const toml::table& t, const std::string& key, double fallback,
 double require_double_in(const toml::table& t, const std::string& key, double lo, double hi,
                          const TomlContext& c) {
   const double v = require_double(t, key, c);
-  if (!(v >= lo && v <= hi))
-    throw_input_error(c, key, fmt::format("a number in [{}, {}]", lo, hi), fmt::format("{}", v));
+  if (!(v >= lo && v <= hi)) throw_input_error(c, key, describe_range(lo, hi), fmt::format("{}", v));
   return v;
 }
 
@@ -121,7 +135,7 @@ Vec3 require_vec3(const toml::table& t, const std::string& key, const TomlContex
   Vec3 v;
   for (int k = 0; k < 3; ++k) {
     auto x = as_number(*a->get(k));
-    if (!x) throw_input_error(c, key, "an array of 3 numbers", shown(*n));
+    if (!x || !std::isfinite(*x)) throw_input_error(c, key, "an array of 3 finite numbers", shown(*n));
     v[k] = *x;
   }
   return v;
@@ -141,7 +155,7 @@ std::vector<double> get_doubles(const toml::table& t, const std::string& key,
   if (!a) throw_input_error(c, key, "an array of numbers", shown(*n));
   for (const auto& e : *a) {
     auto x = as_number(e);
-    if (!x) throw_input_error(c, key, "an array of numbers", shown(*n));
+    if (!x || !std::isfinite(*x)) throw_input_error(c, key, "an array of finite numbers", shown(*n));
     out.push_back(*x);
   }
   return out;

@@ -25,6 +25,10 @@ struct TomlContext {
 [[noreturn]] void throw_input_error(const TomlContext& c, const std::string& key,
                                     const std::string& expected, const std::string& found);
 
+/// "a number in [lo, hi]", or "a finite number >= lo" when hi is unbounded (max or inf).
+std::string describe_range(double lo, double hi);
+
+/// A number (integer or float); inf and nan are refused.
 double require_double(const toml::table& t, const std::string& key, const TomlContext& c);
 double get_double(const toml::table& t, const std::string& key, double fallback,
                   const TomlContext& c);

@@ -3,6 +3,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <limits>
 
 #include "dem/io/case_file.hpp"
 #include "dem/io/case_pour.hpp"
@@ -281,4 +282,28 @@ max = 0.2
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("pour.sizes"), std::string::npos) << e.what();
   }
+}
+
+TEST(CaseFile, InfiniteAndAbsurdValuesAreRefusedWithFiniteRanges) {
+  // Issue 9, item 3: TOML's inf and nan, and typed exponents, stop with a finite range.
+  const std::vector<std::pair<std::string, std::string>> bad{
+      {"simulation.end_time_s=inf", "finite"},
+      {"simulation.end_time_s=nan", "finite"},
+      {"simulation.end_time_s=1e300", "simulation.end_time_s"},
+      {"simulation.time_step_s=1e-300", "simulation.time_step_s"},
+      {"simulation.skin_m=inf", "simulation.skin_m"},
+      {"simulation.gravity_m_per_s2=[0, 0, -1e300]", "simulation.gravity_m_per_s2"},
+      {"materials[0].density_kg_per_m3=1e300", "density_kg_per_m3"},
+      {"materials[0].youngs_modulus_Pa=inf", "youngs_modulus_Pa"},
+      {"contact.normal_stiffness_N_per_m=1e300", "normal_stiffness_N_per_m"},
+  };
+  for (const auto& [set, key] : bad) {
+    const std::string m = error_of(kBase, {set});
+    EXPECT_NE(m.find(key), std::string::npos) << set << ": " << m;
+    EXPECT_EQ(m.find("inf]"), std::string::npos) << set << ": " << m;
+    EXPECT_EQ(m.find("e+308"), std::string::npos) << set << ": " << m;
+  }
+  // An unbounded range is said as such, not as [0, inf].
+  EXPECT_EQ(describe_range(0.0, std::numeric_limits<double>::infinity()), "a finite number >= 0");
+  EXPECT_EQ(describe_range(0.0, 1e4), "a number in [0, 10000]");
 }
