@@ -10,6 +10,7 @@
 #include <fstream>
 #include <map>
 #include <numeric>
+#include <set>
 #include <sstream>
 
 namespace burden::dem {
@@ -17,6 +18,10 @@ namespace burden::dem {
 namespace {
 
 constexpr double kMetresPerMillimetre = 1e-3;
+// Burden particles (sinter, pellets, coke, the fines in Table 2) are millimetres to centimetres;
+// a diameter below 1 mm is far more often a value in metres typed into a *_mm key, which
+// multiplies the particle count by 1e9 per factor 1e3.
+constexpr double kSmallestPlausibleDiameter_mm = 1.0;
 // Slack for the decimal round-off of a sum such as 0.142*3 + 0.115*5 = 1.001 exactly on paper.
 constexpr double kSumRoundOff = 1e-12;
 
@@ -45,6 +50,19 @@ bool parse_number(const std::string& s, double& out) {
     return false;
   }
   return used == s.size() && std::isfinite(out);
+}
+
+/// The warning of a probable unit mistake; the particle-count check before step 0 refuses the
+/// case when the count it implies cannot fit the machine.
+void warn_below_one_millimetre(const std::string& source, const std::vector<double>& d_mm) {
+  static std::set<std::string> warned;  // the feed's sizes are read more than once
+  for (double d : d_mm)
+    if (d > 0 && d < kSmallestPlausibleDiameter_mm && warned.insert(source).second) {
+      spdlog::warn("{}: a diameter of {:g} mm is below {:g} mm — did you mean metres? (the "
+                   "values are millimetres: 15 mm is 15.0, not 0.015)",
+                   source, d, kSmallestPlausibleDiameter_mm);
+      return;
+    }
 }
 
 }  // namespace
@@ -166,13 +184,15 @@ SizeDistribution SizeDistribution::from_csv(const std::string& path) {
       throw InputError(fmt::format(
           "{}:{}: column count_in_report: expected a whole number >= 0 or nothing, found '{}'",
           path, line_no, cells[col_n]));
-    d.push_back(dv * kMetresPerMillimetre);
+    d.push_back(dv);
     w.push_back(wv);
     n.push_back(static_cast<long long>(nv));
   }
   if (col_d < 0)
     throw InputError(fmt::format("{}: expected a header line and size classes, found nothing",
                                  path));
+  warn_below_one_millimetre(path, d);
+  for (double& x : d) x *= kMetresPerMillimetre;
   return SizeDistribution(std::move(d), std::move(w), path, std::move(n));
 }
 
@@ -193,6 +213,7 @@ SizeDistribution SizeDistribution::from_toml(const toml::table& t, const TomlCon
   }
   std::vector<double> d = get_doubles(t, "diameters_mm", c);
   const std::vector<double> w = get_doubles(t, "mass_fractions", c);
+  warn_below_one_millimetre(c.where("diameters_mm"), d);
   for (double& x : d) x *= kMetresPerMillimetre;
   return SizeDistribution(std::move(d), w, c.where("diameters_mm/mass_fractions"));
 }

@@ -1,5 +1,6 @@
 // STL reading and writing (read_stl, write_stl_ascii of triangle_mesh.hpp).
 #include <fmt/format.h>
+#include <spdlog/spdlog.h>
 
 #include <cmath>
 #include <cstdint>
@@ -161,9 +162,13 @@ TriangleMesh read_stl(const std::string& path, double scale) {
 
   TriangleMesh mesh = binary ? parse_binary(path, data, scale) : parse_ascii(path, data, scale);
   if (mesh.triangles.empty()) fail(path, "the file holds zero triangles");
+  const std::size_t read = mesh.triangles.size();
   mesh.finalize();
   if (mesh.triangles.empty())
     fail(path, "every triangle is degenerate (zero area after welding coincident vertices)");
+  if (const std::size_t dropped = read - mesh.triangles.size(); dropped > 0)
+    spdlog::warn("STL file '{}': {} of {} triangles are degenerate (zero area after welding "
+                 "coincident vertices) and were dropped", path, dropped, read);
   return mesh;
 }
 
