@@ -5,7 +5,8 @@ file(GLOB_RECURSE BURDEN_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_D
 foreach(src ${BURDEN_TEST_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE burden_dem GTest::gtest GTest::gtest_main)
+  # burden_app (case assembly, run support) includes burden_dem.
+  target_link_libraries(${name} PRIVATE burden_app GTest::gtest GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE BURDEN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                              BURDEN_BINARY_DIR="${PROJECT_BINARY_DIR}")
   # ctest runs two executables at once on two cores: threads must sleep, not spin, while waiting.

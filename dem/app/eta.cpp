@@ -1,0 +1,134 @@
+#include "dem/app/eta.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace burden::app {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+// Sub-intervals of the integral of the projected particle count over the remaining time.
+constexpr int kProjectionIntervals = 256;
+// The two-parameter cost fit needs steps and particle-steps that are not (nearly) proportional:
+// below this relative determinant (correlation^2 above 0.99) the per-step constant a is left
+// out and the wall time taken as proportional to the particle-steps.
+constexpr double kMinRelativeDeterminant = 1e-2;
+constexpr double kLongestShown_s = 100.0 * 86400.0;
+
+}  // namespace
+
+EtaEstimator::EtaEstimator(double end_time_s, double expected_inserted, double window_s)
+    : end_s_(end_time_s), expected_inserted_(expected_inserted), window_s_(window_s) {}
+
+void EtaEstimator::add(const ProgressSample& s) {
+  window_.push_back(s);
+  while (window_.size() > 2 && s.wall_s - window_.front().wall_s > window_s_) window_.pop_front();
+  if (!inserting_seen_ && s.inserted > 0) {
+    inserting_seen_ = true;
+    first_inserting_ = s;
+  }
+  inserted_history_.emplace_back(s.sim_s, s.inserted);
+  fit_cost();
+  fit_flow();
+}
+
+void EtaEstimator::fit_cost() {
+  // Least squares of dw = a dn + b dp over consecutive samples (n steps, p particle-steps).
+  double snn = 0, snp = 0, spp = 0, snw = 0, spw = 0, sw = 0, sn = 0, sp = 0;
+  for (std::size_t k = 1; k < window_.size(); ++k) {
+    const double dn = window_[k].steps - window_[k - 1].steps;
+    const double dp = window_[k].particle_steps - window_[k - 1].particle_steps;
+    const double dw = window_[k].wall_s - window_[k - 1].wall_s;
+    snn += dn * dn, snp += dn * dp, spp += dp * dp, snw += dn * dw, spw += dp * dw;
+    sw += dw, sn += dn, sp += dp;
+  }
+  const double det = snn * spp - snp * snp;
+  if (det > kMinRelativeDeterminant * snn * spp) {
+    const double a = (snw * spp - spw * snp) / det, b = (spw * snn - snw * snp) / det;
+    if (a >= 0 && b >= 0) {
+      a_ = a, b_ = b;
+      return;
+    }
+  }
+  a_ = sp > 0 ? 0.0 : (sn > 0 ? sw / sn : 0.0);
+  b_ = sp > 0 ? sw / sp : 0.0;
+}
+
+void EtaEstimator::fit_flow() {
+  const ProgressSample &front = window_.front(), &back = window_.back();
+  const double dsim = back.sim_s - front.sim_s, dsteps = back.steps - front.steps;
+  dt_ = dsteps > 0 ? dsim / dsteps : 0.0;
+  rate_in_ = dsim > 0 ? std::max(0.0, back.inserted - front.inserted) / dsim : 0.0;
+  residence_s_ = -1.0;
+  if (back.deleted <= 0 || inserted_history_.empty()) return;
+  // First in, first out: the particles gone are the first `deleted` inserted, so the residence
+  // time is how long ago the inserted count passed today's deleted count.
+  const auto it = std::lower_bound(
+      inserted_history_.begin(), inserted_history_.end(), back.deleted,
+      [](const std::pair<double, double>& h, double n) { return h.second < n; });
+  double t_passed = first_inserting_.sim_s;
+  if (it != inserted_history_.end() && it != inserted_history_.begin()) {
+    const auto& [t1, n1] = *it;
+    const auto& [t0, n0] = *(it - 1);
+    t_passed = n1 > n0 ? t0 + (back.deleted - n0) / (n1 - n0) * (t1 - t0) : t1;
+  } else if (it != inserted_history_.end()) {
+    t_passed = it->first;
+  }
+  residence_s_ = std::max(0.0, back.sim_s - t_passed);
+}
+
+double EtaEstimator::inserted_at(double t_s) const {
+  const ProgressSample& now = window_.back();
+  if (t_s >= now.sim_s) {
+    double projected = now.inserted + rate_in_ * (t_s - now.sim_s);
+    if (expected_inserted_ > 0) projected = std::min(projected, std::max(expected_inserted_, now.inserted));
+    return projected;
+  }
+  const auto it = std::lower_bound(
+      inserted_history_.begin(), inserted_history_.end(), t_s,
+      [](const std::pair<double, double>& h, double t) { return h.first < t; });
+  if (it == inserted_history_.begin()) return it->second;
+  if (it == inserted_history_.end()) return now.inserted;
+  const auto& [t1, n1] = *it;
+  const auto& [t0, n0] = *(it - 1);
+  return t1 > t0 ? n0 + (t_s - t0) / (t1 - t0) * (n1 - n0) : n1;
+}
+
+double EtaEstimator::projected_particles(double t_s) const {
+  if (window_.empty()) return 0.0;
+  const ProgressSample& now = window_.back();
+  const double in_system = now.inserted - now.deleted;
+  if (residence_s_ < 0) return in_system + inserted_at(t_s) - now.inserted;
+  // What is in the system at t: inserted during the last residence time.
+  const double gone = std::max(now.deleted, inserted_at(t_s - residence_s_));
+  return std::max(0.0, inserted_at(t_s) - gone);
+}
+
+double EtaEstimator::eta_s() const {
+  if (window_.size() < 2 || !(dt_ > 0)) return kInf;
+  const double t0 = window_.back().sim_s, left = end_s_ - t0;
+  if (!(left > 0)) return 0.0;
+  double integral = 0.0;  // ∫ N dt over the remaining simulated time, trapezoid rule
+  const double h = left / kProjectionIntervals;
+  double previous = projected_particles(t0);
+  for (int k = 1; k <= kProjectionIntervals; ++k) {
+    const double n = projected_particles(t0 + k * h);
+    integral += 0.5 * (previous + n) * h;
+    previous = n;
+  }
+  return a_ * left / dt_ + b_ * integral / dt_;
+}
+
+std::string format_duration(double s) {
+  if (!std::isfinite(s) || s < 0) return "?";
+  if (s > kLongestShown_s) return "more than 100 days";
+  if (s < 60) return fmt::format("{:.0f} s", s);
+  if (s < 3600) return fmt::format("{:.0f} min {:02.0f} s", std::floor(s / 60), std::fmod(s, 60));
+  return fmt::format("{:.0f} h {:02.0f} min", std::floor(s / 3600), std::fmod(s, 3600) / 60);
+}
+
+}  // namespace burden::app

@@ -1,0 +1,61 @@
+#pragma once
+// The time a run has left, for its progress line. The cost model: the wall time of a step is
+// a + b N (N particles in the system), a and b fitted to the last ~20 s of wall time. The
+// particle count is projected to the end time from the run's own counters: particles arrive
+// at the recent insertion rate until the case's total is inserted; once the first particles
+// have left (stock line, domain box), they leave first-in first-out after the residence time
+// the counts imply, so N levels off at (insertion rate x residence time). Before any particle
+// has left, N keeps growing at the insertion rate. Extrapolating simulated time per wall time
+// instead under-estimates a run that is still filling by a factor of several.
+#include <deque>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace burden::app {
+
+/// One progress sample: times, and the run's counters at that time.
+struct ProgressSample {
+  double wall_s = 0.0;
+  double sim_s = 0.0;
+  double steps = 0.0;
+  double particle_steps = 0.0;  // Σ over the steps of the particles in the system
+  double inserted = 0.0;
+  double deleted = 0.0;
+};
+
+class EtaEstimator {
+ public:
+  /// expected_inserted: the particles the case inserts in all (0: unknown, no limit).
+  EtaEstimator(double end_time_s, double expected_inserted, double window_s = 20.0);
+  void add(const ProgressSample& s);
+  /// Wall seconds left (infinity until two samples with progress exist).
+  double eta_s() const;
+  /// Projected particles in the system at simulated time t >= the last sample's.
+  double projected_particles(double t_s) const;
+  /// Fitted wall seconds per step (a) and per particle-step (b).
+  double seconds_per_step() const { return a_; }
+  double seconds_per_particle_step() const { return b_; }
+
+ private:
+  void fit_cost();
+  void fit_flow();
+
+  double end_s_, expected_inserted_, window_s_;
+  std::deque<ProgressSample> window_;
+  ProgressSample first_inserting_{};  // the first sample with particles inserted
+  bool inserting_seen_ = false;
+  double a_ = 0.0, b_ = 0.0;            // cost model
+  double rate_in_ = 0.0;                // particles per simulated second, recent
+  double residence_s_ = -1.0;           // < 0: no particle has left yet
+  double dt_ = 0.0;                     // simulated seconds per step, recent
+  std::vector<std::pair<double, double>> inserted_history_;  // (simulated s, inserted)
+
+  /// Inserted count at simulated time t: recorded up to the last sample, projected after.
+  double inserted_at(double t_s) const;
+};
+
+/// "42 s", "3 min 05 s", "2 h 10 min", "more than 100 days".
+std::string format_duration(double seconds);
+
+}  // namespace burden::app

@@ -1,0 +1,107 @@
+// The progress line's ETA on synthetic runs: the cost model a + b N per step, and the particle
+// count projected while it still grows (no sink yet), levels off (first in, first out), or
+// stays constant. Each synthetic run is stepped exactly, so the true time left is known.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+
+#include "dem/app/eta.hpp"
+
+using namespace burden::app;
+
+namespace {
+
+/// A run of `steps` steps of dt; at step k, inserted(t) and deleted(t) particles; a step costs
+/// a + b N of wall time. Feeds the estimator a sample every `every_s` of wall time up to
+/// `until_s` of simulated time and returns its ETA there with the true time left.
+struct Synthetic {
+  double dt = 1e-3, end_s = 10.0, a = 0.0, b = 1e-6, every_s = 2.0;
+  std::function<double(double)> inserted, deleted = [](double) { return 0.0; };
+
+  std::pair<double, double> eta_at(EtaEstimator& eta, double until_s) const {
+    double wall = 0.0, particle_steps = 0.0, next_sample = 0.0, eta_there = NAN;
+    double wall_there = 0.0;
+    const long long steps = std::llround(end_s / dt);
+    for (long long k = 1; k <= steps; ++k) {
+      const double t = k * dt;
+      const double n = inserted(t) - deleted(t);
+      wall += a + b * n;
+      particle_steps += n;
+      if (t <= until_s + 0.5 * dt && wall >= next_sample) {
+        eta.add({wall, t, double(k), particle_steps, inserted(t), deleted(t)});
+        next_sample = wall + every_s;
+        eta_there = eta.eta_s();
+        wall_there = wall;
+      }
+    }
+    return {eta_there, wall - wall_there};
+  }
+};
+
+}  // namespace
+
+TEST(Eta, ConstantParticleCountIsExact) {
+  Synthetic run;
+  run.inserted = [](double) { return 20000.0; };
+  EtaEstimator eta(run.end_s, 20000.0);
+  const auto [estimate, truth] = run.eta_at(eta, 3.0);
+  EXPECT_NEAR(estimate, truth, 0.01 * truth);
+}
+
+TEST(Eta, GrowingCountWithoutSinkIsProjected) {
+  // A pour or a feed whose stream has not reached a sink yet: N = r t up to the end.
+  Synthetic run;
+  const double rate = 5000.0;  // particles per simulated second
+  run.inserted = [rate](double t) { return rate * t; };
+  EtaEstimator eta(run.end_s, rate * run.end_s);
+  const auto [estimate, truth] = run.eta_at(eta, 2.0);
+  EXPECT_NEAR(estimate, truth, 0.03 * truth);
+  // What extrapolating simulated time per wall time would say, for comparison: the recent rate
+  // is ~N(2 s)-particle steps, the rest of the run costs ~(N(2 s)+N(10 s))/2 on average.
+  const double naive_fraction = (2.0 * rate) / (0.5 * (2.0 * rate + 10.0 * rate));
+  EXPECT_LT(naive_fraction, 0.5);  // the old ETA was off by more than a factor of two here
+}
+
+TEST(Eta, CountLevelsOffOnceParticlesLeaveFirstInFirstOut) {
+  // A charging run: fed at a constant rate, each particle leaves 1.5 s after it entered.
+  Synthetic run;
+  const double rate = 4000.0, residence = 1.5;
+  run.inserted = [rate](double t) { return rate * t; };
+  run.deleted = [rate, residence](double t) { return rate * std::max(0.0, t - residence); };
+  EtaEstimator eta(run.end_s, rate * run.end_s);
+  const auto [estimate, truth] = run.eta_at(eta, 2.5);
+  EXPECT_NEAR(estimate, truth, 0.03 * truth);
+  EXPECT_NEAR(eta.projected_particles(8.0), rate * residence, 0.03 * rate * residence);
+}
+
+TEST(Eta, FeedThatStopsEmptiesTheSystem) {
+  // The charging matrix ends the feed at 6 s; the last particles leave 1 s later.
+  Synthetic run;
+  const double rate = 3000.0, residence = 1.0, stop = 6.0;
+  run.inserted = [=](double t) { return rate * std::min(t, stop); };
+  run.deleted = [=](double t) { return rate * std::clamp(t - residence, 0.0, stop); };
+  EtaEstimator eta(run.end_s, rate * stop);
+  const auto [estimate, truth] = run.eta_at(eta, 3.0);
+  EXPECT_NEAR(estimate, truth, 0.05 * truth);
+  EXPECT_NEAR(eta.projected_particles(9.0), 0.0, 1.0);
+}
+
+TEST(Eta, PerStepOverheadIsFitted) {
+  Synthetic run;
+  run.a = 2e-4;  // walls, chute mesh: per step, whatever the particle count
+  run.inserted = [](double t) { return 1000.0 + 3000.0 * t; };
+  EtaEstimator eta(run.end_s, 0.0);
+  const auto [estimate, truth] = run.eta_at(eta, 3.0);
+  EXPECT_NEAR(eta.seconds_per_step(), run.a, 0.05 * run.a);
+  EXPECT_NEAR(eta.seconds_per_particle_step(), run.b, 0.05 * run.b);
+  EXPECT_NEAR(estimate, truth, 0.03 * truth);
+}
+
+TEST(Eta, DurationsStayReadable) {
+  EXPECT_EQ(format_duration(42.0), "42 s");
+  EXPECT_EQ(format_duration(185.0), "3 min 05 s");
+  EXPECT_EQ(format_duration(7800.0), "2 h 10 min");
+  EXPECT_EQ(format_duration(1e300), "more than 100 days");
+  EXPECT_EQ(format_duration(NAN), "?");
+}
