@@ -6,11 +6,15 @@
 
 #include "dem/app/assemble.hpp"
 #include "dem/app/commands.hpp"
+#include "dem/app/run_limits.hpp"
 
 namespace burden::app {
 
 int check_command(const std::string& case_path, const std::vector<std::string>& overrides) {
   AssembledCase a = assemble_case(case_path, overrides);
+  // The same refusals as `burden run`, so that OK means the run can start.
+  check_particles_fit(a, usable_memory_bytes());
+  check_steps(a);
   const CaseFile& cf = a.cf;
   const Simulation& sim = *a.sim;
   fmt::print("case: {}\n", cf.file.string());

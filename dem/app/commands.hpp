@@ -1,6 +1,10 @@
 #pragma once
-// The `burden` sub-commands. Exit codes: 0 done, 2 bad input (the message names file and key),
-// 130 interrupted by Ctrl-C (after writing summary, snapshot and checkpoint), 1 anything else.
+// The `burden` sub-commands and their exit codes (docs/errors.md has the table):
+//   0 done, 1 an internal error, 2 bad input (the message names file and key; also a bad
+//   command line), 3 out of memory, 4 a file could not be written (disk full, size limit,
+//   read-only folder: the message names the file and the reason), 5 the run folder is locked
+//   by another `burden run`, 128 + N stopped by signal N after writing summary, snapshot and
+//   checkpoint: 129 SIGHUP, 130 SIGINT (Ctrl-C), 143 SIGTERM.
 #include <string>
 #include <vector>
 
@@ -9,6 +13,9 @@ namespace burden::app {
 constexpr int kExitOk = 0;
 constexpr int kExitFailure = 1;
 constexpr int kExitInputError = 2;
+constexpr int kExitOutOfMemory = 3;
+constexpr int kExitWriteFailed = 4;
+constexpr int kExitRunFolderBusy = 5;
 constexpr int kExitInterrupted = 130;  // 128 + SIGINT, the shell convention
 
 struct RunOptions {
@@ -22,10 +29,5 @@ int run_command(const RunOptions& options);
 int check_command(const std::string& case_path, const std::vector<std::string>& overrides);
 /// verb "report" (args: RUN... [--out DIR] ...) or "compare" (RUN_A RUN_B [--out DIR]).
 int report_command(const std::string& verb, const std::vector<std::string>& args);
-
-/// Copies the case folder of `case_path` (minus earlier outputs) into out_dir and returns the
-/// case file path there. Refuses a non-empty out_dir unless force.
-std::string prepare_output_folder(const std::string& case_path, const std::string& out_dir,
-                                  bool force);
 
 }  // namespace burden::app

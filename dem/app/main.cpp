@@ -4,10 +4,49 @@
 
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <functional>
+#include <new>
 
 #include "dem/app/commands.hpp"
+#include "dem/app/run_folder.hpp"
+#include "dem/app/run_limits.hpp"
 #include "dem/app/version.hpp"
 #include "dem/core/types.hpp"
+#include "dem/io/atomic_file.hpp"
+
+namespace {
+
+/// Every failure ends in one of the documented exit codes (commands.hpp), with the log flushed;
+/// nothing escapes as an abort.
+int run_guarded(const std::function<int()>& command) {
+  using namespace burden::app;
+  int code = kExitFailure;
+  try {
+    code = command();
+  } catch (const burden::dem::InputError& e) {
+    spdlog::error("{}", e.what());
+    code = kExitInputError;
+  } catch (const burden::dem::WriteError& e) {
+    spdlog::error("{}", e.what());
+    code = kExitWriteFailed;
+  } catch (const RunFolderBusy& e) {
+    spdlog::error("{}", e.what());
+    code = kExitRunFolderBusy;
+  } catch (const OutOfMemoryError& e) {
+    spdlog::error("{}", e.what());
+    code = kExitOutOfMemory;
+  } catch (const std::bad_alloc&) {
+    spdlog::error("out of memory (std::bad_alloc) while setting up the case");
+    code = kExitOutOfMemory;
+  } catch (const std::exception& e) {
+    spdlog::critical("{}", e.what());
+    code = kExitFailure;
+  }
+  spdlog::default_logger()->flush();
+  return code;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   using namespace burden::app;
@@ -53,20 +92,17 @@ int main(int argc, char** argv) {
   try {
     cli.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return cli.exit(e);
+    // --help and --version exit 0; every bad command line is bad input (CLI11's own codes,
+    // 105-114, are not in burden's set).
+    const int cli_code = cli.exit(e);
+    return cli_code == 0 ? kExitOk : kExitInputError;
   }
 
-  try {
+  return run_guarded([&]() -> int {
     if (*run_cmd) return run_command(run);
     if (*check_cmd) return check_command(check_case, check_overrides);
     if (*report_cmd) return report_command("report", report_cmd->remaining());
     if (*compare_cmd) return report_command("compare", compare_cmd->remaining());
-  } catch (const burden::dem::InputError& e) {
-    spdlog::error("{}", e.what());
-    return kExitInputError;
-  } catch (const std::exception& e) {
-    spdlog::critical("{}", e.what());
     return kExitFailure;
-  }
-  return kExitFailure;
+  });
 }

@@ -1,19 +1,24 @@
-// `burden run`: the time loop with snapshots, summary, checkpoints, progress and Ctrl-C.
+// `burden run`: validate, prepare and lock the run folder, then the time loop with snapshots,
+// summary, checkpoints, progress, stop signals, and the failures a run can meet (a file that
+// cannot be written, memory running out), each with its status and exit code.
 #include <fmt/format.h>
 #include <spdlog/sinks/basic_file_sink.h>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <chrono>
-#include <cmath>
-#include <csignal>
-#include <deque>
 #include <filesystem>
+#include <new>
 
 #include "dem/app/assemble.hpp"
 #include "dem/app/case_summary.hpp"
 #include "dem/app/commands.hpp"
+#include "dem/app/eta.hpp"
+#include "dem/app/run_folder.hpp"
+#include "dem/app/run_limits.hpp"
 #include "dem/app/snapshots.hpp"
-#include "dem/app/version.hpp"
+#include "dem/app/stop_signals.hpp"
+#include "dem/io/atomic_file.hpp"
 #include "dem/io/checkpoint.hpp"
 #include "dem/io/json_summary.hpp"
 
@@ -24,52 +29,34 @@ namespace {
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
-constexpr double kProgressInterval_s = 2.0;   // wall time between progress lines
-constexpr double kThroughputWindow_s = 20.0;  // wall time the ETA's throughput looks back
+constexpr double kProgressInterval_s = 2.0;  // wall time between progress lines
 constexpr int kCheckpointsKept = 2;
-
-volatile std::sig_atomic_t g_interrupted = 0;
-
-extern "C" void on_sigint(int) {
-  g_interrupted = 1;
-  std::signal(SIGINT, SIG_DFL);  // a second Ctrl-C stops at once
-}
 
 double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-std::string format_duration(double s) {
-  if (!std::isfinite(s)) return "?";
-  if (s < 60) return fmt::format("{:.0f} s", s);
-  if (s < 3600) return fmt::format("{:.0f} min {:02.0f} s", std::floor(s / 60), std::fmod(s, 60));
-  return fmt::format("{:.0f} h {:02.0f} min", std::floor(s / 3600), std::fmod(s, 3600) / 60);
-}
-
-/// Progress and throughput: particle-steps per second overall, and the rate of simulated time
-/// over the last kThroughputWindow_s of wall time for the ETA.
+/// Progress line and throughput; the ETA comes from EtaEstimator (cost a + b N per step, the
+/// particle count projected from the insertion and removal so far).
 class Progress {
  public:
-  explicit Progress(double end_time_s) : end_(end_time_s), start_(Clock::now()), last_(start_) {}
-  void after_step(std::size_t particles) { particle_steps_ += static_cast<double>(particles); }
-  void maybe_print(double sim_time_s, std::size_t particles) {
+  Progress(double end_time_s, double expected_particles)
+      : end_(end_time_s), eta_(end_time_s, expected_particles), start_(Clock::now()),
+        last_(start_) {}
+  void after_step(std::size_t particles) {
+    particle_steps_ += static_cast<double>(particles);
+    steps_ += 1.0;
+  }
+  void maybe_print(const AssembledCase& a) {
     const auto now = Clock::now();
     if (std::chrono::duration<double>(now - last_).count() < kProgressInterval_s) return;
     last_ = now;
-    const double wall = seconds_since(start_);
-    samples_.push_back({wall, sim_time_s});
-    while (samples_.size() > 2 && wall - samples_.front().first > kThroughputWindow_s)
-      samples_.pop_front();
-    double eta = std::numeric_limits<double>::infinity();
-    if (samples_.size() >= 2) {
-      const double dw = samples_.back().first - samples_.front().first;
-      const double dt = samples_.back().second - samples_.front().second;
-      if (dt > 0) eta = (end_ - sim_time_s) * dw / dt;
-    } else if (sim_time_s > 0) {
-      eta = (end_ - sim_time_s) * wall / sim_time_s;
-    }
+    const Simulation& sim = *a.sim;
+    eta_.add({seconds_since(start_), sim.time(), steps_, particle_steps_,
+              static_cast<double>(a.inserted_count()), static_cast<double>(a.deleted_count())});
     spdlog::info("t = {:.4f} / {:.4f} s | {} particles | {:.3g} particle-steps/s | ETA {}",
-                 sim_time_s, end_, particles, particle_steps_per_s(), format_duration(eta));
+                 sim.time(), end_, sim.particles().size(), particle_steps_per_s(),
+                 format_duration(eta_.eta_s()));
   }
   double wall_s() const { return seconds_since(start_); }
   double particle_steps() const { return particle_steps_; }
@@ -80,9 +67,9 @@ class Progress {
 
  private:
   double end_;
+  EtaEstimator eta_;
   Clock::time_point start_, last_;
-  double particle_steps_ = 0.0;
-  std::deque<std::pair<double, double>> samples_;  // (wall s, simulated s)
+  double particle_steps_ = 0.0, steps_ = 0.0;
 };
 
 void fill_summary(RunSummary& s, AssembledCase& a, const Progress& progress,
@@ -122,72 +109,170 @@ void warn_unassembled_sections(const CaseFile& cf) {
                    cf.file.string(), s);
 }
 
-}  // namespace
-
-int run_command(const RunOptions& o) {
-  std::string case_path = o.case_path;
-  if (!o.out_dir.empty()) {
-    case_path = prepare_output_folder(o.case_path, o.out_dir, o.force);
-    spdlog::info("case copied to {}", o.out_dir);
+/// burden.log in the run folder, flushed line by line (a killed run keeps its log); removed
+/// from the logger when the run ends.
+class RunLog {
+ public:
+  explicit RunLog(const fs::path& file)
+      : sink_(std::make_shared<spdlog::sinks::basic_file_sink_mt>(file.string(), true)) {
+    spdlog::default_logger()->sinks().push_back(sink_);
+    spdlog::default_logger()->flush_on(spdlog::level::info);
   }
-  AssembledCase a = assemble_case(case_path, o.overrides);
-  a.case_name = case_file_path(o.case_path).parent_path().filename().string();
-  const fs::path root = a.cf.directory;
-  spdlog::default_logger()->sinks().push_back(
-      std::make_shared<spdlog::sinks::basic_file_sink_mt>((root / "burden.log").string(), true));
-  warn_unassembled_sections(a.cf);
+  ~RunLog() {
+    auto& sinks = spdlog::default_logger()->sinks();
+    sinks.erase(std::remove(sinks.begin(), sinks.end(), sink_), sinks.end());
+    sink_->flush();
+  }
+
+ private:
+  std::shared_ptr<spdlog::sinks::basic_file_sink_mt> sink_;
+};
+
+/// The cap on the particles in the system while running: what the memory allows at the
+/// estimate per particle. A run past it stops with status "failed" before std::bad_alloc.
+void check_capacity(const Simulation& sim, double capacity, double memory_bytes) {
+  const double n = static_cast<double>(sim.particles().size());
+  if (n <= capacity) return;
+  throw OutOfMemoryError(fmt::format(
+      "{:.0f} particles in the system at t = {:.4g} s, more than the {:.3g} that {} of memory "
+      "holds at ~{:.0f} B each; check the sizes, the feed rate and the sinks",
+      n, sim.time(), capacity, format_bytes(memory_bytes), kBytesPerParticleEstimate));
+}
+
+/// The instruments write their CSVs at the end; the case was validated long before, so a
+/// failure there is a failed write, not bad input.
+nlohmann::json finish_instruments(AssembledCase& a, const fs::path& root) {
+  if (!a.charging) return nlohmann::json();
+  try {
+    return a.charging->finish(root);
+  } catch (const InputError& e) {
+    throw WriteError(e.what());
+  }
+}
+
+/// A run that cannot go on: the reason in the log and in summary.json (status "failed"). On a
+/// full disk the atomic rewrite may find no room for its temporary; the summary is then
+/// overwritten in place (its own blocks are freed first). The last good snapshots, CSVs and
+/// checkpoints stay as they are.
+int record_failure(AssembledCase& a, RunSummary& summary, const Progress& progress,
+                   std::size_t snapshots, const std::string& reason, int exit_code) {
+  spdlog::error("run failed: {}", reason);
+  summary.set("error", reason);
+  summary.set("exit_code", exit_code);
+  try {
+    fill_summary(summary, a, progress, "failed", snapshots);
+  } catch (const WriteError&) {
+    try {
+      overwrite_file(summary.path(), summary.data().dump(2) + "\n");
+    } catch (const WriteError& e) {
+      spdlog::critical("summary.json not updated: {}", e.what());
+    }
+  } catch (const std::bad_alloc&) {
+    spdlog::critical("summary.json not updated: out of memory");
+  }
+  spdlog::default_logger()->flush();
+  return exit_code;
+}
+
+/// The time loop and its outputs. Returns the exit code; a write failure or running out of
+/// memory ends in status "failed" with the reason in summary.json.
+int run_loop(AssembledCase& a, RunFolder& folder) {
+  const fs::path root = folder.root();
   Simulation& sim = *a.sim;
   const RunSettings& run = a.cf.run;
   const double end_time_s = a.end_time_s();
+  const double memory_bytes = usable_memory_bytes();
+  const double capacity = particle_capacity(memory_bytes);
 
-  Snapshots snapshots(root / "VTK", a);
   RunSummary summary((root / "summary.json").string());
-  CheckpointSchedule checkpoints((root / "checkpoints").string(), run.checkpoint_every_steps,
-                                 run.checkpoint_interval_s, kCheckpointsKept);
-  const bool checkpointing = run.checkpoint_every_steps > 0 || run.checkpoint_interval_s > 0;
-  Progress progress(end_time_s);
-
-  g_interrupted = 0;
-  std::signal(SIGINT, on_sigint);
-  spdlog::info("running {} to t = {} s", a.cf.file.string(), end_time_s);
-  snapshots.write(sim);
-  fill_summary(summary, a, progress, "running", snapshots.count());
-  double next_write_s = run.write_interval_s > 0 ? run.write_interval_s : end_time_s;
-  bool written_now = true;
-  // Stop within half a step of the end time (t accumulates dt, so compare with a margin).
-  while (!g_interrupted) {
-    if (sim.initialised() && sim.time() + 0.5 * sim.time_step() >= end_time_s) break;
-    sim.step();
-    progress.after_step(sim.particles().size());
-    written_now = false;
-    if (sim.time() + 0.5 * sim.time_step() >= next_write_s) {
-      snapshots.write(sim);
-      fill_summary(summary, a, progress, "running", snapshots.count());
-      written_now = true;
-      while (next_write_s <= sim.time() + 0.5 * sim.time_step())
-        next_write_s += run.write_interval_s > 0 ? run.write_interval_s : end_time_s;
+  Progress progress(end_time_s, a.expected_particles());
+  std::size_t snapshot_count = 0;
+  try {
+    Snapshots snapshots(root / "VTK", a);
+    CheckpointSchedule checkpoints((root / "checkpoints").string(), run.checkpoint_every_steps,
+                                   run.checkpoint_interval_s, kCheckpointsKept);
+    const bool checkpointing = run.checkpoint_every_steps > 0 || run.checkpoint_interval_s > 0;
+    spdlog::info("running {} to t = {} s", a.cf.file.string(), end_time_s);
+    snapshots.write(sim);
+    snapshot_count = snapshots.count();
+    fill_summary(summary, a, progress, "running", snapshot_count);
+    double next_write_s = run.write_interval_s > 0 ? run.write_interval_s : end_time_s;
+    bool written_now = true;
+    // Stop within half a step of the end time (t accumulates dt, so compare with a margin).
+    while (!StopSignals::received()) {
+      if (sim.initialised() && sim.time() + 0.5 * sim.time_step() >= end_time_s) break;
+      sim.step();
+      check_capacity(sim, capacity, memory_bytes);
+      progress.after_step(sim.particles().size());
+      folder.commit();  // the new run has started: an earlier run's outputs can go
+      written_now = false;
+      if (sim.time() + 0.5 * sim.time_step() >= next_write_s) {
+        snapshots.write(sim);
+        snapshot_count = snapshots.count();
+        fill_summary(summary, a, progress, "running", snapshot_count);
+        written_now = true;
+        while (next_write_s <= sim.time() + 0.5 * sim.time_step())
+          next_write_s += run.write_interval_s > 0 ? run.write_interval_s : end_time_s;
+      }
+      if (checkpointing && checkpoints.due(sim.time(), sim.step_count()))
+        spdlog::debug("checkpoint {}", checkpoints.write(make_checkpoint(a)));
+      progress.maybe_print(a);
     }
-    if (checkpointing && checkpoints.due(sim.time(), sim.step_count()))
-      spdlog::debug("checkpoint {}", checkpoints.write(make_checkpoint(a)));
-    progress.maybe_print(sim.time(), sim.particles().size());
+    const int signal = StopSignals::received();
+    if (!written_now) snapshots.write(sim);
+    snapshot_count = snapshots.count();
+    if (signal || checkpointing) {
+      const std::string file = checkpoints.write(make_checkpoint(a));
+      spdlog::info("checkpoint written: {}", file);
+    }
+    // The instruments' CSVs are written whether the run completed or was interrupted: what was
+    // measured so far is kept.
+    const nlohmann::json pieces = finish_instruments(a, root);
+    if (signal) summary.set("stop_signal", StopSignals::name(signal));
+    fill_summary(summary, a, progress, signal ? "interrupted" : "completed", snapshot_count,
+                 pieces);
+    spdlog::info("{} at t = {:.4f} s after {} steps, {} particles, {:.3g} particle-steps/s; "
+                 "summary: {}",
+                 signal ? "interrupted (" + StopSignals::name(signal) + ")" : "done", sim.time(),
+                 sim.step_count(), sim.particles().size(), progress.particle_steps_per_s(),
+                 summary.path());
+    return signal ? StopSignals::exit_code(signal) : kExitOk;
+  } catch (const WriteError& e) {
+    return record_failure(a, summary, progress, snapshot_count, e.what(), kExitWriteFailed);
+  } catch (const fs::filesystem_error& e) {
+    return record_failure(a, summary, progress, snapshot_count,
+                          fmt::format("{}: {}", e.path1().string(), e.code().message()),
+                          kExitWriteFailed);
+  } catch (const OutOfMemoryError& e) {
+    return record_failure(a, summary, progress, snapshot_count, e.what(), kExitOutOfMemory);
+  } catch (const std::bad_alloc&) {
+    return record_failure(a, summary, progress, snapshot_count,
+                          fmt::format("out of memory with {} particles at t = {:.4g} s",
+                                      sim.particles().size(), sim.time()),
+                          kExitOutOfMemory);
   }
-  std::signal(SIGINT, SIG_DFL);
-  const bool interrupted = g_interrupted != 0;
-  if (!written_now) snapshots.write(sim);
-  if (interrupted || checkpointing) {
-    const std::string file = checkpoints.write(make_checkpoint(a));
-    spdlog::info("checkpoint written: {}", file);
+}
+
+}  // namespace
+
+int run_command(const RunOptions& o) {
+  StopSignals signals;
+  // Everything is validated on the source case before the run folder is touched: a refused
+  // input leaves --out (and an earlier run in it) as it was.
+  auto a = std::make_unique<AssembledCase>(assemble_case(o.case_path, o.overrides));
+  check_particles_fit(*a, usable_memory_bytes());
+  check_steps(*a);
+  const std::string case_name = case_file_path(o.case_path).parent_path().filename().string();
+  RunFolder folder(o.case_path, o.out_dir, o.force);
+  if (!o.out_dir.empty()) {
+    a.reset();  // one case in memory at a time
+    a = std::make_unique<AssembledCase>(assemble_case(folder.case_path(), o.overrides));
+    spdlog::info("case copied to {}", o.out_dir);
   }
-  // The instruments' CSVs are written whether the run completed or was interrupted: what was
-  // measured so far is kept.
-  const nlohmann::json pieces = a.charging ? a.charging->finish(root) : nlohmann::json();
-  fill_summary(summary, a, progress, interrupted ? "interrupted" : "completed", snapshots.count(),
-               pieces);
-  spdlog::info("{} at t = {:.4f} s after {} steps, {} particles, {:.3g} particle-steps/s; "
-               "summary: {}",
-               interrupted ? "interrupted" : "done", sim.time(), sim.step_count(),
-               sim.particles().size(), progress.particle_steps_per_s(), summary.path());
-  return interrupted ? kExitInterrupted : kExitOk;
+  a->case_name = case_name;
+  RunLog log(folder.root() / "burden.log");
+  warn_unassembled_sections(a->cf);
+  return run_loop(*a, folder);
 }
 
 }  // namespace burden::app

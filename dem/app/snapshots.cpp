@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include "dem/io/atomic_file.hpp"
+
 namespace burden::app {
 
 Snapshots::Snapshots(std::filesystem::path dir, const AssembledCase& a)
@@ -13,7 +15,7 @@ Snapshots::Snapshots(std::filesystem::path dir, const AssembledCase& a)
 void Snapshots::write(const Simulation& sim) {
   const std::string pname = fmt::format("particles_{}.vtp", sim.step_count());
   write_particles_vtp((dir_ / pname).string(), sim.particles());
-  particles_.add(sim.time(), pname);
+  add_or_remove(particles_, sim.time(), pname);
   if (case_.wall_display.empty()) return;
   // Meshes at their current pose: the wall set's world mesh, or the display mesh of a primitive
   // moved by the wall's pose.
@@ -31,7 +33,19 @@ void Snapshots::write(const Simulation& sim) {
   }
   const std::string wname = fmt::format("walls_{}.vtp", sim.step_count());
   write_walls_vtp((dir_ / wname).string(), surfaces);
-  walls_.add(sim.time(), wname);
+  add_or_remove(walls_, sim.time(), wname);
+}
+
+void Snapshots::add_or_remove(PvdCollection& pvd, double time_s, const std::string& file) {
+  try {
+    pvd.add(time_s, file);
+  } catch (const WriteError&) {
+    // The collection on disk still lists the snapshots before this one; a file it does not
+    // list would only take room (and look like a result) in a folder that has none to spare.
+    std::error_code ec;
+    std::filesystem::remove(dir_ / file, ec);
+    throw;
+  }
 }
 
 }  // namespace burden::app

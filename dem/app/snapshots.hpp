@@ -11,10 +11,14 @@ namespace burden::app {
 class Snapshots {
  public:
   Snapshots(std::filesystem::path dir, const AssembledCase& a);
+  /// Writes both files and lists them; throws WriteError (the failed file removed).
   void write(const Simulation& sim);
   std::size_t count() const { return particles_.size(); }
 
  private:
+  /// Lists `file` in the collection; if the collection cannot be rewritten, removes the file.
+  void add_or_remove(PvdCollection& pvd, double time_s, const std::string& file);
+
   std::filesystem::path dir_;
   const AssembledCase& case_;
   PvdCollection particles_, walls_;

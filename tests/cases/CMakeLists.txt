@@ -32,3 +32,13 @@ add_test(NAME charging_demo_run
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/charging_smoke.py ${BURDEN_EXE}
                  ${PROJECT_SOURCE_DIR}/cases/demo ${WORK}/charging)
 set_tests_properties(charging_demo_run PROPERTIES TIMEOUT 600 ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE")
+
+# Issue 9, "nothing lost, ever": refusals before step 0, signals, failed writes, the run-folder
+# lock, reruns (checker: reliability_smoke.py).
+foreach(mode unit_mistake zero_steps absurd out_untouched signals write_failure lock rerun cli stl)
+  add_test(NAME reliability_${mode}
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/reliability_smoke.py ${mode}
+                   ${BURDEN_EXE} ${DEMO} ${PROJECT_SOURCE_DIR}/cases/demo ${WORK}/reliability_${mode})
+  set_tests_properties(reliability_${mode} PROPERTIES TIMEOUT 300
+                       ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE")
+endforeach()
