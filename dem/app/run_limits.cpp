@@ -63,10 +63,12 @@ double particle_capacity(double memory_bytes) {
 double expected_peak_particles(const AssembledCase& a) {
   double peak = a.pour ? a.pour->settings().expected_count() : 0.0;
   if (a.charging) {
+    // estimated_particles() counts the feed over the charging matrix; the run may end sooner
+    // (--set simulation.end_time_s) or later.
+    const double window_s = a.charging->end_time_s();
     const double fed = a.charging->estimated_particles();
-    const double duration = a.end_time_s();
-    const double rate = duration > 0 ? fed / duration : fed;
-    peak += std::min(fed, rate * kResidenceBound_s);
+    const double rate = window_s > 0 ? fed / window_s : fed;
+    peak += rate * std::min(a.end_time_s(), kResidenceBound_s);
   }
   return peak;
 }
