@@ -8,6 +8,7 @@
 #include <new>
 
 #include "dem/app/commands.hpp"
+#include "dem/app/fatal_errors.hpp"
 #include "dem/app/run_folder.hpp"
 #include "dem/app/run_limits.hpp"
 #include "dem/app/version.hpp"
@@ -50,6 +51,7 @@ int run_guarded(const std::function<int()>& command) {
 
 int main(int argc, char** argv) {
   using namespace burden::app;
+  install_terminate_handler();
   // Logs and progress go to stderr; stdout carries only what a command prints as its result.
   auto logger = spdlog::stderr_color_mt("burden");
   spdlog::set_default_logger(logger);

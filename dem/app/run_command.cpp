@@ -14,6 +14,7 @@
 #include "dem/app/case_summary.hpp"
 #include "dem/app/commands.hpp"
 #include "dem/app/eta.hpp"
+#include "dem/app/fatal_errors.hpp"
 #include "dem/app/run_folder.hpp"
 #include "dem/app/run_limits.hpp"
 #include "dem/app/snapshots.hpp"
@@ -187,6 +188,9 @@ int run_loop(AssembledCase& a, RunFolder& folder) {
   RunSummary summary((root / "summary.json").string());
   Progress progress(end_time_s, a.expected_particles());
   std::size_t snapshot_count = 0;
+  const FailureHook hook([&](const std::string& reason, int code) {
+    record_failure(a, summary, progress, snapshot_count, reason, code);
+  });
   try {
     Snapshots snapshots(root / "VTK", a);
     CheckpointSchedule checkpoints((root / "checkpoints").string(), run.checkpoint_every_steps,

@@ -9,6 +9,7 @@
 #include <fstream>
 
 #include "dem/app/assemble.hpp"
+#include "dem/app/fatal_errors.hpp"
 #include "dem/app/run_folder.hpp"
 #include "dem/app/run_limits.hpp"
 #include "dem/app/stop_signals.hpp"
@@ -239,4 +240,23 @@ TEST(WriteFailure, CsvRowsThatCannotBeWrittenThrow) {
   burden::dem::CsvWriter csv((d / "t.csv").string(), {{"time", "s"}});
   FileSizeLimit limit(64);
   EXPECT_THROW(for (int k = 0; k < 100; ++k) csv.row({1.0 * k}), WriteError);
+}
+
+/// Throws std::bad_alloc in an OpenMP region with the handler and a hook installed (a function:
+/// a #pragma cannot stand inside a macro argument such as EXPECT_EXIT's).
+void bad_alloc_in_parallel_region() {
+  install_terminate_handler();
+  const FailureHook hook([](const std::string& reason, int code) {
+    std::fprintf(stderr, "recorded %d: %s\n", code, reason.c_str());
+  });
+#pragma omp parallel num_threads(2)
+  { throw std::bad_alloc(); }
+}
+
+TEST(FatalErrors, BadAllocInsideAParallelRegionIsRecordedAndExitsWithThree) {
+  // An exception may not leave an OpenMP region: it calls std::terminate, which used to abort
+  // (134) with summary.json left "running".
+  GTEST_FLAG_SET(death_test_style, "threadsafe");
+  EXPECT_EXIT(bad_alloc_in_parallel_region(), ::testing::ExitedWithCode(3),
+              "recorded 3: out of memory");
 }
