@@ -18,6 +18,10 @@ constexpr int kProjectionIntervals = 256;
 // out and the wall time taken as proportional to the particle-steps.
 constexpr double kMinRelativeDeterminant = 1e-2;
 constexpr double kLongestShown_s = 100.0 * 86400.0;
+// The first-in first-out plateau is trusted once particles leave at this fraction of the rate
+// they arrive: a few early strays (a particle bouncing out of the domain) would otherwise
+// imply a residence time far shorter than the stream's and a plateau already reached.
+constexpr double kEstablishedOutflowFraction = 0.5;
 
 }  // namespace
 
@@ -63,8 +67,13 @@ void EtaEstimator::fit_flow() {
   const double dsim = back.sim_s - front.sim_s, dsteps = back.steps - front.steps;
   dt_ = dsteps > 0 ? dsim / dsteps : 0.0;
   rate_in_ = dsim > 0 ? std::max(0.0, back.inserted - front.inserted) / dsim : 0.0;
+  // The outflow ramps up while the stream reaches the sinks: its rate over the last interval.
+  const ProgressSample& before = window_[window_.size() >= 2 ? window_.size() - 2 : 0];
+  const double dsim_last = back.sim_s - before.sim_s;
+  rate_out_ = dsim_last > 0 ? std::max(0.0, back.deleted - before.deleted) / dsim_last : 0.0;
   residence_s_ = -1.0;
   if (back.deleted <= 0 || inserted_history_.empty()) return;
+  if (rate_out_ < kEstablishedOutflowFraction * rate_in_) return;
   // First in, first out: the particles gone are the first `deleted` inserted, so the residence
   // time is how long ago the inserted count passed today's deleted count.
   const auto it = std::lower_bound(
@@ -102,7 +111,9 @@ double EtaEstimator::projected_particles(double t_s) const {
   if (window_.empty()) return 0.0;
   const ProgressSample& now = window_.back();
   const double in_system = now.inserted - now.deleted;
-  if (residence_s_ < 0) return in_system + inserted_at(t_s) - now.inserted;
+  // Outflow not established yet: arrivals at the insertion rate, departures at the recent rate.
+  if (residence_s_ < 0)
+    return std::max(0.0, in_system + inserted_at(t_s) - now.inserted - rate_out_ * (t_s - now.sim_s));
   // What is in the system at t: inserted during the last residence time.
   const double gone = std::max(now.deleted, inserted_at(t_s - residence_s_));
   return std::max(0.0, inserted_at(t_s) - gone);

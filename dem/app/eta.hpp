@@ -4,8 +4,8 @@
 // particle count is projected to the end time from the run's own counters: particles arrive
 // at the recent insertion rate until the case's total is inserted; once the first particles
 // have left (stock line, domain box), they leave first-in first-out after the residence time
-// the counts imply, so N levels off at (insertion rate x residence time). Before any particle
-// has left, N keeps growing at the insertion rate. Extrapolating simulated time per wall time
+// the counts imply, so N levels off at (insertion rate x residence time). Until particles
+// leave at half the rate they arrive, N keeps growing at the difference of the two rates. Extrapolating simulated time per wall time
 // instead under-estimates a run that is still filling by a factor of several.
 #include <deque>
 #include <string>
@@ -47,6 +47,7 @@ class EtaEstimator {
   bool inserting_seen_ = false;
   double a_ = 0.0, b_ = 0.0;            // cost model
   double rate_in_ = 0.0;                // particles per simulated second, recent
+  double rate_out_ = 0.0;               // particles leaving per simulated second, recent
   double residence_s_ = -1.0;           // < 0: no particle has left yet
   double dt_ = 0.0;                     // simulated seconds per step, recent
   std::vector<std::pair<double, double>> inserted_history_;  // (simulated s, inserted)

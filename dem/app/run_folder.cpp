@@ -37,8 +37,7 @@ bool skip_when_copying(const fs::directory_entry& e) {
   const std::string name = e.path().filename().string();
   for (const fs::path& p : run_outputs())
     if (name == p.begin()->string()) return true;
-  if (name.rfind(kAsidePrefix, 0) == 0 || name.find(kAsidePrefix) != std::string::npos)
-    return true;
+  if (name.find(kAsidePrefix) != std::string::npos) return true;
   std::error_code ec;
   return e.is_directory(ec) &&
          (fs::exists(e.path() / "summary.json", ec) || fs::exists(e.path() / "burden.log", ec));

@@ -75,6 +75,22 @@ TEST(Eta, CountLevelsOffOnceParticlesLeaveFirstInFirstOut) {
   EXPECT_NEAR(eta.projected_particles(8.0), rate * residence, 0.03 * rate * residence);
 }
 
+TEST(Eta, AFewEarlyStraysDoNotCapTheGrowth) {
+  // Three particles bounce out of the domain at once; the stream reaches the stock line at 4 s.
+  Synthetic run;
+  const double rate = 4000.0, residence = 4.0;
+  run.inserted = [rate](double t) { return rate * t; };
+  run.deleted = [rate, residence](double t) {
+    return (t > 0.2 ? 3.0 : 0.0) + rate * std::max(0.0, t - residence);
+  };
+  EtaEstimator eta(run.end_s, rate * run.end_s);
+  const auto [estimate, truth] = run.eta_at(eta, 2.5);
+  // Projected as still growing until the outflow is seen: over (the plateau cannot be known
+  // yet), never under as a plateau taken from the strays would be.
+  EXPECT_GE(estimate, 0.97 * truth);
+  EXPECT_LE(estimate, 2.0 * truth);
+}
+
 TEST(Eta, FeedThatStopsEmptiesTheSystem) {
   // The charging matrix ends the feed at 6 s; the last particles leave 1 s later.
   Synthetic run;
