@@ -48,6 +48,10 @@ class Run:
             raise BadInput(f"{self.folder}: expected a run folder, found no such directory")
         self.summary_path = os.path.join(self.folder, "summary.json")
         self.summary = _read_summary(self.summary_path)
+        if self.summary.get("status") == "running" and not _writer_alive(self.folder):
+            self.summary["status"] = "stopped (no process)"
+            self.notes.append(f"{self.summary_path}: status 'running', but no `burden run` "
+                              f"holds the folder: it was killed (SIGKILL, power loss)")
         self.case_name = _case_name(self.summary, self.summary_path)
         self.parameters = {k: self._parameter(k) for k in PARAMETER_KEYS}
         self.piv, self.width, self.mass_flow = {}, {}, {}
@@ -205,6 +209,20 @@ class Run:
         best = max(paths, key=vtp.number_of_points)
         points, diameters = vtp.read_particles(best)
         return best, points, diameters
+
+
+def _writer_alive(folder):
+    """`burden run` holds an flock on its run folder while it writes (docs/errors.md)."""
+    import fcntl
+    fd = os.open(folder, os.O_RDONLY)
+    try:
+        fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        fcntl.flock(fd, fcntl.LOCK_UN)
+        return False
+    except BlockingIOError:
+        return True
+    finally:
+        os.close(fd)
 
 
 def _read_summary(path):

@@ -112,6 +112,23 @@ class Readers(unittest.TestCase):
         self.assertEqual(sorted(run.width), ["flowWidth"])
         self.assertEqual(run.rod_bands["rod0"]["band_m"], [0.30, 0.45, 0.60])
 
+    def test_dead_run_is_not_listed_as_running(self):
+        import fcntl
+        folder = synthetic.make_run(os.path.join(self.dir, "dead"), with_instruments=False)
+        path = os.path.join(folder, "summary.json")
+        with open(path) as f:
+            s = json.load(f)
+        s["status"] = "running"
+        with open(path, "w") as f:
+            json.dump(s, f)
+        self.assertEqual(Run(folder).summary["status"], "stopped (no process)")
+        fd = os.open(folder, os.O_RDONLY)  # a live `burden run` holds this lock
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX)
+            self.assertEqual(Run(folder).summary["status"], "running")
+        finally:
+            os.close(fd)
+
     def test_charging_matrix_of_several_tilts_has_no_single_tilt(self):
         folder = synthetic.make_run(os.path.join(self.dir, "m"), with_instruments=False)
         path = os.path.join(folder, "summary.json")
