@@ -50,3 +50,13 @@ foreach(mode deck run)
                    ${mode} ${BURDEN_EXE} ${PROJECT_SOURCE_DIR} ${WORK}/export-liggghts)
   set_tests_properties(export_liggghts_${mode} PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77)
 endforeach()
+
+# Issue 9, "nothing lost, ever": refusals before step 0, signals, failed writes, the run-folder
+# lock, reruns (checker: reliability_smoke.py).
+foreach(mode unit_mistake zero_steps absurd out_untouched signals write_failure lock rerun cli stl)
+  add_test(NAME reliability_${mode}
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/reliability_smoke.py ${mode}
+                   ${BURDEN_EXE} ${DEMO} ${PROJECT_SOURCE_DIR}/cases/demo ${WORK}/reliability_${mode})
+  set_tests_properties(reliability_${mode} PROPERTIES TIMEOUT 300
+                       ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE")
+endforeach()
