@@ -3,12 +3,13 @@
 
 Per case and code: throughput in particle-steps per second over the timed window [FILL, END],
 per CPU-second (robust on a shared machine) and per wall-second, medians over the repeats, and
-peak RSS. burden's window is the difference of its run to END and its run to FILL (summary.json
-particle_steps, wall_time_s; CPU = user + sys from /usr/bin/time -v); LIGGGHTS' is the timed run
+peak RSS. burden's window is read from its run's performance record (performance.csv, rows of
+particle-steps, wall and CPU seconds, interpolated at FILL and END); LIGGGHTS' is the timed run
 of its deck (thermo rows, Loop time, bench/cpustamp.sh stamps). Prints per case
 `case NAME: burden X, liggghts Y, ratio R` (Mpart-steps per CPU-second, one thread / one
 process) and last `throughput ratio burden/liggghts per core: R`, R the smallest over the cases.
 """
+import csv
 import json
 import re
 import statistics
@@ -59,17 +60,29 @@ def liggghts(folder, repeats):
             "rss": max(rss), "n": statistics.median(atoms)}
 
 
-def burden(folder, threads, repeats):
+def performance_at(rows, t):
+    """(particle_steps, wall_s, cpu_s) at simulated time t, linear between the rows of a run's
+    performance.csv (one row every ~2 s of wall time)."""
+    for a, b in zip(rows, rows[1:]):
+        if a["time_s"] <= t <= b["time_s"]:
+            f = (t - a["time_s"]) / (b["time_s"] - a["time_s"]) if b["time_s"] > a["time_s"] else 1.0
+            return tuple(a[k] + f * (b[k] - a[k]) for k in ("particle_steps", "wall_s", "cpu_s"))
+    raise SystemExit(f"t = {t} s is outside the performance record ({rows[0]['time_s']} ... "
+                     f"{rows[-1]['time_s']} s)")
+
+
+def burden(folder, threads, repeats, fill, end):
     cpu, wall, rss, atoms = [], [], [], []
     for r in range(1, repeats + 1):
-        base = folder / f"burden_{threads}t_{r}"
-        fill = json.loads((Path(f"{base}_fill") / "summary.json").read_text())
-        end = json.loads((Path(f"{base}_end") / "summary.json").read_text())
-        ps = end["particle_steps"] - fill["particle_steps"]
-        cpu.append(rate(ps, cpu_seconds(f"{base}_end.time") - cpu_seconds(f"{base}_fill.time")))
-        wall.append(rate(ps, end["wall_time_s"] - fill["wall_time_s"]))
-        rss.append(peak_rss_bytes(f"{base}_end.time"))
-        atoms.append(end["particles"]["in_system"])
+        run = folder / f"burden_{threads}t_{r}"
+        with open(run / "postProcessing" / "burden" / "performance" / "0" / "performance.csv") as f:
+            rows = [{k: float(v) for k, v in row.items()} for row in csv.DictReader(f)]
+        ps0, w0, c0 = performance_at(rows, fill)
+        ps1, w1, c1 = performance_at(rows, min(end, rows[-1]["time_s"]))
+        cpu.append(rate(ps1 - ps0, c1 - c0))
+        wall.append(rate(ps1 - ps0, w1 - w0))
+        rss.append(peak_rss_bytes(f"{run}.time"))
+        atoms.append(json.loads((run / "summary.json").read_text())["particles"]["in_system"])
     return {"cpu": median(cpu), "wall": median(wall),
             "rss": max(rss), "n": statistics.median(atoms)}
 
@@ -83,7 +96,7 @@ def main():
         fill, end, repeats = (folder / "window.txt").read_text().split()
         repeats = int(repeats)
         lig = liggghts(folder, repeats)
-        b = {t: burden(folder, t, repeats) for t in (1, 2)}
+        b = {t: burden(folder, t, repeats, float(fill), float(end)) for t in (1, 2)}
         print(f"{name}: window {fill} ... {end} s, {repeats} repeat(s); particles at the end: "
               f"LIGGGHTS {lig['n']:.0f}, burden {b[1]['n']:.0f} (1 thread), {b[2]['n']:.0f} (2)")
         print(f"  {'':26s}{'Mpart-steps/CPU-s':>19s}{'per wall-s':>12s}{'peak RSS MB':>13s}")

@@ -11,9 +11,9 @@
 # window [FILL, END] of simulated time, after the chute or trough has filled:
 #  - LIGGGHTS: the deck runs FILL, then one window to END between CPU-time stamps
 #    (bench/cpustamp.sh); particle-steps from its thermo rows (atoms every 500 steps);
-#  - burden: a run to FILL and a run to END; the window is their difference (summary.json's
-#    particle_steps and wall_time_s; CPU time user + sys of /usr/bin/time -v). One thread is
-#    deterministic, so the two runs share the fill exactly; with two, statistically.
+#  - burden: one run to END; the window is read from the run's own performance record
+#    (postProcessing/burden/performance/0/performance.csv: simulated time, particle-steps,
+#    wall and CPU seconds every 2 s of wall time), interpolated at FILL and END.
 # Peak RSS from /usr/bin/time -v of the run to END. REPEATS runs each, medians; the summary is
 # bench/cases_report.py's: `case NAME: burden X, liggghts Y, ratio R` (Mpart-steps per CPU-s,
 # one core each) and last `throughput ratio burden/liggghts per core: R`, R the smallest.
@@ -69,18 +69,14 @@ for name in $CASES; do
       "$LIGGGHTS" "$fill_steps" "$window_steps" > screen.liggghts 2>&1)
   done
 
-  # --- burden, 1 and 2 threads: a run to FILL and a run to END -----------------------------
+  # --- burden, 1 and 2 threads: one run to END, the window from its performance.csv ------
   for t in 1 2; do
     for r in $(seq 1 "$REPEATS"); do
-      for part in fill end; do
-        stop=$fill
-        [[ $part == end ]] && stop=$end
-        out=$dir/burden_${t}t_${r}_$part
-        echo "  burden, $t thread(s), run $r to $stop s ..."
-        OMP_NUM_THREADS=$t /usr/bin/time -v -o "$out.time" "$BURDEN" run "$case_dir" --out "$out" \
-          --set "simulation.end_time_s=$stop" --set "simulation.threads=$t" \
-          --set simulation.write_interval_s=0 > "$out.log" 2>&1
-      done
+      out=$dir/burden_${t}t_$r
+      echo "  burden, $t thread(s), run $r to $end s ..."
+      OMP_NUM_THREADS=$t /usr/bin/time -v -o "$out.time" "$BURDEN" run "$case_dir" --out "$out" \
+        --force --set "simulation.end_time_s=$end" --set "simulation.threads=$t" \
+        --set simulation.write_interval_s=0 > "$out.log" 2>&1
     done
   done
 done

@@ -12,6 +12,7 @@
 
 #include "dem/app/assemble.hpp"
 #include "dem/app/case_summary.hpp"
+#include "dem/app/performance_log.hpp"
 #include "dem/app/commands.hpp"
 #include "dem/app/eta.hpp"
 #include "dem/app/fatal_errors.hpp"
@@ -198,6 +199,7 @@ int run_loop(AssembledCase& a, RunFolder& folder) {
                                    run.checkpoint_interval_s, kCheckpointsKept);
     const bool checkpointing = run.checkpoint_every_steps > 0 || run.checkpoint_interval_s > 0;
     spdlog::info("running {} to t = {} s", a.cf.file.string(), end_time_s);
+    PerformanceLog performance(root, sim.time(), kProgressInterval_s);
     snapshots.write(sim);
     snapshot_count = snapshots.count();
     fill_summary(summary, a, progress, "running", snapshot_count);
@@ -209,6 +211,7 @@ int run_loop(AssembledCase& a, RunFolder& folder) {
       sim.step();
       check_capacity(sim, capacity, memory_bytes);
       progress.after_step(sim.particles().size());
+      performance.after_step(sim, progress.particle_steps(), progress.wall_s());
       folder.commit();  // the new run has started: an earlier run's outputs can go
       written_now = false;
       if (sim.time() + 0.5 * sim.time_step() >= next_write_s) {
@@ -224,6 +227,7 @@ int run_loop(AssembledCase& a, RunFolder& folder) {
       progress.maybe_print(a);
     }
     const int signal = StopSignals::received();
+    performance.finish(sim, progress.particle_steps(), progress.wall_s());
     sim.flush_sinks();  // sinks act at rebuilds: book what passed them since the last one
     if (!written_now) snapshots.write(sim);
     snapshot_count = snapshots.count();

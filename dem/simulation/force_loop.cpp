@@ -21,6 +21,39 @@ namespace {
 
 constexpr int kMaxWallTouches = 16;
 
+// Relative cost of a row in the contact loop: a base for the row, per listed pair, per wall
+// candidate (a mesh triangle costs about as much as a pair).
+constexpr double kRowCost = 1.0, kPairCost = 3.0, kWallCandidateCost = 2.0;
+
+/// Splits the rows into `threads` contiguous blocks of about equal work (see ForceScratch).
+void balance_rows(const NeighborList& list, const WallSet& walls, std::size_t n, int threads,
+                  ForceScratch& s) {
+  if (s.split.size() == static_cast<std::size_t>(threads) + 1 && s.split_rows == n &&
+      s.split_builds == list.builds() && s.split_appends == list.appends())
+    return;
+  s.split.assign(static_cast<std::size_t>(threads) + 1, n);
+  s.split[0] = 0;
+  const auto& off = list.offsets();
+  const auto& wall_off = walls.candidate_offsets();
+  const bool have_walls = wall_off.size() == n + 1;
+  const auto cost = [&](std::size_t i) {
+    double c = kRowCost + kPairCost * double(off[i + 1] - off[i]);
+    if (have_walls) c += kWallCandidateCost * double(wall_off[i + 1] - wall_off[i]);
+    return c;
+  };
+  double total = 0.0;
+  for (std::size_t i = 0; i < n; ++i) total += cost(i);
+  double sum = 0.0;
+  int t = 1;
+  for (std::size_t i = 0; i < n && t < threads; ++i) {
+    sum += cost(i);
+    while (t < threads && sum >= total * double(t) / double(threads)) s.split[t++] = i + 1;
+  }
+  s.split_rows = n;
+  s.split_builds = list.builds();
+  s.split_appends = list.appends();
+}
+
 template <class Normal, class Tangential, class Rolling>
 void force_loop(ForceLoopInput& in, ForceScratch& s) {
   ParticleStore& p = in.p;
@@ -43,6 +76,8 @@ void force_loop(ForceLoopInput& in, ForceScratch& s) {
   const double dt = in.dt;
   const bool walls = in.walls.size() > 0;
   const HalfKick* kick = in.kick;
+  const bool list_current = in.neighbors.rows() == n;
+  if (list_current) balance_rows(in.neighbors, in.walls, n, threads, s);
 
 #pragma omp parallel num_threads(threads)
   {
@@ -63,11 +98,12 @@ void force_loop(ForceLoopInput& in, ForceScratch& s) {
         if constexpr (Rolling::enabled) s.rolling[u][i] = 0.0;
       }
     }
-    // Contacts of row i: its half-list pairs, then its walls (which touch only i). Each thread
-    // writes only its own block, so no barrier is needed before the reduction's.
+    // Contacts of row i: its half-list pairs, then its walls (which touch only i), over the
+    // thread's block of rows of equal work; each thread writes only its own accumulators.
     WallTouch touch[kMaxWallTouches];
-#pragma omp for schedule(static)
-    for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t row_begin = list_current ? s.split[t] : n * t / threads;
+    const std::size_t row_end = list_current ? s.split[t + 1] : n * (t + 1) / threads;
+    for (std::size_t i = row_begin; i < row_end; ++i) {
       for (Index e = off[i]; e < off[i + 1]; ++e) {
         const Index j = partner[e];
         const Vec3 d = p.x[i] - p.x[j];
@@ -119,8 +155,8 @@ void force_loop(ForceLoopInput& in, ForceScratch& s) {
       }
     }
     // Reduction of the per-thread blocks in thread order (deterministic for fixed threads),
-    // then the second half kick of the particle; the implicit barrier of the loop above has
-    // every block complete.
+    // then the second half kick of the particle, once every block is complete.
+#pragma omp barrier
     if (threads > 1 || kick) {
 #pragma omp for schedule(static)
       for (std::size_t i = 0; i < n; ++i) {

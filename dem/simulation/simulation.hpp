@@ -50,6 +50,7 @@ class Simulation {
   const MaterialTable& materials() const { return materials_; }
   const SimulationSettings& settings() const { return settings_; }
   NeighborList& neighbors() { return neighbors_; }
+  const NeighborList& neighbors() const { return neighbors_; }
 
   double time() const { return time_s_; }
   void set_time(double t_s) { time_s_ = t_s; }

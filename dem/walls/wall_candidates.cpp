@@ -1,5 +1,7 @@
 // WallSet::build_candidates: per-particle candidate wall elements within the skin, with the
 // triangles of each mesh binned on a uniform grid so the cost is not N_particles x N_triangles.
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
 #include <utility>
@@ -114,52 +116,54 @@ void visit_candidates(const Impl& s, const Vec3& x, double range, Emit&& emit) {
   }
 }
 
-// Fills the candidates of rows [first, n) of s.offsets (already holding the counts' prefix
-// sums); old_run(i) returns the particle's previous candidates [begin, end) for the history.
+// Candidates of rows [first, n) in one pass: each thread visits a contiguous block of rows
+// into its own buffer (with the row counts in s.offsets[i + 1]); then the counts become
+// offsets from s.offsets[first] and the blocks are copied in row order. old_run(i) returns the
+// particle's previous candidates [begin, end), whose history carries over.
 template <class Impl, class OldRun>
-void fill_candidates(Impl& s, const ParticleStore& p, std::size_t first, double range_extra,
-                     OldRun&& old_run) {
+void collect_candidates(Impl& s, const ParticleStore& p, std::size_t first, double range_extra,
+                        OldRun&& old_run) {
   const std::size_t n = p.size();
-  const auto count = static_cast<std::int64_t>(n - first);
-#pragma omp parallel for schedule(dynamic, 256) if (count >= std::int64_t(kParallelMinParticles))
-  for (std::int64_t q = 0; q < count; ++q) {
-    const std::size_t i = first + static_cast<std::size_t>(q);
-    const auto [old_begin, old_end] = old_run(i);
-    Index k = s.offsets[i];
-    visit_candidates(s, p.x[i], p.radius[i] + range_extra, [&](std::size_t w, std::size_t e) {
-      WallCandidate c{static_cast<std::uint32_t>(w), static_cast<std::uint32_t>(e),
-                      Vec3::Zero()};
-      for (const WallCandidate* o = old_begin; o != old_end; ++o)
-        if (o->wall == c.wall && o->element == c.element) {
-          c.history = o->history;
-          break;
-        }
-      s.candidates[k++] = c;
-    });
-  }
-}
-
-// Counts the candidates of rows [first, n) into s.offsets[i + 1] and turns them into prefix
-// sums from s.offsets[first]; sizes s.candidates.
-template <class Impl>
-void count_candidates(Impl& s, const ParticleStore& p, std::size_t first,
-                      double range_extra) {
-  const std::size_t n = p.size();
-  const auto count = static_cast<std::int64_t>(n - first);
-#pragma omp parallel for schedule(dynamic, 256) if (count >= std::int64_t(kParallelMinParticles))
-  for (std::int64_t q = 0; q < count; ++q) {
-    const std::size_t i = first + static_cast<std::size_t>(q);
-    Index c = 0;
-    visit_candidates(s, p.x[i], p.radius[i] + range_extra, [&](std::size_t, std::size_t) { ++c; });
-    s.offsets[i + 1] = c;
+  const std::size_t rows = n - first;
+  const int threads = rows >= kParallelMinParticles ? omp_get_max_threads() : 1;
+  std::vector<std::vector<WallCandidate>> buffers(static_cast<std::size_t>(threads));
+  std::vector<std::size_t> block_begin(static_cast<std::size_t>(threads) + 1);
+#pragma omp parallel num_threads(threads)
+  {
+    const auto t = static_cast<std::size_t>(omp_get_thread_num());
+    const auto nt = static_cast<std::size_t>(omp_get_num_threads());
+    const std::size_t begin = first + rows * t / nt, end = first + rows * (t + 1) / nt;
+    block_begin[t] = begin;
+    if (t + 1 == nt) block_begin[nt] = n;
+    std::vector<WallCandidate>& out = buffers[t];
+    for (std::size_t i = begin; i < end; ++i) {
+      const auto [old_begin, old_end] = old_run(i);
+      const std::size_t before = out.size();
+      visit_candidates(s, p.x[i], p.radius[i] + range_extra, [&](std::size_t w, std::size_t e) {
+        WallCandidate c{static_cast<std::uint32_t>(w), static_cast<std::uint32_t>(e),
+                        Vec3::Zero()};
+        for (const WallCandidate* o = old_begin; o != old_end; ++o)
+          if (o->wall == c.wall && o->element == c.element) {
+            c.history = o->history;
+            break;
+          }
+        out.push_back(c);
+      });
+      s.offsets[i + 1] = static_cast<Index>(out.size() - before);
+    }
   }
   for (std::size_t i = first; i < n; ++i) s.offsets[i + 1] += s.offsets[i];
   s.candidates.resize(s.offsets[n]);
+  for (std::size_t t = 0; t < buffers.size(); ++t)
+    std::copy(buffers[t].begin(), buffers[t].end(),
+              s.candidates.begin() + s.offsets[block_begin[t]]);
 }
 
 }  // namespace
 
 void WallSet::set_radius_bound(double r_max_m) { impl().radius_bound_m = r_max_m; }
+
+const std::vector<Index>& WallSet::candidate_offsets() const { return impl().offsets; }
 
 std::size_t WallSet::candidate_rows() const {
   const Impl& s = impl();
@@ -225,8 +229,7 @@ void WallSet::build_candidates(const ParticleStore& p, double skin_m,
   };
 
   s.offsets.assign(n + 1, 0);
-  count_candidates(s, p, 0, skin_m);
-  fill_candidates(s, p, 0, skin_m, old_run);
+  collect_candidates(s, p, 0, skin_m, old_run);
   s.row_id.assign(p.id.begin(), p.id.end());
   s.built = true;
 }
@@ -237,8 +240,7 @@ void WallSet::append_candidates(const ParticleStore& p, double skin_m) {
   if (!s.built || first >= n) return;
   const double range_extra = skin_m + max_displacement_since_build();
   s.offsets.resize(n + 1, 0);
-  count_candidates(s, p, first, range_extra);
-  fill_candidates(s, p, first, range_extra, [](std::size_t) {
+  collect_candidates(s, p, first, range_extra, [](std::size_t) {
     return std::pair<const WallCandidate*, const WallCandidate*>{nullptr, nullptr};
   });
   s.row_id.insert(s.row_id.end(), p.id.begin() + static_cast<std::ptrdiff_t>(first), p.id.end());

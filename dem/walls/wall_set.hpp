@@ -76,6 +76,9 @@ class WallSet {
   void append_candidates(const ParticleStore& p, double skin_m);
   /// Rows of the candidate lists (particles at the last build or append).
   std::size_t candidate_rows() const;
+  /// Candidates of row i: [candidate_offsets()[i], candidate_offsets()[i + 1]) (empty before
+  /// the first build); the force loop weighs its rows by them.
+  const std::vector<Index>& candidate_offsets() const;
   /// Largest particle radius the case can insert: the mesh grids are binned for it, so that
   /// a particle appended between builds finds its triangles [m].
   void set_radius_bound(double r_max_m);

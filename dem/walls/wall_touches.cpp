@@ -14,6 +14,7 @@
 // the seam instead of restarting at zero. Every candidate that is not a surviving contact has
 // its history cleared (the contact ended).
 #include <algorithm>
+#include <cmath>
 #include <cassert>
 
 #include "dem/walls/wall_geometry.hpp"
@@ -70,8 +71,11 @@ void mesh_contacts(const WallData& w, WallCandidate* run, std::size_t n, const V
   for (std::size_t k = 0; k < n; ++k) {
     const auto& t = m.triangles[run[k].element];
     const Vec3& a = m.vertices[t[0]];
-    const TrianglePoint tp = closest_point_on_triangle(x, a, m.vertices[t[1]], m.vertices[t[2]]);
     const Vec3& face_normal = m.normals[run[k].element];
+    // No point of the triangle is nearer than its plane: most candidates (within the skin,
+    // not touching) are rejected here without the closest-point computation.
+    if (std::abs(face_normal.dot(x - a)) >= r) continue;
+    const TrianglePoint tp = closest_point_on_triangle(x, a, m.vertices[t[1]], m.vertices[t[2]]);
     double dist;
     Vec3 normal;
     if (tp.feature == TriangleFeature::Face) {

@@ -1,0 +1,33 @@
+#pragma once
+// The run's own performance record, written as it goes (postProcessing/burden/performance/
+// <start>/performance.csv): simulated time, steps, particles, particle-steps, wall and CPU
+// seconds and neighbor-list builds, one row every few seconds of wall time and one at the
+// end. Particles over time for a long run, and the throughput of any window of it (the
+// benchmark reads the window past the filling from it).
+#include <filesystem>
+#include <fstream>
+
+#include "dem/simulation/simulation.hpp"
+
+namespace burden::app {
+
+class PerformanceLog {
+ public:
+  /// Opens the file under `case_root`; rows are written every `interval_s` of wall time.
+  PerformanceLog(const std::filesystem::path& case_root, double start_time_s, double interval_s);
+  /// After every step: particle_steps is Σ particles over the run's steps so far.
+  void after_step(const dem::Simulation& sim, double particle_steps, double wall_s);
+  /// The last row, whatever the interval.
+  void finish(const dem::Simulation& sim, double particle_steps, double wall_s);
+
+ private:
+  void row(const dem::Simulation& sim, double particle_steps, double wall_s);
+  std::ofstream out_;
+  double interval_s_;
+  double next_wall_s_ = 0.0;
+};
+
+/// CPU time of this process (all threads) [s].
+double process_cpu_seconds();
+
+}  // namespace burden::app
