@@ -31,9 +31,14 @@ TIME_SCALE=${TIME_SCALE:-1}
 LIGGGHTS=$(dpkg -L liggghts 2>/dev/null | grep -m1 '/bin/liggghts$' || command -v liggghts)
 
 # Timed window per case [s of simulated time]: steady trough flow after 0.8 s (docs/
-# performance.md); the rig's chute is full and discharging after ~0.8 s (cases/onethird-scale).
-declare -A FILL=([trough]=0.8 [rig]=1.0)
-declare -A END=([trough]=1.0 [rig]=1.5)
+# performance.md); the rig's stream leaves the chute from ~0.6 s (cases/onethird-scale), so
+# 0.7 - 0.9 s is past the filling of feeder and chute while the stream still grows towards the
+# throat (a longer window costs LIGGGHTS ~10 min per extra 0.2 s here). RIG_WINDOW="FILL END"
+# and TROUGH_WINDOW override them.
+read -r rig_fill rig_end <<< "${RIG_WINDOW:-0.7 0.9}"
+read -r trough_fill trough_end <<< "${TROUGH_WINDOW:-0.8 1.0}"
+declare -A FILL=([trough]=$trough_fill [rig]=$rig_fill)
+declare -A END=([trough]=$trough_end [rig]=$rig_end)
 
 [[ -x "$BURDEN" ]] || { echo "no burden binary at $BURDEN (build first, or set BURDEN)" >&2; exit 2; }
 [[ -n "$LIGGGHTS" ]] || { echo "LIGGGHTS not found (Debian package liggghts)" >&2; exit 2; }

@@ -49,11 +49,21 @@ double reference_overlap(const TypePair& p, bool linear) {
   return std::pow(15.0 * p.m_eff * v * v / (16.0 * p.params->E_eff * std::sqrt(p.r_eff)), 0.4);
 }
 
-/// LIGGGHTS cdt: torque μ_r R* |F_n|; eq. (6): 3/8 α b |F_n| with b = sqrt(R* δ). Equal at
-/// the reference overlap δ_ref: μ_r = 3/8 α sqrt(δ_ref / R*).
+/// LIGGGHTS cdt: torque μ_r R* |F_n|; eq. (6): 3/8 α b |F_n|. Equal at the reference overlap
+/// δ_ref: μ_r = 3/8 α b(δ_ref) / R*, with b = sqrt(R* δ) for an unreduced modulus and, under a
+/// reduced one, the Hertz radius of the physical modulus at the normal force of δ_ref (what
+/// eq. (6) uses, contact_models.hpp).
 double rolling_coefficient(const TypePair& p, bool linear) {
   if (p.wall_wall) return 0.0;
-  return 0.375 * p.alpha * std::sqrt(reference_overlap(p, linear) / p.r_eff);
+  const double delta = reference_overlap(p, linear);
+  const contact::PairParams& c = *p.params;
+  if (c.rolling_E_eff_Pa > 0) {
+    const double force = linear ? c.k_n * delta
+                                : 4.0 / 3.0 * c.E_eff * std::sqrt(p.r_eff) * std::pow(delta, 1.5);
+    return 0.375 * p.alpha * contact::hertz_contact_radius(force, p.r_eff, c.rolling_E_eff_Pa) /
+           p.r_eff;
+  }
+  return 0.375 * p.alpha * std::sqrt(delta / p.r_eff);
 }
 
 std::string per_type(const TypeTable& types, const std::string& name,
@@ -175,9 +185,10 @@ ContactDeck contact_deck(const TypeTable& types, const MaterialTable& materials,
   }
   if (rolling)
     note(fmt::format(
-        "rolling DIFFERS: burden's eq. (6) torque 3/8 alpha_i b |F_n| (b = sqrt(R* delta), "
-        "alpha per particle, spin limited so it never reverses) vs LIGGGHTS cdt mu_r R* |F_n| "
-        "on the relative spin, no limit. Equivalent used: mu_r = 3/8 alpha sqrt(delta_ref/R*) "
+        "rolling DIFFERS: burden's eq. (6) torque 3/8 alpha_i b |F_n| (b = sqrt(R* delta), or "
+        "under a reduced modulus the Hertz radius of the physical one, alpha per particle, spin "
+        "limited so it never reverses) vs LIGGGHTS cdt mu_r R* |F_n| on the relative spin, no "
+        "limit. Equivalent used: mu_r = 3/8 alpha b(delta_ref)/R* "
         "per type pair, alpha the mean of the source's distribution (a pair: the mean of the "
         "two), delta_ref the overlap of a head-on impact at {:g} m/s; mu_r = {:.3g} ... {:.3g}.",
         kRollingReferenceSpeed_m_per_s, mu_r_min, mu_r_max));
