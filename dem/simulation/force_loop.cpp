@@ -69,7 +69,6 @@ void force_loop(ForceLoopInput& in, ForceScratch& s) {
     s.torque[u].resize(n);
     if constexpr (Rolling::enabled) s.rolling[u].resize(n);
   }
-  if (p.rolling_torque.size() != n) p.rolling_torque.assign(n, 0.0);
   const auto& off = in.neighbors.offsets();
   const auto& partner = in.neighbors.partner();
   auto& history = in.neighbors.history();

@@ -91,33 +91,29 @@ void Simulation::rebuild_if_needed(double moved_m) {
   }
 }
 
-void Simulation::rebuild() {
-  const std::size_t n = particles_.size();
-  const std::vector<char>* remove = nullptr;
-  if (!sinks_.empty()) {
-    remove_.assign(n, 0);
-    for (auto& sink : sinks_) sink(particles_, time_s_, remove_);
-    remove = &remove_;
-  }
+const std::vector<char>* Simulation::mark_for_sinks() {
+  if (sinks_.empty()) return nullptr;
+  remove_.assign(particles_.size(), 0);
+  for (auto& sink : sinks_) sink(particles_, time_s_, remove_);
+  return &remove_;
+}
+
+void Simulation::build_lists(const std::vector<char>* remove) {
   neighbors_.build(particles_, true, remove);
   walls_.build_candidates(particles_, neighbors_.skin(), &neighbors_.previous_row());
   drift_m_ = 0.0;
 }
 
+void Simulation::rebuild() { build_lists(mark_for_sinks()); }
+
 std::size_t Simulation::flush_sinks() {
-  if (sinks_.empty()) return 0;
+  const std::vector<char>* remove = mark_for_sinks();
+  if (!remove || std::find(remove->begin(), remove->end(), char(1)) == remove->end()) return 0;
   const std::size_t before = particles_.size();
-  remove_.assign(before, 0);
-  for (auto& sink : sinks_) sink(particles_, time_s_, remove_);
-  if (std::find(remove_.begin(), remove_.end(), char(1)) == remove_.end()) return 0;
-  if (!initialised_) {
-    particles_.remove_if([&](std::size_t i) { return remove_[i] != 0; });
-    return before - particles_.size();
-  }
-  const std::vector<char> remove = remove_;
-  neighbors_.build(particles_, true, &remove);
-  walls_.build_candidates(particles_, neighbors_.skin(), &neighbors_.previous_row());
-  drift_m_ = 0.0;
+  if (initialised_)
+    build_lists(remove);
+  else
+    particles_.remove_if([&](std::size_t i) { return (*remove)[i] != 0; });
   return before - particles_.size();
 }
 
@@ -147,7 +143,6 @@ double Simulation::kick_and_drift() {
   const std::size_t n = p.size();
   const HalfKick kick = half_kick();
   const double dt = dt_;
-  if (p.rolling_torque.size() != n) p.rolling_torque.assign(n, 0.0);
   // The displacement since the last neighbor build is taken in the same pass (one sweep
   // over the positions instead of two); +inf when the list is stale anyway.
   const bool aligned = neighbors_.built_for(p);

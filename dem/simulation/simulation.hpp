@@ -101,6 +101,10 @@ class Simulation {
   void rebuild_if_needed(double moved_m);
   /// Rebuilds the neighbor list and wall candidates, deleting what the sinks flag.
   void rebuild();
+  /// Runs the sinks: their flags (one per particle), or nullptr without sinks.
+  const std::vector<char>* mark_for_sinks();
+  /// Neighbor list (re-sorting the store, deleting the flagged) and wall candidates.
+  void build_lists(const std::vector<char>* remove);
   /// Adds the particles inserted since the last step to the lists in place, when they can be.
   void absorb_insertions();
   /// First half kick and drift in one pass; returns the largest displacement since the last
