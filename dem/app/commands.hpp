@@ -23,9 +23,13 @@ struct RunOptions {
   std::string out_dir;  // empty: run in the case folder itself
   bool force = false;   // allow a non-empty out_dir (its contents are replaced)
   std::vector<std::string> overrides;
+  std::string restart_dir;  // --restart: continue the run in this folder from its checkpoint
 };
 
 int run_command(const RunOptions& options);
+/// `burden run --restart RUN_DIR`: continues a stopped run from its newest checkpoint, bit for
+/// bit as it would have gone on (docs/restart.md).
+int restart_command(const RunOptions& options);
 int check_command(const std::string& case_path, const std::vector<std::string>& overrides);
 /// Writes the case as a LIGGGHTS 3.8 input deck into dir (in.burden + STL files).
 int export_liggghts_command(const std::string& case_path, const std::string& dir,

@@ -64,14 +64,27 @@ int main(int argc, char** argv) {
 
   RunOptions run;
   CLI::App* run_cmd = cli.add_subcommand("run", "Run the DEM of a case (gas off)");
-  run_cmd->add_option("case", run.case_path, "Case file or folder holding case.toml")->required();
-  run_cmd->add_option("--out", run.out_dir,
-                      "Copy the case folder here first and run there (must be empty)");
-  run_cmd->add_flag("--force", run.force, "Allow a non-empty --out folder (replaces it)");
+  auto* run_case =
+      run_cmd->add_option("case", run.case_path, "Case file or folder holding case.toml");
+  auto* run_restart = run_cmd->add_option(
+      "--restart", run.restart_dir,
+      "Continue the stopped run in this folder from its newest checkpoint (docs/restart.md)");
+  run_restart->excludes(run_case);
+  auto* run_out = run_cmd->add_option(
+      "--out", run.out_dir, "Copy the case folder here first and run there (must be empty)");
+  auto* run_force =
+      run_cmd->add_flag("--force", run.force, "Allow a non-empty --out folder (replaces it)");
   run_cmd->add_option("--set", run.overrides,
                       "Override a case-file key before validation: key=value (TOML value)")
       ->expected(1)
       ->take_all();
+
+  run_restart->excludes(run_out);
+  run_restart->excludes(run_force);
+  run_cmd->callback([&] {
+    if (run.case_path.empty() && run.restart_dir.empty())
+      throw CLI::RequiredError("a case (or --restart RUN_DIR)");
+  });
 
   std::string check_case;
   std::vector<std::string> check_overrides;
@@ -112,7 +125,7 @@ int main(int argc, char** argv) {
   }
 
   return run_guarded([&]() -> int {
-    if (*run_cmd) return run_command(run);
+    if (*run_cmd) return run.restart_dir.empty() ? run_command(run) : restart_command(run);
     if (*check_cmd) return check_command(check_case, check_overrides);
     if (*export_cmd) return export_liggghts_command(export_case, export_dir, export_overrides);
     if (*report_cmd) return report_command("report", report_cmd->remaining());

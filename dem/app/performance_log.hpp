@@ -15,15 +15,22 @@ class PerformanceLog {
  public:
   /// Opens the file under `case_root`; rows are written every `interval_s` of wall time.
   PerformanceLog(const std::filesystem::path& case_root, double start_time_s, double interval_s);
+  /// Restart: goes on in the stopped run's file, without its rows after `step`; CPU seconds
+  /// count on from `cpu_s` (the stopped run's), wall seconds come in already continued.
+  PerformanceLog(const std::filesystem::path& case_root, double start_time_s, double interval_s,
+                 std::uint64_t step, double cpu_s);
   /// After every step: particle_steps is Σ particles over the run's steps so far.
   void after_step(const dem::Simulation& sim, double particle_steps, double wall_s);
   /// The last row, whatever the interval.
   void finish(const dem::Simulation& sim, double particle_steps, double wall_s);
+  /// CPU seconds of the run so far (continued over restarts).
+  double cpu_s() const;
 
  private:
   void row(const dem::Simulation& sim, double particle_steps, double wall_s);
   std::ofstream out_;
   double interval_s_;
+  double cpu_offset_s_ = 0.0;
   double next_wall_s_ = 0.0;
 };
 

@@ -10,9 +10,12 @@
 #include <filesystem>
 #include <new>
 
+#include <omp.h>
+
 #include "dem/app/assemble.hpp"
 #include "dem/app/case_summary.hpp"
 #include "dem/app/performance_log.hpp"
+#include "dem/app/restart.hpp"
 #include "dem/app/commands.hpp"
 #include "dem/app/eta.hpp"
 #include "dem/app/fatal_errors.hpp"
@@ -45,6 +48,12 @@ class Progress {
   Progress(double end_time_s, double expected_particles)
       : end_(end_time_s), eta_(end_time_s, expected_particles), start_(Clock::now()),
         last_(start_) {}
+  /// Restart: the counts and the wall time go on from the stopped run's.
+  void resume(const RunProgressState& r) {
+    particle_steps_ = r.particle_steps;
+    steps_ = r.steps;
+    wall_offset_s_ = r.wall_s;
+  }
   void after_step(std::size_t particles) {
     particle_steps_ += static_cast<double>(particles);
     steps_ += 1.0;
@@ -54,14 +63,15 @@ class Progress {
     if (std::chrono::duration<double>(now - last_).count() < kProgressInterval_s) return;
     last_ = now;
     const Simulation& sim = *a.sim;
-    eta_.add({seconds_since(start_), sim.time(), steps_, particle_steps_,
+    eta_.add({wall_s(), sim.time(), steps_, particle_steps_,
               static_cast<double>(a.inserted_count()), static_cast<double>(a.deleted_count())});
     spdlog::info("t = {:.4f} / {:.4f} s | {} particles | {:.3g} particle-steps/s | ETA {}",
                  sim.time(), end_, sim.particles().size(), particle_steps_per_s(),
                  format_duration(eta_.eta_s()));
   }
-  double wall_s() const { return seconds_since(start_); }
+  double wall_s() const { return wall_offset_s_ + seconds_since(start_); }
   double particle_steps() const { return particle_steps_; }
+  double steps() const { return steps_; }
   double particle_steps_per_s() const {
     const double w = wall_s();
     return w > 0 ? particle_steps_ / w : 0.0;
@@ -72,6 +82,7 @@ class Progress {
   EtaEstimator eta_;
   Clock::time_point start_, last_;
   double particle_steps_ = 0.0, steps_ = 0.0;
+  double wall_offset_s_ = 0.0;
 };
 
 void fill_summary(RunSummary& s, AssembledCase& a, const Progress& progress,
@@ -85,23 +96,32 @@ void fill_summary(RunSummary& s, AssembledCase& a, const Progress& progress,
   s.save();
 }
 
-Checkpoint make_checkpoint(AssembledCase& a) {
-  Simulation& sim = *a.sim;
-  sim.flush_sinks();  // what passed a sink since the last rebuild is booked and deleted
-  // A list built for an older store generation (particles inserted or deleted since) cannot be
-  // read by id; rebuilding carries the history over, as the next step would.
-  if (sim.initialised() && sim.neighbors().needs_rebuild(sim.particles())) {
-    sim.neighbors().build(sim.particles(), false);
-    sim.walls().build_candidates(sim.particles(), sim.neighbors().skin());
-  }
-  Checkpoint c;
-  c.time_s = sim.time();
-  c.step_count = sim.step_count();
-  c.particles = sim.particles();
-  c.history = capture_history(sim.particles(), sim.neighbors());
-  c.run_state["mass_kg.inserted"] = fmt::format("{:.17g}", a.inserted_mass_kg());
-  c.run_state["mass_kg.deleted"] = fmt::format("{:.17g}", a.deleted_mass_kg());
-  c.run_state["particles.inserted"] = std::to_string(a.inserted_count());
+/// Everything the run depends on at an exact restart point (at_exact_restart_point): the
+/// simulation, the case's states and where the outputs stand. Changes nothing in the run.
+/// `scheduled`: the checkpoint counts for the schedule (not one at a stop or at the end).
+struct CheckpointContext {
+  const Progress& progress;
+  const Snapshots& snapshots;
+  const CheckpointSchedule& schedule;
+  const PerformanceLog& performance;
+  double next_write_s;
+  double performance_start_s;
+};
+
+Checkpoint make_checkpoint(AssembledCase& a, const CheckpointContext& ctx, bool scheduled) {
+  Checkpoint c = capture_simulation(*a.sim);
+  RunProgressState r;
+  r.particle_steps = ctx.progress.particle_steps();
+  r.steps = ctx.progress.steps();
+  r.wall_s = ctx.progress.wall_s();
+  r.cpu_s = ctx.performance.cpu_s();
+  r.next_write_s = ctx.next_write_s;
+  r.performance_start_s = ctx.performance_start_s;
+  r.schedule_last_step = scheduled ? c.step_count : ctx.schedule.last_step();
+  r.schedule_last_time_s = scheduled ? c.time_s : ctx.schedule.last_time_s();
+  r.particle_snapshots = ctx.snapshots.particle_entries();
+  r.wall_snapshots = ctx.snapshots.wall_entries();
+  save_run_state(a, r, c);
   return c;
 }
 
@@ -116,8 +136,9 @@ void warn_unassembled_sections(const CaseFile& cf) {
 /// from the logger when the run ends.
 class RunLog {
  public:
-  explicit RunLog(const fs::path& file)
-      : sink_(std::make_shared<spdlog::sinks::basic_file_sink_mt>(file.string(), true)) {
+  /// `append`: a restart goes on in the stopped run's log.
+  explicit RunLog(const fs::path& file, bool append = false)
+      : sink_(std::make_shared<spdlog::sinks::basic_file_sink_mt>(file.string(), !append)) {
     spdlog::default_logger()->sinks().push_back(sink_);
     spdlog::default_logger()->flush_on(spdlog::level::info);
   }
@@ -177,9 +198,15 @@ int record_failure(AssembledCase& a, RunSummary& summary, const Progress& progre
   return exit_code;
 }
 
-/// The time loop and its outputs. Returns the exit code; a write failure or running out of
-/// memory ends in status "failed" with the reason in summary.json.
-int run_loop(AssembledCase& a, RunFolder& folder) {
+/// Steps and wall time a stopped run may go on for to reach an exact restart point (the next
+/// neighbor-list rebuild: normally within a few dozen steps) before it stops without one.
+constexpr int kMaxStepsToRestartPoint = 20000;
+constexpr double kMaxWaitForRestartPoint_s = 10.0;
+
+/// The time loop and its outputs, from step 0 or (with `resume`) from a restored checkpoint.
+/// Returns the exit code; a write failure or running out of memory ends in status "failed"
+/// with the reason in summary.json.
+int run_loop(AssembledCase& a, RunFolder& folder, const RunProgressState* resume) {
   const fs::path root = folder.root();
   Simulation& sim = *a.sim;
   const RunSettings& run = a.cf.run;
@@ -189,6 +216,7 @@ int run_loop(AssembledCase& a, RunFolder& folder) {
 
   RunSummary summary((root / "summary.json").string());
   Progress progress(end_time_s, a.expected_particles());
+  if (resume) progress.resume(*resume);
   std::size_t snapshot_count = 0;
   const FailureHook hook([&](const std::string& reason, int code) {
     record_failure(a, summary, progress, snapshot_count, reason, code);
@@ -198,20 +226,65 @@ int run_loop(AssembledCase& a, RunFolder& folder) {
     CheckpointSchedule checkpoints((root / "checkpoints").string(), run.checkpoint_every_steps,
                                    run.checkpoint_interval_s, kCheckpointsKept);
     const bool checkpointing = run.checkpoint_every_steps > 0 || run.checkpoint_interval_s > 0;
-    spdlog::info("running {} to t = {} s", a.cf.file.string(), end_time_s);
-    PerformanceLog performance(root, sim.time(), kProgressInterval_s);
-    snapshots.write(sim);
+    const double performance_start_s = resume ? resume->performance_start_s : sim.time();
+    std::unique_ptr<PerformanceLog> performance =
+        resume ? std::make_unique<PerformanceLog>(root, performance_start_s, kProgressInterval_s,
+                                                  sim.step_count(), resume->cpu_s)
+               : std::make_unique<PerformanceLog>(root, performance_start_s, kProgressInterval_s);
+    double next_write_s = run.write_interval_s > 0 ? run.write_interval_s : end_time_s;
+    if (resume) {
+      snapshots.restore(resume->particle_snapshots, resume->wall_snapshots);
+      checkpoints.restore(resume->schedule_last_step, resume->schedule_last_time_s);
+      next_write_s = resume->next_write_s;
+      spdlog::info("continuing {} from t = {} s (step {}) to t = {} s", a.cf.file.string(),
+                   sim.time(), sim.step_count(), end_time_s);
+    } else {
+      spdlog::info("running {} to t = {} s", a.cf.file.string(), end_time_s);
+      snapshots.write(sim);
+    }
     snapshot_count = snapshots.count();
     fill_summary(summary, a, progress, "running", snapshot_count);
-    double next_write_s = run.write_interval_s > 0 ? run.write_interval_s : end_time_s;
+    const auto checkpoint = [&](bool scheduled) {
+      const CheckpointContext ctx{progress, snapshots, checkpoints, *performance, next_write_s,
+                                  performance_start_s};
+      return checkpoints.write(make_checkpoint(a, ctx, scheduled), scheduled);
+    };
     bool written_now = true;
+    // A restored run stands at an exact restart point.
+    bool at_restart_point = resume != nullptr;
+    bool stop_at_restart_point = false;
+    int steps_after_signal = 0;
+    Clock::time_point signal_at;
     // Stop within half a step of the end time (t accumulates dt, so compare with a margin).
-    while (!StopSignals::received()) {
+    while (true) {
       if (sim.initialised() && sim.time() + 0.5 * sim.time_step() >= end_time_s) break;
+      if (StopSignals::received()) {
+        // Checkpoints restart exactly only where the neighbor list was just rebuilt
+        // (docs/restart.md): run on to the next such step, within bounds.
+        if (at_restart_point) {
+          stop_at_restart_point = true;
+          break;
+        }
+        if (steps_after_signal == 0) {
+          signal_at = Clock::now();
+          spdlog::info("{}: stopping at the next neighbor-list rebuild (an exact restart point)",
+                       StopSignals::name(StopSignals::received()));
+        }
+        if (steps_after_signal >= kMaxStepsToRestartPoint ||
+            seconds_since(signal_at) > kMaxWaitForRestartPoint_s) {
+          spdlog::warn("no neighbor-list rebuild within {} steps: stopping without a checkpoint; "
+                       "a restart continues from the last one ({})",
+                       steps_after_signal, CheckpointSchedule::latest((root / "checkpoints").string()));
+          break;
+        }
+        ++steps_after_signal;
+      }
+      const std::size_t builds_before = sim.neighbors().builds();
       sim.step();
+      at_restart_point = at_exact_restart_point(sim, builds_before);
       check_capacity(sim, capacity, memory_bytes);
       progress.after_step(sim.particles().size());
-      performance.after_step(sim, progress.particle_steps(), progress.wall_s());
+      performance->after_step(sim, progress.particle_steps(), progress.wall_s());
       folder.commit();  // the new run has started: an earlier run's outputs can go
       written_now = false;
       if (sim.time() + 0.5 * sim.time_step() >= next_write_s) {
@@ -222,19 +295,24 @@ int run_loop(AssembledCase& a, RunFolder& folder) {
         while (next_write_s <= sim.time() + 0.5 * sim.time_step())
           next_write_s += run.write_interval_s > 0 ? run.write_interval_s : end_time_s;
       }
-      if (checkpointing && checkpoints.due(sim.time(), sim.step_count()))
-        spdlog::debug("checkpoint {}", checkpoints.write(make_checkpoint(a)));
+      // A due checkpoint waits for the next exact restart point.
+      if (checkpointing && at_restart_point && checkpoints.due(sim.time(), sim.step_count()))
+        spdlog::debug("checkpoint {}", checkpoint(true));
       progress.maybe_print(a);
     }
     const int signal = StopSignals::received();
-    performance.finish(sim, progress.particle_steps(), progress.wall_s());
+    performance->finish(sim, progress.particle_steps(), progress.wall_s());
+    // Before the sinks are flushed below: the checkpoint holds the run as it goes on.
+    if (stop_at_restart_point || (checkpointing && !signal && at_restart_point)) {
+      spdlog::info("checkpoint written: {}", checkpoint(false));
+    } else if (checkpointing && !signal) {
+      spdlog::info("no checkpoint at the end (the last step did not rebuild the neighbor list); "
+                   "a restart with a later end time continues from {}",
+                   CheckpointSchedule::latest((root / "checkpoints").string()));
+    }
     sim.flush_sinks();  // sinks act at rebuilds: book what passed them since the last one
     if (!written_now) snapshots.write(sim);
     snapshot_count = snapshots.count();
-    if (signal || checkpointing) {
-      const std::string file = checkpoints.write(make_checkpoint(a));
-      spdlog::info("checkpoint written: {}", file);
-    }
     // The instruments' CSVs are written whether the run completed or was interrupted: what was
     // measured so far is kept.
     const nlohmann::json pieces = finish_instruments(a, root);
@@ -282,7 +360,43 @@ int run_command(const RunOptions& o) {
   a->case_name = case_name;
   RunLog log(folder.root() / "burden.log");
   warn_unassembled_sections(a->cf);
-  return run_loop(*a, folder);
+  return run_loop(*a, folder, nullptr);
+}
+
+int restart_command(const RunOptions& o) {
+  StopSignals signals;
+  for (const std::string& set : o.overrides)
+    if (!restart_may_override(set))
+      throw InputError(fmt::format(
+          "--set {}: a restart continues the run as it was set up; only simulation.end_time_s "
+          "(run further) and simulation.threads may change. Start a new run with `burden run` "
+          "to change anything else", set));
+  RestartPoint point = find_restart_point(o.restart_dir);
+  const Checkpoint& c = point.checkpoint;
+  std::vector<std::string> overrides = saved_overrides(c, point.file);
+  overrides.insert(overrides.end(), o.overrides.begin(), o.overrides.end());
+  RunFolder folder(o.restart_dir, RunFolder::Resume{});  // refuses while another run writes
+  auto a = std::make_unique<AssembledCase>(assemble_case(folder.case_path(), overrides));
+  const RunProgressState progress = load_run_state(*a, c, point.file);
+  if (c.time_s + 0.5 * c.time_step_s >= a->end_time_s())
+    throw InputError(fmt::format(
+        "{}: the checkpoint is at t = {} s, the run's end time is {} s: nothing to continue; "
+        "add --set simulation.end_time_s=T with a later T to run further",
+        point.file, c.time_s, a->end_time_s()));
+  const int threads = saved_threads(c);
+  if (threads > 0 && threads != omp_get_max_threads())
+    spdlog::warn("the run went with {} threads, the restart with {}: it goes on, but not bit "
+                 "for bit as the run would have (the force sums follow the thread count)",
+                 threads, omp_get_max_threads());
+  if (!restore_simulation(*a->sim, c, point.file))
+    spdlog::warn("{}: not taken at a neighbor-list rebuild; the restart goes on, but not bit "
+                 "for bit as the run would have", point.file);
+  check_capacity(*a->sim, particle_capacity(usable_memory_bytes()), usable_memory_bytes());
+  prune_outputs_after(folder.root(), c.step_count);
+  RunLog log(folder.root() / "burden.log", true);
+  spdlog::info("restarting from {} (t = {} s, step {})", point.file, c.time_s, c.step_count);
+  warn_unassembled_sections(a->cf);
+  return run_loop(*a, folder, &progress);
 }
 
 }  // namespace burden::app

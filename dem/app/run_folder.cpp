@@ -79,6 +79,13 @@ RunFolder::RunFolder(const std::string& case_path, const std::string& out_dir, b
   }
 }
 
+RunFolder::RunFolder(const std::string& run_dir, Resume) {
+  root_ = fs::path(run_dir);
+  case_file_name_ = dem::case_file_path(run_dir).filename();
+  committed_ = true;  // nothing to roll back: the stopped run's outputs stay
+  lock_root();
+}
+
 RunFolder::~RunFolder() {
   if (!committed_) rollback();
   if (lock_fd_ >= 0) ::close(lock_fd_);

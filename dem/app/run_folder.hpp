@@ -23,6 +23,10 @@ class RunFolder {
   /// and run folders inside it) into out_dir, which must be empty unless force. Throws
   /// InputError (bad --out), RunFolderBusy, or WriteError (the copy failed; rolled back).
   RunFolder(const std::string& case_path, const std::string& out_dir, bool force);
+  /// Restart: the run folder as the stopped run left it, only locked (nothing moved aside;
+  /// what goes is removed by the restart itself). Throws RunFolderBusy or WriteError.
+  struct Resume {};
+  RunFolder(const std::string& run_dir, Resume);
   /// Rolls back unless commit() was called: the new outputs go, the old ones come back.
   ~RunFolder();
   RunFolder(const RunFolder&) = delete;

@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <set>
+
 #include "dem/io/atomic_file.hpp"
 
 namespace burden::app {
@@ -34,6 +36,19 @@ void Snapshots::write(const Simulation& sim) {
   const std::string wname = fmt::format("walls_{}.vtp", sim.step_count());
   write_walls_vtp((dir_ / wname).string(), surfaces);
   add_or_remove(walls_, sim.time(), wname);
+}
+
+void Snapshots::restore(PvdCollection::Entries particles, PvdCollection::Entries walls) {
+  std::set<std::string> listed;
+  for (const auto& e : particles) listed.insert(e.second);
+  for (const auto& e : walls) listed.insert(e.second);
+  for (const auto& e : std::filesystem::directory_iterator(dir_))
+    if (e.path().extension() == ".vtp" && !listed.count(e.path().filename().string()))
+      std::filesystem::remove(e.path());
+  particles_.set_entries(std::move(particles));
+  walls_.set_entries(std::move(walls));
+  particles_.write();
+  if (walls_.size() > 0 || std::filesystem::exists(dir_ / "walls.pvd")) walls_.write();
 }
 
 void Snapshots::add_or_remove(PvdCollection& pvd, double time_s, const std::string& file) {

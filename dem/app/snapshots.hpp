@@ -14,6 +14,12 @@ class Snapshots {
   /// Writes both files and lists them; throws WriteError (the failed file removed).
   void write(const Simulation& sim);
   std::size_t count() const { return particles_.size(); }
+  /// The snapshots listed so far (a checkpoint keeps them).
+  const PvdCollection::Entries& particle_entries() const { return particles_.entries(); }
+  const PvdCollection::Entries& wall_entries() const { return walls_.entries(); }
+  /// Restart: lists what the checkpoint listed and removes the snapshot files it does not
+  /// (written after the checkpoint by the stopped run; the restarted run writes them again).
+  void restore(PvdCollection::Entries particles, PvdCollection::Entries walls);
 
  private:
   /// Lists `file` in the collection; if the collection cannot be rewritten, removes the file.

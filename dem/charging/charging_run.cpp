@@ -182,4 +182,34 @@ nlohmann::json ChargingRun::finish(const std::filesystem::path& case_dir) {
   return summary();
 }
 
+void ChargingRun::save_state(StateWriter& w) const {
+  feeder_.save_state(w);
+  sink_.save_state(w);
+  piv_.save_state(w);
+  flow_width_.save_state(w);
+  mass_flow_.save_state(w);
+  w.pod(static_cast<std::uint64_t>(rods_.size()));
+  for (const MeteringRod& rod : rods_) rod.save_state(w);
+  w.pod(static_cast<std::uint8_t>(trajectory_ != nullptr));
+  if (trajectory_) trajectory_->save_state(w);
+  w.pod(next_sample_s_);
+  w.pod(static_cast<std::uint64_t>(samples_));
+}
+
+void ChargingRun::load_state(StateReader& r) {
+  feeder_.load_state(r);
+  sink_.load_state(r);
+  piv_.load_state(r);
+  flow_width_.load_state(r);
+  mass_flow_.load_state(r);
+  if (r.pod<std::uint64_t>() != rods_.size())
+    throw InputError("corrupt checkpoint (number of metering rods differs from the case)");
+  for (MeteringRod& rod : rods_) rod.load_state(r);
+  if ((r.pod<std::uint8_t>() != 0) != (trajectory_ != nullptr))
+    throw InputError("corrupt checkpoint (trajectory band differs from the case)");
+  if (trajectory_) trajectory_->load_state(r);
+  r.pod(next_sample_s_);
+  samples_ = r.pod<std::uint64_t>();
+}
+
 }  // namespace burden::dem

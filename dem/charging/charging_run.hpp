@@ -77,6 +77,11 @@ class ChargingRun {
   int first_wall() const { return first_wall_; }
   const std::vector<TriangleMesh>& display_meshes() const { return display_; }
 
+  /// The feeder, the sink, every instrument and the sampling clock (checkpoints; the chute's
+  /// pose is a function of time and needs nothing).
+  void save_state(StateWriter& w) const;
+  void load_state(StateReader& r);
+
  private:
   ChargingRun(const ChargingSettings& settings, const CaseFile& cf, Simulation& sim);
   void add_walls();

@@ -10,7 +10,9 @@
 #include <cmath>
 #include <cstdint>
 #include <random>
+#include <sstream>
 
+#include "dem/core/state_stream.hpp"
 #include "dem/core/types.hpp"
 
 namespace burden::dem {
@@ -34,6 +36,18 @@ class FeedRng {
     return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * kPi * u2);
   }
 
+  /// The engine's state in the standard's text form (exact; checkpoints).
+  void save(StateWriter& w) const {
+    std::ostringstream s;
+    s << engine_;
+    w.text(s.str());
+  }
+  void load(StateReader& r) {
+    std::istringstream s(r.text());
+    s >> engine_;
+    if (!s) throw InputError("corrupt checkpoint (random-generator state)");
+  }
+
  private:
   std::mt19937_64 engine_;
 };
@@ -51,6 +65,14 @@ class CompensatedSum {
     sum_ = t;
   }
   double value() const { return sum_ + compensation_; }
+  void save(StateWriter& w) const {
+    w.pod(sum_);
+    w.pod(compensation_);
+  }
+  void load(StateReader& r) {
+    r.pod(sum_);
+    r.pod(compensation_);
+  }
 
  private:
   double sum_ = 0.0;

@@ -175,4 +175,26 @@ std::size_t MassFlowFeeder::insert(ParticleStore& p, double t_s, double g_m_per_
   return added;
 }
 
+void MassFlowFeeder::save_state(StateWriter& w) const {
+  rng_.save(w);
+  w.pod(static_cast<std::uint8_t>(pending_.has_value()));
+  if (pending_) w.pod(*pending_);
+  inserted_.save(w);
+  w.pod(static_cast<std::uint64_t>(inserted_count_));
+  w.pod(static_cast<std::uint64_t>(failed_placements_));
+  w.pod(deficit_kg_);
+  w.pod(max_deficit_kg_);
+}
+
+void MassFlowFeeder::load_state(StateReader& r) {
+  rng_.load(r);
+  pending_.reset();
+  if (r.pod<std::uint8_t>() != 0) pending_ = r.pod<Pending>();
+  inserted_.load(r);
+  inserted_count_ = r.pod<std::uint64_t>();
+  failed_placements_ = r.pod<std::uint64_t>();
+  r.pod(deficit_kg_);
+  r.pod(max_deficit_kg_);
+}
+
 }  // namespace burden::dem

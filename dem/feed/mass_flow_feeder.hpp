@@ -83,6 +83,11 @@ class MassFlowFeeder {
   std::size_t failed_placements() const { return failed_placements_; }
   const FeederSettings& settings() const { return s_; }
 
+  /// Random-generator state, the particle waiting for a place, the ledger and deficit
+  /// (checkpoints: a restarted run inserts exactly what the stopped one would have).
+  void save_state(StateWriter& w) const;
+  void load_state(StateReader& r);
+
  private:
   struct Pending {
     double radius_m;

@@ -47,6 +47,22 @@ std::size_t DeletionSink::apply(ParticleStore& p, double t_s) {
   return p.remove_if([&](std::size_t i) { return remove[i] != 0; });
 }
 
+void DeletionSink::save_state(StateWriter& w) const {
+  w.array(records_);
+  deleted_.save(w);
+  out_of_domain_.save(w);
+  w.pod(static_cast<std::uint64_t>(deleted_count_));
+  w.pod(static_cast<std::uint64_t>(out_of_domain_count_));
+}
+
+void DeletionSink::load_state(StateReader& r) {
+  r.array(records_);
+  deleted_.load(r);
+  out_of_domain_.load(r);
+  deleted_count_ = r.pod<std::uint64_t>();
+  out_of_domain_count_ = r.pod<std::uint64_t>();
+}
+
 void DeletionSink::attach(Simulation& sim) {
   sim.add_sink([this](const ParticleStore& p, double t_s, std::vector<char>& remove) {
     mark(p, t_s, remove);

@@ -56,6 +56,10 @@ class DeletionSink {
   std::size_t deleted_count() const { return deleted_count_; }
   std::size_t out_of_domain_count() const { return out_of_domain_count_; }
 
+  /// Records, booked masses and counts (checkpoints).
+  void save_state(StateWriter& w) const;
+  void load_state(StateReader& r);
+
  private:
   std::string name_;
   Classifier classify_;

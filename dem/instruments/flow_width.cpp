@@ -85,4 +85,16 @@ void FlowWidth::write_csv(const std::filesystem::path& case_root) const {
         << csv_number(f.mean_diameter_m) << ',' << csv_number(f.width_m) << '\n';
 }
 
+void FlowWidth::save_state(StateWriter& w) const {
+  w.array(frames_);
+  w.pod(static_cast<std::uint8_t>(started_));
+  w.pod(start_time_s_);
+}
+
+void FlowWidth::load_state(StateReader& r) {
+  r.array(frames_);
+  started_ = r.pod<std::uint8_t>() != 0;
+  r.pod(start_time_s_);
+}
+
 }  // namespace burden::dem

@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "dem/core/state_stream.hpp"
 #include "dem/instruments/outlet_window.hpp"
 #include "dem/particles/particle_store.hpp"
 
@@ -59,6 +60,10 @@ class FlowWidth {
   /// {flow_width_m, flow_width_std_m, frames}
   nlohmann::json summary() const;
   void write_csv(const std::filesystem::path& case_root) const;  // frames.csv
+
+  /// Everything sampled so far (checkpoints: a restarted run writes the same CSVs).
+  void save_state(StateWriter& w) const;
+  void load_state(StateReader& r);
 
  private:
   FlowWidthSettings settings_;

@@ -173,4 +173,22 @@ void MeteringRod::write_csv(const std::filesystem::path& case_root) const {
         << b.count << '\n';
 }
 
+void MeteringRod::save_state(StateWriter& w) const {
+  w.map(previous_);
+  w.set(recorded_);
+  w.array(impacts_);
+  w.pod(static_cast<std::uint64_t>(samples_));
+  w.pod(first_time_s_);
+  w.pod(last_time_s_);
+}
+
+void MeteringRod::load_state(StateReader& r) {
+  r.map(previous_);
+  r.set(recorded_);
+  r.array(impacts_);
+  samples_ = r.pod<std::uint64_t>();
+  r.pod(first_time_s_);
+  r.pod(last_time_s_);
+}
+
 }  // namespace burden::dem

@@ -22,6 +22,7 @@
 #include <unordered_set>
 #include <vector>
 
+#include "dem/core/state_stream.hpp"
 #include "dem/core/types.hpp"
 #include "dem/particles/particle_store.hpp"
 
@@ -86,6 +87,10 @@ class MeteringRod {
   nlohmann::json summary() const;
   /// impacts.csv (one line per impact) and histogram.csv.
   void write_csv(const std::filesystem::path& case_root) const;
+
+  /// Everything sampled so far (checkpoints: a restarted run writes the same CSVs).
+  void save_state(StateWriter& w) const;
+  void load_state(StateReader& r);
 
  private:
   struct Previous {

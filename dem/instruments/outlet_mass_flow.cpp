@@ -111,4 +111,20 @@ void OutletMassFlow::write_csv(const std::filesystem::path& case_root) const {
         << '\n';
 }
 
+void OutletMassFlow::save_state(StateWriter& w) const {
+  w.map(previous_);
+  w.map(bins_);
+  w.pod(static_cast<std::uint64_t>(samples_));
+  w.pod(first_time_s_);
+  w.pod(last_time_s_);
+}
+
+void OutletMassFlow::load_state(StateReader& r) {
+  r.map(previous_);
+  r.map(bins_);
+  samples_ = r.pod<std::uint64_t>();
+  r.pod(first_time_s_);
+  r.pod(last_time_s_);
+}
+
 }  // namespace burden::dem

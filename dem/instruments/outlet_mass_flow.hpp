@@ -17,6 +17,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "dem/core/state_stream.hpp"
 #include "dem/instruments/outlet_window.hpp"
 #include "dem/particles/particle_store.hpp"
 
@@ -59,6 +60,10 @@ class OutletMassFlow {
   /// {mass_kg, mean_mass_flow_kg_per_s, forward_count, backward_count}
   nlohmann::json summary() const;
   void write_csv(const std::filesystem::path& case_root) const;  // mass_flow.csv
+
+  /// Everything sampled so far (checkpoints: a restarted run writes the same CSVs).
+  void save_state(StateWriter& w) const;
+  void load_state(StateReader& r);
 
  private:
   struct Previous {

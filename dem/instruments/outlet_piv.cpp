@@ -205,4 +205,20 @@ void OutletPIV::write_csv(const std::filesystem::path& case_root) const {
         << csv_number(f.mean_image_speed_m_per_s) << '\n';
 }
 
+void OutletPIV::save_state(StateWriter& w) const {
+  w.array(frames_);
+  w.pod(static_cast<std::uint64_t>(outside_gate_));
+  w.pod(static_cast<std::uint64_t>(too_few_));
+  w.pod(static_cast<std::uint8_t>(started_));
+  w.pod(start_time_s_);
+}
+
+void OutletPIV::load_state(StateReader& r) {
+  r.array(frames_);
+  outside_gate_ = r.pod<std::uint64_t>();
+  too_few_ = r.pod<std::uint64_t>();
+  started_ = r.pod<std::uint8_t>() != 0;
+  r.pod(start_time_s_);
+}
+
 }  // namespace burden::dem

@@ -26,6 +26,7 @@
 #include <string>
 #include <vector>
 
+#include "dem/core/state_stream.hpp"
 #include "dem/instruments/outlet_window.hpp"
 #include "dem/particles/particle_store.hpp"
 
@@ -94,6 +95,10 @@ class OutletPIV {
   /// Writes frames.csv under postProcessing/burden/<name>/<first sample time>/.
   void write_csv(const std::filesystem::path& case_root) const;
   const OutletPIVSettings& settings() const { return settings_; }
+
+  /// Everything sampled so far (checkpoints: a restarted run writes the same CSVs).
+  void save_state(StateWriter& w) const;
+  void load_state(StateReader& r);
 
  private:
   OutletPIVSettings settings_;

@@ -128,4 +128,20 @@ void TrajectoryBand::write_csv(const std::filesystem::path& case_root) const {
         << csv_number(c.mass_kg) << ',' << csv_number(c.diameter_m) << '\n';
 }
 
+void TrajectoryBand::save_state(StateWriter& w) const {
+  w.map(previous_);
+  w.array(crossings_);
+  w.pod(static_cast<std::uint64_t>(samples_));
+  w.pod(first_time_s_);
+  w.pod(last_time_s_);
+}
+
+void TrajectoryBand::load_state(StateReader& r) {
+  r.map(previous_);
+  r.array(crossings_);
+  samples_ = r.pod<std::uint64_t>();
+  r.pod(first_time_s_);
+  r.pod(last_time_s_);
+}
+
 }  // namespace burden::dem

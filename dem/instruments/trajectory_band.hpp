@@ -22,6 +22,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "dem/core/state_stream.hpp"
 #include "dem/particles/particle_store.hpp"
 
 namespace burden::dem {
@@ -73,6 +74,10 @@ class TrajectoryBand {
   nlohmann::json summary() const;
   /// lines.csv (one row per plane) and crossings.csv (one row per crossing).
   void write_csv(const std::filesystem::path& case_root) const;
+
+  /// Everything sampled so far (checkpoints: a restarted run writes the same CSVs).
+  void save_state(StateWriter& w) const;
+  void load_state(StateReader& r);
 
  private:
   struct Previous {

@@ -139,4 +139,20 @@ void Pour::insert_due(ParticleStore& p, double t_s) {
   }
 }
 
+void Pour::save_state(StateWriter& w) const {
+  rng_.save(w);
+  w.pod(inserted_);
+  inserted_mass_.save(w);
+  w.pod(pending_radius_m_);
+  w.pod(pending_alpha_);
+}
+
+void Pour::load_state(StateReader& r) {
+  rng_.load(r);
+  r.pod(inserted_);
+  inserted_mass_.load(r);
+  r.pod(pending_radius_m_);
+  r.pod(pending_alpha_);
+}
+
 }  // namespace burden::dem

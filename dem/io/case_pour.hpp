@@ -50,6 +50,10 @@ class Pour {
   double inserted_mass_kg() const { return inserted_mass_.value(); }
   const PourSettings& settings() const { return s_; }
 
+  /// Random-generator state, counts and the particle waiting for a place (checkpoints).
+  void save_state(StateWriter& w) const;
+  void load_state(StateReader& r);
+
  private:
   PourSettings s_;
   FeedRng rng_;

@@ -8,6 +8,7 @@
 #include <type_traits>
 #include <unordered_map>
 
+#include "dem/core/state_stream.hpp"
 #include "dem/io/atomic_file.hpp"
 
 namespace burden::dem {
@@ -15,19 +16,9 @@ namespace burden::dem {
 namespace {
 
 constexpr char kMagic[8] = {'B', 'U', 'R', 'D', 'E', 'N', 'C', 'K'};
-constexpr std::uint32_t kFormatVersion = 2;  // 2: rolling torque array, coupling flag
-constexpr std::uint64_t kFnvOffset = 1469598103934665603ULL;
-constexpr std::uint64_t kFnvPrime = 1099511628211ULL;
+// 2: rolling torque array, coupling flag; 3: time step, neighbor counters, wall history
+constexpr std::uint32_t kFormatVersion = 3;
 static_assert(sizeof(Vec3) == 3 * sizeof(double), "Vec3 must be three packed doubles");
-
-std::uint64_t fnv1a(const char* data, std::size_t n) {
-  std::uint64_t h = kFnvOffset;
-  for (std::size_t i = 0; i < n; ++i) {
-    h ^= static_cast<unsigned char>(data[i]);
-    h *= kFnvPrime;
-  }
-  return h;
-}
 
 class Writer {
  public:
@@ -164,6 +155,9 @@ std::string encode_checkpoint(const Checkpoint& c) {
   w.pod(kFormatVersion);
   w.pod(c.time_s);
   w.pod(c.step_count);
+  w.pod(c.time_step_s);
+  w.pod(c.neighbor_builds);
+  w.pod(c.neighbor_appends);
   w.pod(static_cast<std::uint64_t>(c.particles.next_id()));
   w.pod(static_cast<std::uint64_t>(c.particles.size()));
   w.pod(static_cast<std::uint8_t>(c.particles.coupled()));
@@ -174,12 +168,19 @@ std::string encode_checkpoint(const Checkpoint& c) {
     w.pod(e.partner);
     w.pod(e.displacement);
   }
+  w.pod(static_cast<std::uint64_t>(c.wall_history.size()));
+  for (const auto& e : c.wall_history) {
+    w.pod(e.particle);
+    w.pod(e.wall);
+    w.pod(e.element);
+    w.pod(e.displacement);
+  }
   w.pod(static_cast<std::uint64_t>(c.run_state.size()));
   for (const auto& [k, v] : c.run_state) {
     w.text(k);
     w.text(v);
   }
-  const std::uint64_t hash = fnv1a(w.out.data(), w.out.size());
+  const std::uint64_t hash = fnv1a_64(w.out.data(), w.out.size());
   w.pod(hash);
   return std::move(w.out);
 }
@@ -191,7 +192,7 @@ Checkpoint decode_checkpoint(const std::string& bytes, const std::string& source
   const std::size_t body = bytes.size() - hash_size;
   std::uint64_t stored_hash;
   std::memcpy(&stored_hash, bytes.data() + body, hash_size);
-  if (stored_hash != fnv1a(bytes.data(), body))
+  if (stored_hash != fnv1a_64(bytes.data(), body))
     throw InputError(fmt::format("{}: corrupt checkpoint (checksum mismatch)", source));
 
   Reader r(bytes, body, source);
@@ -203,6 +204,9 @@ Checkpoint decode_checkpoint(const std::string& bytes, const std::string& source
   Checkpoint c;
   c.time_s = r.pod<double>();
   c.step_count = r.pod<std::uint64_t>();
+  c.time_step_s = r.pod<double>();
+  c.neighbor_builds = r.pod<std::uint64_t>();
+  c.neighbor_appends = r.pod<std::uint64_t>();
   const auto next_id = r.pod<std::uint64_t>();
   const auto n = r.pod<std::uint64_t>();
   const bool coupled = r.pod<std::uint8_t>() != 0;
@@ -221,6 +225,15 @@ Checkpoint decode_checkpoint(const std::string& bytes, const std::string& source
     e.partner = r.pod<ParticleId>();
     e.displacement = r.pod<Vec3>();
     c.history.push_back(e);
+  }
+  const auto n_wall = r.pod<std::uint64_t>();
+  for (std::uint64_t k = 0; k < n_wall; ++k) {
+    WallContactHistory e;
+    e.particle = r.pod<ParticleId>();
+    e.wall = r.pod<std::uint32_t>();
+    e.element = r.pod<std::uint32_t>();
+    e.displacement = r.pod<Vec3>();
+    c.wall_history.push_back(e);
   }
   const auto n_state = r.pod<std::uint64_t>();
   for (std::uint64_t k = 0; k < n_state; ++k) {
@@ -251,12 +264,14 @@ bool CheckpointSchedule::due(double time_s, std::uint64_t step) const {
   return false;
 }
 
-std::string CheckpointSchedule::write(const Checkpoint& c) {
+std::string CheckpointSchedule::write(const Checkpoint& c, bool scheduled) {
   const std::string file =
       (std::filesystem::path(dir_) / fmt::format("checkpoint_{}.bin", c.step_count)).string();
   write_checkpoint(file, c);
-  last_step_ = c.step_count;
-  last_time_s_ = c.time_s;
+  if (scheduled) {
+    last_step_ = c.step_count;
+    last_time_s_ = c.time_s;
+  }
   auto files = list(dir_);
   while (static_cast<int>(files.size()) > keep_) {
     std::filesystem::remove(files.front());
@@ -275,6 +290,11 @@ std::vector<std::string> CheckpointSchedule::list(const std::string& dir) {
   std::vector<std::string> out;
   for (const auto& f : found) out.push_back(f.string());
   return out;
+}
+
+void CheckpointSchedule::remove_after(std::uint64_t step) const {
+  for (const std::string& f : list(dir_))
+    if (step_of(f) > step) std::filesystem::remove(f);
 }
 
 std::string CheckpointSchedule::latest(const std::string& dir) {

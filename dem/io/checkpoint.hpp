@@ -1,7 +1,10 @@
 #pragma once
-// Binary checkpoints of a run: every particle array, next_id, time, step count, the contact
-// history of the neighbor list (pairs by global id, so it survives re-sorting), and a few
-// named strings of run state (inserter counters, random-generator state).
+// Binary checkpoints of a run: every particle array, next_id, time, step count, time step,
+// neighbor-list counters, the contact history of the neighbor list and of the walls (by global
+// id, so it survives re-sorting), and named blobs of run state (feeder, sinks, instruments,
+// outputs: dem/app/restart.cpp). Written only at the end of a step that rebuilt the neighbor
+// list, so that a restart, which rebuilds it, finds the same particle order and the same
+// pairs as the run that wrote it (docs/restart.md).
 //
 // File layout (little-endian): "BURDENCK", format version (u32), then sections, each a u64
 // byte count and raw bytes, and at the end the FNV-1a 64 hash of everything before it, so a
@@ -14,6 +17,7 @@
 #include "dem/core/types.hpp"
 #include "dem/neighbor/neighbor_list.hpp"
 #include "dem/particles/particle_store.hpp"
+#include "dem/walls/wall_set.hpp"
 
 namespace burden::dem {
 
@@ -27,10 +31,30 @@ struct ContactHistoryEntry {
 struct Checkpoint {
   double time_s = 0.0;
   std::uint64_t step_count = 0;
+  double time_step_s = 0.0;
+  std::uint64_t neighbor_builds = 0, neighbor_appends = 0;
   ParticleStore particles;
   std::vector<ContactHistoryEntry> history;
+  std::vector<WallContactHistory> wall_history;
   std::map<std::string, std::string> run_state;
 };
+
+class Simulation;
+
+/// True at the end of a step whose neighbor list was rebuilt in it and is still current (no
+/// insertion or deletion since): the only moments a checkpoint restarts exactly from.
+/// `builds_before`: neighbors().builds() before the step.
+bool at_exact_restart_point(const Simulation& sim, std::size_t builds_before);
+
+/// The simulation's part of a checkpoint (run_state left empty). Call at an exact restart
+/// point; it changes nothing in the simulation.
+Checkpoint capture_simulation(const Simulation& sim);
+/// Puts the checkpoint's particles, time, step count and histories into a freshly assembled
+/// simulation of the same case and rebuilds its lists as the stopped run had them. Throws
+/// InputError (naming `source`) when the time step differs. Returns false when the rebuild
+/// re-sorted the store (a checkpoint not taken at an exact restart point: the run goes on,
+/// but not bit for bit as the stopped one would have).
+bool restore_simulation(Simulation& sim, const Checkpoint& c, const std::string& source);
 
 /// Non-zero history entries of a list that is current for `p` (built for its generation).
 std::vector<ContactHistoryEntry> capture_history(const ParticleStore& p, const NeighborList& list);
@@ -46,15 +70,26 @@ Checkpoint decode_checkpoint(const std::string& bytes, const std::string& source
 void write_checkpoint(const std::string& path, const Checkpoint& c);  // atomic
 Checkpoint read_checkpoint(const std::string& path);
 
-/// When to write checkpoints and which ones to keep: `<dir>/checkpoint_<step>.bin`, written
-/// every `every_steps` steps and/or every `every_s` seconds of simulated time (0 = never),
-/// only the newest `keep` files kept.
+/// When to write checkpoints and which ones to keep: `<dir>/checkpoint_<step>.bin`, due
+/// every `every_steps` steps and/or every `every_s` seconds of simulated time (0 = never)
+/// since the last scheduled one, only the newest `keep` files kept.
 class CheckpointSchedule {
  public:
   CheckpointSchedule(std::string dir, std::uint64_t every_steps, double every_s, int keep = 2);
   bool due(double time_s, std::uint64_t step) const;
-  /// Writes the checkpoint, prunes older ones, returns the file written.
-  std::string write(const Checkpoint& c);
+  /// Writes the checkpoint, prunes older ones, returns the file written. `scheduled`: it
+  /// counts for due() (a checkpoint at a stop signal does not, so that the schedule of a
+  /// restarted run is the uninterrupted run's).
+  std::string write(const Checkpoint& c, bool scheduled = true);
+  /// The last scheduled checkpoint (restart).
+  std::uint64_t last_step() const { return last_step_; }
+  double last_time_s() const { return last_time_s_; }
+  void restore(std::uint64_t last_step, double last_time_s) {
+    last_step_ = last_step;
+    last_time_s_ = last_time_s;
+  }
+  /// Removes the checkpoints after `step` (a restart from `step` writes its own).
+  void remove_after(std::uint64_t step) const;
   /// Newest checkpoint file in dir ("" if none).
   static std::string latest(const std::string& dir);
   /// Every checkpoint file in dir, oldest first (by step number).

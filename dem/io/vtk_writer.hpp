@@ -3,6 +3,7 @@
 // for particles and wall meshes, and .pvd collections that list the snapshots with their
 // simulated times (ParaView's time-series convention).
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "dem/particles/material.hpp"
@@ -34,6 +35,10 @@ class PvdCollection {
   void add(double time_s, const std::string& file);
   void write() const;
   std::size_t size() const { return entries_.size(); }
+  /// (time, file) of every snapshot listed, in order (checkpoints keep them for a restart).
+  using Entries = std::vector<std::pair<double, std::string>>;
+  const Entries& entries() const { return entries_; }
+  void set_entries(Entries e) { entries_ = std::move(e); }
 
  private:
   std::string path_;

@@ -87,6 +87,11 @@ class NeighborList {
   std::size_t builds() const { return builds_; }
   /// Batches of inserted particles added in place (append) since construction.
   std::size_t appends() const { return appends_; }
+  /// The counts a restarted run goes on from (its own first build is the stopped run's last).
+  void restore_counters(std::size_t builds, std::size_t appends) {
+    builds_ = builds;
+    appends_ = appends;
+  }
   /// Candidate pairs looked at (distance or ownership tested) by the last build: the search
   /// cost, which must grow linearly with the particle count at fixed density.
   std::uint64_t last_build_checks() const { return last_build_checks_; }

@@ -46,6 +46,15 @@ struct ConeWall {      // frustum surface between two axial positions
   bool inside;
 };
 
+/// Tangential displacement of one particle-wall contact by (particle id, wall, element), as
+/// a checkpoint keeps it (the candidate lists themselves are rebuilt on restart).
+struct WallContactHistory {
+  ParticleId particle = 0;
+  std::uint32_t wall = 0;
+  std::uint32_t element = 0;
+  Vec3 displacement = Vec3::Zero();
+};
+
 class WallSet {
  public:
   int add_plane(const PlaneWall& w, int material, WallMotion motion = {}, std::string name = "");
@@ -95,6 +104,12 @@ class WallSet {
   std::vector<std::pair<int, int>> candidates_of(Index i) const;
   /// Total number of candidate entries at the last build.
   std::size_t candidate_count() const;
+
+  /// Non-zero contact histories of the current candidate lists (wall_history.cpp).
+  std::vector<WallContactHistory> contact_history() const;
+  /// After build_candidates on a restored store: gives every candidate whose (particle id,
+  /// wall, element) is in `saved` its displacement. Returns how many were restored.
+  std::size_t restore_contact_history(const std::vector<WallContactHistory>& saved);
 
  private:
   struct Impl;

@@ -1,0 +1,212 @@
+#include "dem/app/restart.hpp"
+
+#include <fmt/format.h>
+#include <omp.h>
+
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "dem/core/state_stream.hpp"
+
+namespace burden::app {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr const char* kFingerprint = "case.fingerprint";
+constexpr const char* kOverrides = "case.overrides";
+constexpr const char* kCaseName = "case.name";
+constexpr const char* kThreads = "run.threads";
+constexpr const char* kProgress = "run.progress";
+constexpr const char* kPour = "state.pour";
+constexpr const char* kCharging = "state.charging";
+constexpr const char* kDomainSink = "state.domain_sink";
+
+// The keys a restart may change, as (table, key) of the case file.
+const std::vector<std::pair<std::string, std::string>>& free_keys() {
+  static const std::vector<std::pair<std::string, std::string>> keys{
+      {"simulation", "end_time_s"}, {"simulation", "threads"}};
+  return keys;
+}
+
+void write_entries(StateWriter& w, const PvdCollection::Entries& e) {
+  w.pod(static_cast<std::uint64_t>(e.size()));
+  for (const auto& [t, file] : e) {
+    w.pod(t);
+    w.text(file);
+  }
+}
+
+PvdCollection::Entries read_entries(StateReader& r) {
+  PvdCollection::Entries e;
+  const auto n = r.pod<std::uint64_t>();
+  for (std::uint64_t k = 0; k < n; ++k) {
+    const double t = r.pod<double>();
+    e.emplace_back(t, r.text());
+  }
+  return e;
+}
+
+template <class Part>
+std::string state_of(const Part& part) {
+  StateWriter w;
+  part.save_state(w);
+  return w.release();
+}
+
+/// Loads `part` from the blob `key`; a case with the part and a checkpoint without it (or the
+/// reverse) is another case.
+template <class Part>
+void load_part(Part* part, const Checkpoint& c, const char* key, const std::string& source) {
+  const auto it = c.run_state.find(key);
+  if (!part && it == c.run_state.end()) return;
+  if (!part || it == c.run_state.end())
+    throw InputError(fmt::format("{}: the checkpoint's run {} '{}' and this case {} (another "
+                                 "case); restart the run folder the checkpoint came from",
+                                 source, it == c.run_state.end() ? "has no" : "has a", key,
+                                 part ? "has" : "has not"));
+  StateReader r(it->second, fmt::format("{} ({})", source, key));
+  part->load_state(r);
+  r.finish();
+}
+
+const std::string& required(const Checkpoint& c, const char* key, const std::string& source) {
+  const auto it = c.run_state.find(key);
+  if (it == c.run_state.end())
+    throw InputError(fmt::format("{}: the checkpoint has no '{}' (written by a burden without "
+                                 "restarts?); start the run anew with `burden run`",
+                                 source, key));
+  return it->second;
+}
+
+}  // namespace
+
+std::string case_fingerprint(const CaseFile& cf) {
+  toml::table t = cf.table;
+  for (const auto& [table, key] : free_keys())
+    if (toml::table* s = t[table].as_table()) s->erase(key);
+  std::ostringstream text;
+  text << t;
+  const std::string s = text.str();
+  return fmt::format("{:016x}", fnv1a_64(s.data(), s.size()));
+}
+
+bool restart_may_override(const std::string& assignment) {
+  std::string key = assignment.substr(0, assignment.find('='));
+  key.erase(0, key.find_first_not_of(" \t"));
+  key.erase(key.find_last_not_of(" \t") + 1);
+  for (const auto& [table, name] : free_keys())
+    if (key == table + "." + name) return true;
+  return false;
+}
+
+void save_run_state(const AssembledCase& a, const RunProgressState& progress, Checkpoint& c) {
+  c.run_state[kFingerprint] = case_fingerprint(a.cf);
+  c.run_state[kOverrides] = nlohmann::json(a.cf.overrides).dump();
+  c.run_state[kCaseName] = a.case_name;
+  c.run_state[kThreads] = std::to_string(omp_get_max_threads());
+  if (a.pour) c.run_state[kPour] = state_of(*a.pour);
+  if (a.charging) c.run_state[kCharging] = state_of(*a.charging);
+  if (a.domain_sink) c.run_state[kDomainSink] = state_of(*a.domain_sink);
+  StateWriter w;
+  w.pod(progress.particle_steps);
+  w.pod(progress.steps);
+  w.pod(progress.wall_s);
+  w.pod(progress.cpu_s);
+  w.pod(progress.next_write_s);
+  w.pod(progress.performance_start_s);
+  w.pod(progress.schedule_last_step);
+  w.pod(progress.schedule_last_time_s);
+  write_entries(w, progress.particle_snapshots);
+  write_entries(w, progress.wall_snapshots);
+  c.run_state[kProgress] = w.release();
+  // For a reader of the file, not for the restart (the states above hold these exactly).
+  c.run_state["mass_kg.inserted"] = fmt::format("{:.17g}", a.inserted_mass_kg());
+  c.run_state["mass_kg.deleted"] = fmt::format("{:.17g}", a.deleted_mass_kg());
+  c.run_state["particles.inserted"] = std::to_string(a.inserted_count());
+}
+
+std::vector<std::string> saved_overrides(const Checkpoint& c, const std::string& source) {
+  const nlohmann::json j = nlohmann::json::parse(required(c, kOverrides, source), nullptr, false);
+  if (!j.is_array())
+    throw InputError(fmt::format("{}: corrupt checkpoint (overrides)", source));
+  return j.get<std::vector<std::string>>();
+}
+
+int saved_threads(const Checkpoint& c) {
+  const auto it = c.run_state.find(kThreads);
+  return it == c.run_state.end() ? 0 : std::atoi(it->second.c_str());
+}
+
+RunProgressState load_run_state(AssembledCase& a, const Checkpoint& c,
+                                const std::string& source) {
+  const std::string& saved = required(c, kFingerprint, source);
+  const std::string now = case_fingerprint(a.cf);
+  if (saved != now)
+    throw InputError(fmt::format(
+        "{}: the checkpoint was written by a run of another case or with other settings "
+        "(case fingerprint {}, {} with its --set values gives {}); restart the run folder the "
+        "checkpoint came from, changing at most simulation.end_time_s or simulation.threads, "
+        "or start a new run with `burden run`",
+        source, saved, a.cf.file.string(), now));
+  a.case_name = required(c, kCaseName, source);
+  load_part(a.pour.get(), c, kPour, source);
+  load_part(a.charging.get(), c, kCharging, source);
+  load_part(a.domain_sink.get(), c, kDomainSink, source);
+  RunProgressState p;
+  StateReader r(required(c, kProgress, source), fmt::format("{} ({})", source, kProgress));
+  r.pod(p.particle_steps);
+  r.pod(p.steps);
+  r.pod(p.wall_s);
+  r.pod(p.cpu_s);
+  r.pod(p.next_write_s);
+  r.pod(p.performance_start_s);
+  r.pod(p.schedule_last_step);
+  r.pod(p.schedule_last_time_s);
+  p.particle_snapshots = read_entries(r);
+  p.wall_snapshots = read_entries(r);
+  r.finish();
+  return p;
+}
+
+RestartPoint find_restart_point(const fs::path& run_dir) {
+  const std::string dir = run_dir.string();
+  if (!fs::is_directory(run_dir))
+    throw InputError(fmt::format("--restart '{}': not a folder; give the folder a `burden run` "
+                                 "wrote into (its --out, or the case folder)", dir));
+  if (!fs::is_regular_file(case_file_path(dir)))
+    throw InputError(fmt::format("--restart '{}': not a run folder (no {}); give the folder a "
+                                 "`burden run` wrote into (its --out, or the case folder)",
+                                 dir, case_file_path(dir).filename().string()));
+  const std::vector<std::string> files = CheckpointSchedule::list((run_dir / "checkpoints").string());
+  if (files.empty())
+    throw InputError(fmt::format(
+        "--restart '{}': no checkpoint to restart from (no checkpoints/checkpoint_<step>.bin); "
+        "a run writes one when it is stopped (Ctrl-C, SIGTERM, SIGHUP) and every [simulation] "
+        "checkpoint_interval_s or checkpoint_every_steps; start the run anew with `burden run`",
+        dir));
+  RestartPoint point{files.back(), {}};
+  try {
+    point.checkpoint = read_checkpoint(point.file);
+  } catch (const InputError& e) {
+    const std::string older =
+        files.size() > 1 ? fmt::format("delete it to restart from {}, or ", files[files.size() - 2])
+                         : std::string();
+    throw InputError(fmt::format("{}; the newest checkpoint is damaged or incomplete (changed "
+                                 "or cut short after it was written); {}start the run anew "
+                                 "with `burden run`",
+                                 e.what(), older));
+  }
+  return point;
+}
+
+void prune_outputs_after(const fs::path& run_dir, std::uint64_t step) {
+  const fs::path post = run_dir / "postProcessing" / "burden";
+  if (fs::is_directory(post))
+    for (const auto& e : fs::directory_iterator(post))
+      if (e.path().filename() != "performance") fs::remove_all(e.path());
+  CheckpointSchedule((run_dir / "checkpoints").string(), 0, 0.0).remove_after(step);
+}
+
+}  // namespace burden::app
