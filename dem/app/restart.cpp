@@ -1,12 +1,15 @@
 #include "dem/app/restart.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <omp.h>
 
+#include <algorithm>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "dem/core/state_stream.hpp"
+#include "dem/io/atomic_file.hpp"
 
 namespace burden::app {
 
@@ -80,6 +83,42 @@ const std::string& required(const Checkpoint& c, const char* key, const std::str
   return it->second;
 }
 
+std::string foreign_checkpoint(const std::string& source, const std::string& what) {
+  return fmt::format(
+      "{}: the checkpoint was written by a run of another case or with other settings ({}); "
+      "restart the run folder the checkpoint came from, changing at most "
+      "simulation.end_time_s or simulation.threads, or start a new run with `burden run`",
+      source, what);
+}
+
+/// The --set values without those a restart may change.
+std::vector<std::string> fixed_settings(const std::vector<std::string>& overrides) {
+  std::vector<std::string> out;
+  for (const std::string& o : overrides)
+    if (!restart_may_override(o)) out.push_back(o);
+  return out;
+}
+
+/// A checkpoint of the same case file run with other --set values (another run folder's)
+/// would mix two runs in one folder: its settings must be those the folder's summary.json
+/// lists. Without a readable summary the fingerprint check alone decides.
+void check_same_settings_as_folder(const fs::path& run_dir, const RestartPoint& point,
+                                   const std::vector<std::string>& overrides) {
+  std::vector<std::string> listed;
+  try {
+    const nlohmann::json s =
+        nlohmann::json::parse(read_file_bytes((run_dir / "summary.json").string()));
+    listed = s.at("overrides").get<std::vector<std::string>>();
+  } catch (const std::exception&) {
+    return;
+  }
+  if (fixed_settings(listed) != fixed_settings(overrides))
+    throw InputError(foreign_checkpoint(
+        point.file, fmt::format("its --set values [{}], this run folder's summary.json lists [{}]",
+                                fmt::join(fixed_settings(overrides), ", "),
+                                fmt::join(fixed_settings(listed), ", "))));
+}
+
 }  // namespace
 
 std::string case_fingerprint(const CaseFile& cf) {
@@ -127,11 +166,21 @@ void save_run_state(const AssembledCase& a, const RunProgressState& progress, Ch
   c.run_state["particles.inserted"] = std::to_string(a.inserted_count());
 }
 
-std::vector<std::string> saved_overrides(const Checkpoint& c, const std::string& source) {
-  const nlohmann::json j = nlohmann::json::parse(required(c, kOverrides, source), nullptr, false);
-  if (!j.is_array())
-    throw InputError(fmt::format("{}: corrupt checkpoint (overrides)", source));
-  return j.get<std::vector<std::string>>();
+AssembledCase assemble_for_restart(const std::string& case_path, const RestartPoint& point,
+                                   const std::vector<std::string>& extra) {
+  const nlohmann::json j =
+      nlohmann::json::parse(required(point.checkpoint, kOverrides, point.file), nullptr, false);
+  if (!j.is_array() || !std::all_of(j.begin(), j.end(), [](const auto& v) { return v.is_string(); }))
+    throw InputError(fmt::format("{}: corrupt checkpoint (overrides)", point.file));
+  std::vector<std::string> overrides = j.get<std::vector<std::string>>();
+  check_same_settings_as_folder(fs::path(case_path).parent_path(), point, overrides);
+  overrides.insert(overrides.end(), extra.begin(), extra.end());
+  try {
+    return assemble_case(case_path, overrides);
+  } catch (const InputError& e) {
+    throw InputError(foreign_checkpoint(
+        point.file, fmt::format("its --set values do not fit {}: {}", case_path, e.what())));
+  }
 }
 
 int saved_threads(const Checkpoint& c) {
@@ -144,12 +193,9 @@ RunProgressState load_run_state(AssembledCase& a, const Checkpoint& c,
   const std::string& saved = required(c, kFingerprint, source);
   const std::string now = case_fingerprint(a.cf);
   if (saved != now)
-    throw InputError(fmt::format(
-        "{}: the checkpoint was written by a run of another case or with other settings "
-        "(case fingerprint {}, {} with its --set values gives {}); restart the run folder the "
-        "checkpoint came from, changing at most simulation.end_time_s or simulation.threads, "
-        "or start a new run with `burden run`",
-        source, saved, a.cf.file.string(), now));
+    throw InputError(foreign_checkpoint(
+        source, fmt::format("case fingerprint {}, {} with its --set values gives {}", saved,
+                            a.cf.file.string(), now)));
   a.case_name = required(c, kCaseName, source);
   load_part(a.pour.get(), c, kPour, source);
   load_part(a.charging.get(), c, kCharging, source);

@@ -14,6 +14,12 @@
 
 namespace burden::app {
 
+/// A checkpoint to restart from, and its file.
+struct RestartPoint {
+  std::string file;
+  Checkpoint checkpoint;
+};
+
 /// Where a run's outputs and counters stood at a checkpoint.
 struct RunProgressState {
   double particle_steps = 0.0;  // Σ particles over the steps so far
@@ -38,8 +44,11 @@ bool restart_may_override(const std::string& assignment);
 /// pour, the charging run and the domain sink, and `progress`.
 void save_run_state(const AssembledCase& a, const RunProgressState& progress, Checkpoint& c);
 
-/// The --set assignments of the run that wrote `c` (its case is assembled with them again).
-std::vector<std::string> saved_overrides(const Checkpoint& c, const std::string& source);
+/// The run folder's case assembled with the --set assignments of the run that wrote the
+/// checkpoint, then `extra` (restart_may_override). A case that refuses them is another case:
+/// InputError naming the checkpoint and the fix.
+AssembledCase assemble_for_restart(const std::string& case_path, const RestartPoint& point,
+                                   const std::vector<std::string>& extra);
 
 /// Refuses a checkpoint of another case or other settings (InputError naming `source`, what
 /// differs and the fix), then loads the states (and the source case's name) into the freshly
@@ -49,10 +58,6 @@ RunProgressState load_run_state(AssembledCase& a, const Checkpoint& c, const std
 /// The thread count a checkpoint's run used (0 when unknown).
 int saved_threads(const Checkpoint& c);
 
-struct RestartPoint {
-  std::string file;
-  Checkpoint checkpoint;
-};
 /// The newest checkpoint of a run folder, read and verified. InputError naming the file, what
 /// is wrong and the fix: not a run folder, no checkpoint, a damaged or truncated one.
 RestartPoint find_restart_point(const std::filesystem::path& run_dir);

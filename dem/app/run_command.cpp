@@ -363,6 +363,29 @@ int run_command(const RunOptions& o) {
   return run_loop(*a, folder, nullptr);
 }
 
+/// Refuses a restart that would only repeat what the run already did: its checkpoint, or the
+/// end of the run (summary.json "completed"), at or past the end time.
+void check_something_to_continue(const fs::path& root, const RestartPoint& point,
+                                 double end_time_s) {
+  const Checkpoint& c = point.checkpoint;
+  double reached_s = c.time_s;
+  std::string where = point.file;
+  try {
+    const nlohmann::json s = nlohmann::json::parse(read_file_bytes((root / "summary.json").string()));
+    if (s.value("status", "") == "completed") {
+      reached_s = std::max(reached_s, s.value("simulated_time_s", 0.0));
+      where = (root / "summary.json").string() + " (completed)";
+    }
+  } catch (const std::exception&) {
+    // No readable summary: the checkpoint alone says how far the run got.
+  }
+  if (reached_s + 0.5 * c.time_step_s >= end_time_s)
+    throw InputError(fmt::format(
+        "{}: the run reached t = {} s, its end time is {} s: nothing to continue; add --set "
+        "simulation.end_time_s=T with a later T to run further",
+        where, reached_s, end_time_s));
+}
+
 int restart_command(const RunOptions& o) {
   StopSignals signals;
   for (const std::string& set : o.overrides)
@@ -373,16 +396,11 @@ int restart_command(const RunOptions& o) {
           "to change anything else", set));
   RestartPoint point = find_restart_point(o.restart_dir);
   const Checkpoint& c = point.checkpoint;
-  std::vector<std::string> overrides = saved_overrides(c, point.file);
-  overrides.insert(overrides.end(), o.overrides.begin(), o.overrides.end());
   RunFolder folder(o.restart_dir, RunFolder::Resume{});  // refuses while another run writes
-  auto a = std::make_unique<AssembledCase>(assemble_case(folder.case_path(), overrides));
+  auto a = std::make_unique<AssembledCase>(
+      assemble_for_restart(folder.case_path(), point, o.overrides));
   const RunProgressState progress = load_run_state(*a, c, point.file);
-  if (c.time_s + 0.5 * c.time_step_s >= a->end_time_s())
-    throw InputError(fmt::format(
-        "{}: the checkpoint is at t = {} s, the run's end time is {} s: nothing to continue; "
-        "add --set simulation.end_time_s=T with a later T to run further",
-        point.file, c.time_s, a->end_time_s()));
+  check_something_to_continue(folder.root(), point, a->end_time_s());
   const int threads = saved_threads(c);
   if (threads > 0 && threads != omp_get_max_threads())
     spdlog::warn("the run went with {} threads, the restart with {}: it goes on, but not bit "

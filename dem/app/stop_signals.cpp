@@ -18,8 +18,9 @@ extern "C" void on_stop_signal(int signal) {
     // Only async-signal-safe calls here: write(2), not the logger. The message comes at once,
     // even when the current step (a large insertion) takes a while to finish.
     const char msg[] =
-        "\nburden: stop requested; finishing the current step, then writing snapshot, "
-        "checkpoint and summary (send the signal again to stop at once)\n";
+        "\nburden: stop requested; stepping on to the next neighbor-list rebuild (an exact "
+        "restart point), then writing snapshot, checkpoint and summary (send the signal again "
+        "to stop at once)\n";
     [[maybe_unused]] const ssize_t n = ::write(STDERR_FILENO, msg, sizeof(msg) - 1);
   }
   std::signal(signal, SIG_DFL);  // a second one of the same kind stops at once

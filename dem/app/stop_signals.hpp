@@ -1,8 +1,10 @@
 #pragma once
 // SIGINT (Ctrl-C), SIGTERM (kill, a batch system's time limit) and SIGHUP (the terminal went
 // away) all ask a run to stop: the handler only records the signal, and the time loop stops
-// after the current step, writing the final snapshot, the instruments' CSVs, a checkpoint and
-// summary.json with status "interrupted". A second signal of the same kind stops at once.
+// at the next step that rebuilds the neighbor list (an exact restart point, docs/restart.md;
+// normally a few dozen steps on), writing the final snapshot, the instruments' CSVs, a
+// checkpoint and summary.json with status "interrupted". A second signal of the same kind
+// stops at once.
 #include <string>
 
 namespace burden::app {
