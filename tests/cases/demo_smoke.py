@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Smoke tests of `burden` on the demo case: python3 demo_smoke.py MODE BURDEN DEMO_DIR WORK_DIR
 
-run         short run on a copy: summary (counts, mass balance, finite energies), VTK, checkpoint
+run         short run on a copy: summary (counts, mass balance, finite energies), VTK, checkpoints
 bad_input   bad cases exit with 2 and a message naming the key
 interrupt   SIGINT mid-run: exit 130, summary 'interrupted', final snapshot and checkpoint
 out_folder  --out refuses a non-empty folder without --force
@@ -68,14 +68,17 @@ def check_vtk(folder, snapshots):
 
 def mode_run(burden, demo, work):
     out = os.path.join(work, "run")
-    rc, log = run([burden, "run", demo, "--out", out, "--force"] + SHORT)
+    # Checkpoints are due every 0.03 s and written at the next neighbor-list rebuild (the exact
+    # restart points, docs/restart.md).
+    rc, log = run([burden, "run", demo, "--out", out, "--force"] + SHORT +
+                  ["--set", "simulation.checkpoint_interval_s=0.03"])
     check(rc == 0, f"burden run exited {rc}:\n{log}")
     s = check_summary(out, "completed")
     check(abs(s["simulated_time_s"] - 0.08) <= s["time_step_s"], "wrong end time")
     check(s["snapshots"] == 5, f"{s['snapshots']} snapshots, expected 5 (t = 0, 0.02 ... 0.08)")
     check_vtk(out, s["snapshots"])
     check(len(glob.glob(os.path.join(out, "checkpoints", "checkpoint_*.bin"))) >= 1,
-          "no checkpoint at the end")
+          "no checkpoint")
     check("particle-steps/s" in log, "no progress/throughput line in the log")
 
 

@@ -290,6 +290,10 @@ TEST(Checkpoint, RoundTripIsBitExact) {
   c.particles.remove_if([](std::size_t i) { return i % 7 == 0; });  // ids with gaps
   c.particles.set_next_id(c.particles.next_id() + 5);
   c.history = {{3, 8, Vec3(1e-5, -2e-6, 3.3e-7)}, {12, 1, Vec3(-0.0, 1e-300, 4.0)}};
+  c.wall_history = {{5, 2, 77, Vec3(1e-6, 0.0, -3e-7)}};
+  c.time_step_s = 4.4e-5;
+  c.neighbor_builds = 321;
+  c.neighbor_appends = 45;
   c.run_state["rng"] = std::string("binary\0state", 12);
   c.run_state["mass_kg.inserted"] = "12.5";
   const std::string path = (dir / "checkpoint_987654321.bin").string();
@@ -319,6 +323,14 @@ TEST(Checkpoint, RoundTripIsBitExact) {
   EXPECT_EQ(r.history[1].owner, 12u);
   EXPECT_EQ(std::memcmp(r.history[1].displacement.data(), c.history[1].displacement.data(),
                         sizeof(Vec3)), 0);
+  ASSERT_EQ(r.wall_history.size(), 1u);
+  EXPECT_EQ(r.wall_history[0].particle, 5u);
+  EXPECT_EQ(r.wall_history[0].wall, 2u);
+  EXPECT_EQ(r.wall_history[0].element, 77u);
+  EXPECT_EQ(r.wall_history[0].displacement, c.wall_history[0].displacement);
+  EXPECT_EQ(r.time_step_s, c.time_step_s);
+  EXPECT_EQ(r.neighbor_builds, 321u);
+  EXPECT_EQ(r.neighbor_appends, 45u);
   EXPECT_EQ(r.run_state, c.run_state);
   // Writing the read-back checkpoint gives the same bytes.
   EXPECT_EQ(encode_checkpoint(r), encode_checkpoint(c));
