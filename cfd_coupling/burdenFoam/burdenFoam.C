@@ -17,6 +17,40 @@
 #include "zeroGradientFvPatchFields.H"
 #include "cfd_coupling/lib/coupling_cloud.H"
 
+namespace {
+
+// The DEM's state in each time folder burdenFoam writes: what a restart from it reads.
+const char* const kDemCheckpoint = "burdenCheckpoint.bin";
+
+/// Restores the DEM from <start time>/burdenCheckpoint.bin when the run starts from a time
+/// folder burdenFoam wrote; a later start time without one is refused (the gas and the
+/// particles would be at different times). Returns true when restored.
+bool restart_dem(const Time& runTime, burden::coupling::DemBridge& dem) {
+  const fileName checkpoint = runTime.globalPath() / runTime.timeName() / kDemCheckpoint;
+  if (!isFile(checkpoint)) {
+    if (runTime.startTime().value() > 0)
+      FatalErrorInFunction << "the run starts at t = " << runTime.timeName() << " s but "
+                           << checkpoint << " (the DEM state of that time) is missing; start "
+                           << "from a time folder burdenFoam wrote (startFrom latestTime), or "
+                           << "from 0" << exit(FatalError);
+    return false;
+  }
+  try {
+    dem.restore_checkpoint(checkpoint);
+  } catch (const std::exception& e) {
+    FatalErrorInFunction << e.what() << exit(FatalError);
+  }
+  const double dt = dem.time_step_s();
+  if (std::abs(dem.time_s() - runTime.value()) > 0.5 * dt)
+    FatalErrorInFunction << checkpoint << " holds the DEM at t = " << dem.time_s()
+                         << " s, not at the folder's time " << runTime.value() << " s"
+                         << exit(FatalError);
+  Info << "DEM restarted from " << checkpoint << " (t = " << dem.time_s() << " s)" << nl << endl;
+  return true;
+}
+
+}  // namespace
+
 int main(int argc, char* argv[]) {
   argList::addNote("Transient incompressible volume-averaged gas solver two-way coupled to the "
                    "burden DEM (constant/couplingProperties).");
@@ -43,10 +77,14 @@ int main(int argc, char* argv[]) {
     return left > 0 ? label(std::ceil(left - 1e-9)) : 0;
   };
 
+  // Restart (startFrom latestTime): the DEM goes on from the checkpoint written with the
+  // start time's folder; the gas from that folder's fields (phi included, as solved).
+  const bool restarted = restart_dem(runTime, *dem);
+
   // Initial exchange: void fraction of the initial particles, flux of eps U, first K.
   cloud.collect(voidfraction, dtFluid);
   voidfraction.oldTime();
-  phi = fvc::flux(volVectorField("epsU", voidfraction * U));
+  if (!restarted) phi = fvc::flux(volVectorField("epsU", voidfraction * U));
   cloud.hand_back(U, p, nuGas);
   turbulence->validate();
 
@@ -88,6 +126,7 @@ int main(int argc, char* argv[]) {
         const fileName timeDir = runTime.globalPath() / runTime.timeName();
         mkDir(timeDir);
         dem->write_particles_csv(timeDir / "burdenParticles.csv");
+        dem->write_checkpoint(timeDir / kDemCheckpoint);
         dem->write_summary(summaryPath, "running", wallSeconds());
       }
     }

@@ -144,6 +144,11 @@ std::size_t restore_history(const ParticleStore& p, NeighborList& list,
       if (it != by_pair.end()) {
         h[k] = it->second;
         ++restored;
+      } else if ((it = by_pair.find({p.id[partner[k]], p.id[i]})) != by_pair.end()) {
+        // Captured from a row appended since the last build, which may hold a pair the
+        // ownership rule gives to the partner: ξ seen by one is −ξ seen by the other.
+        h[k] = -it->second;
+        ++restored;
       }
     }
   return restored;

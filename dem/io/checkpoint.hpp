@@ -60,7 +60,8 @@ bool restore_simulation(Simulation& sim, const Checkpoint& c, const std::string&
 std::vector<ContactHistoryEntry> capture_history(const ParticleStore& p, const NeighborList& list);
 
 /// After list.build(p) on a restored store: gives every list entry whose pair is in `saved`
-/// its displacement. Returns how many were restored.
+/// its displacement (a pair saved the other way round, from an appended row, turned round).
+/// Returns how many were restored.
 std::size_t restore_history(const ParticleStore& p, NeighborList& list,
                             const std::vector<ContactHistoryEntry>& saved);
 

@@ -29,7 +29,7 @@ endif()
 set(_coupled_env "WM_PROJECT_DIR=/usr/share/openfoam"
     "PATH=$<TARGET_FILE_DIR:burdenFoam>:$ENV{PATH}" "OMP_NUM_THREADS=1"
     "OMP_WAIT_POLICY=PASSIVE")
-set(_coupled_tests settling ergun balance)
+set(_coupled_tests settling ergun balance restart)
 if(BURDEN_DECOMPOSEPAR AND BURDEN_RECONSTRUCTPAR AND BURDEN_MPIRUN)
   list(APPEND _coupled_tests parallel)
 endif()

@@ -7,9 +7,14 @@ foamToVTK). Usage: run_coupled.py TEST WORK_DIR  with TEST one of
             yes and no, with moving particles; the gas converges
   parallel  the balance case serial and on 2 processors (decomposePar simple, reconstructPar):
             fields and particle positions agree to solver tolerance
+  restart   the balance case stopped at its first write time and continued with startFrom
+            latestTime (the DEM from that folder's burdenCheckpoint.bin) ends as the run that
+            went through, to round-off; a start time without a DEM checkpoint is refused
 Exit 0 when every check passes, 1 otherwise (each check printed as PASS/FAIL).
 """
 import math
+import re
+import shutil
 import sys
 from pathlib import Path
 
@@ -204,6 +209,60 @@ def parallel(work, failures):
     fc.check(dx < 1e-9, "particle positions agree (max diff %.2e m)" % dx, failures)
 
 
+def set_control(folder, **values):
+    path = Path(folder) / "system" / "controlDict"
+    text = path.read_text()
+    for key, value in values.items():
+        text = re.sub(r"\b%s [^;]*;" % key, "%s %s;" % (key, value), text)
+    path.write_text(text)
+
+
+def restart(work, failures):
+    end, write_steps = 0.04, 20  # fluid steps of 1 ms: writes at 0.02 and 0.04 s
+    through = balance_case(Path(work) / "through", True, end=end)
+    set_control(through.folder, writeInterval=write_steps)
+    fc.run(["burdenFoam"], through.folder, "burdenFoam")
+    cut = balance_case(Path(work) / "restarted", True, end=end)
+    set_control(cut.folder, writeInterval=write_steps, endTime=end / 2)
+    fc.run(["burdenFoam"], cut.folder, "burdenFoam")
+    half = fc.time_dirs(cut.folder)[-1]
+    fc.check((half / "burdenCheckpoint.bin").is_file(),
+             "the DEM checkpoint is written with the time folder %s" % half.name, failures)
+    missing = balance_case(Path(work) / "missing", True, end=end)
+    shutil.copytree(half, missing.folder / half.name)
+    (missing.folder / half.name / "burdenCheckpoint.bin").unlink()
+
+    set_control(cut.folder, endTime=end, startFrom="latestTime")
+    log = fc.run(["burdenFoam"], cut.folder, "burdenFoam.restart")
+    fc.check("DEM restarted from" in log, "the restart read the DEM checkpoint", failures)
+    ta, tb = fc.time_dirs(through.folder)[-1], fc.time_dirs(cut.folder)[-1]
+    fc.check(ta.name == tb.name, "same last time (%s, %s)" % (ta.name, tb.name), failures)
+    for field in ("U", "p", "voidfraction"):
+        a, b = fc.read_internal(ta / field), fc.read_internal(tb / field)
+        flat_a = [x for u in a for x in (u if isinstance(u, tuple) else (u,))]
+        flat_b = [x for u in b for x in (u if isinstance(u, tuple) else (u,))]
+        diff = max(abs(x - y) for x, y in zip(flat_a, flat_b))
+        scale = max(abs(x) for x in flat_a)
+        print("%s: max difference %.2e (scale %.3g)" % (field, diff, scale))
+        fc.check(len(a) == len(b) and diff <= 1e-8 * scale,
+                 "%s: restarted and uninterrupted agree to round-off" % field, failures)
+    pa = fc.read_particles(ta / "burdenParticles.csv")
+    pb = fc.read_particles(tb / "burdenParticles.csv")
+    fc.check(sorted(pa) == sorted(pb), "same particles (%d)" % len(pa), failures)
+    dx = max(abs(float(pa[i][k]) - float(pb[i][k])) for i in pa for k in ("x", "y", "z"))
+    dv = max(abs(float(pa[i][k]) - float(pb[i][k])) for i in pa for k in ("vx", "vy", "vz"))
+    print("particles: max position difference %.2e m, velocity %.2e m/s" % (dx, dv))
+    fc.check(dx < 1e-10 and dv < 1e-8, "particle positions and velocities agree", failures)
+
+    set_control(missing.folder, startFrom="latestTime")
+    try:
+        fc.run(["burdenFoam"], missing.folder, "burdenFoam")
+        fc.check(False, "a start time without a DEM checkpoint was refused", failures)
+    except RuntimeError as e:
+        fc.check("burdenCheckpoint.bin" in str(e) and "is missing" in str(e),
+                 "a start time without a DEM checkpoint is refused, naming the file", failures)
+
+
 def main():
     if len(sys.argv) != 3:
         print(__doc__)
@@ -211,7 +270,8 @@ def main():
     test, work = sys.argv[1], Path(sys.argv[2])
     work.mkdir(parents=True, exist_ok=True)
     failures = []
-    {"settling": settling, "ergun": ergun, "balance": balance, "parallel": parallel}[test](
+    {"settling": settling, "ergun": ergun, "balance": balance, "parallel": parallel,
+     "restart": restart}[test](
         work, failures)
     print("%s: %s" % (test, "all checks passed" if not failures else
                       "%d check(s) failed" % len(failures)))

@@ -7,7 +7,9 @@
 
 #include "dem/app/assemble.hpp"
 #include "dem/app/case_summary.hpp"
+#include "dem/app/restart.hpp"
 #include "dem/app/version.hpp"
+#include "dem/io/checkpoint.hpp"
 #include "dem/io/json_summary.hpp"
 #include "dem/io/toml_access.hpp"
 #include "dem/particles/particle_store.hpp"
@@ -178,6 +180,20 @@ void DemBridge::write_summary(const std::string& path, const std::string& status
   s.set("coupled", true);
   s.set("wall_time_s", wall_time_s);
   s.save();
+}
+
+void DemBridge::write_checkpoint(const std::string& path) const {
+  // Taken at a fluid write time, not at a neighbor-list rebuild: the restart re-sorts the
+  // store, so the coupled continuation agrees to round-off, not bit for bit (docs/restart.md).
+  dem::Checkpoint c = dem::capture_simulation(impl_->sim());
+  app::save_run_state(impl_->a, app::RunProgressState{}, c);
+  dem::write_checkpoint(path, c);
+}
+
+void DemBridge::restore_checkpoint(const std::string& path) {
+  const dem::Checkpoint c = dem::read_checkpoint(path);
+  app::load_run_state(impl_->a, c, path);
+  dem::restore_simulation(impl_->sim(), c, path);
 }
 
 }  // namespace burden::coupling

@@ -61,6 +61,14 @@ class DemBridge {
   /// run's pieces where the case has one) plus `coupled`.
   void write_summary(const std::string& path, const std::string& status, double wall_time_s) const;
 
+  /// The DEM state now (particles with their coupling arrays, contact histories, feeder,
+  /// sinks, instruments), as `burden run` checkpoints it (docs/restart.md), for a restart of
+  /// the coupled run from this time (burdenFoam writes it into each time folder it writes).
+  void write_checkpoint(const std::string& path) const;
+  /// Restart: the DEM as `path` holds it. Throws burden::dem::InputError naming the file when
+  /// it is damaged or comes from another case or other settings.
+  void restore_checkpoint(const std::string& path);
+
  private:
   struct Impl;
   explicit DemBridge(std::unique_ptr<Impl> impl);
