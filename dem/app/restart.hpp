@@ -30,6 +30,19 @@ struct RunProgressState {
   std::uint64_t schedule_last_step = 0;  // the last scheduled checkpoint
   double schedule_last_time_s = 0.0;
   PvdCollection::Entries particle_snapshots, wall_snapshots;
+
+  /// Calls f on every number above, in the order the checkpoint keeps them.
+  template <class F>
+  void for_each_number(F&& f) {
+    f(particle_steps);
+    f(steps);
+    f(wall_s);
+    f(cpu_s);
+    f(next_write_s);
+    f(performance_start_s);
+    f(schedule_last_step);
+    f(schedule_last_time_s);
+  }
 };
 
 /// Hash (FNV-1a, hex) of the case as it runs: the case-file table after every --set, without

@@ -53,6 +53,8 @@ class StateWriter {
     pod(static_cast<std::uint64_t>(s.size()));
     bytes_ += s;
   }
+  /// Bytes as they are, without a count (a file's magic).
+  void raw(const char* data, std::size_t n) { bytes_.append(data, n); }
   /// Unordered containers in key order, so that equal states give equal bytes.
   template <class K, class V>
   void map(const std::unordered_map<K, V>& m) {
@@ -82,9 +84,10 @@ class StateWriter {
 
 class StateReader {
  public:
-  /// `source` names the state in errors ("checkpoint_120.bin: feeder").
-  StateReader(const std::string& bytes, std::string source)
-      : bytes_(bytes), source_(std::move(source)) {}
+  /// `source` names the state in errors ("checkpoint_120.bin: feeder"); only the first `end`
+  /// bytes are read (a file's trailing checksum is not state).
+  StateReader(const std::string& bytes, std::string source, std::size_t end = std::string::npos)
+      : bytes_(bytes), source_(std::move(source)), end_(std::min(end, bytes.size())) {}
 
   template <class T>
   T pod() {
@@ -98,6 +101,17 @@ class StateReader {
   template <class T>
   void pod(T& v) {
     v = pod<T>();
+  }
+  /// An array of `expected` entries (or, with `may_be_empty`, none).
+  template <class T>
+  void array(std::vector<T>& a, std::size_t expected, bool may_be_empty) {
+    const std::size_t start = pos_;
+    const auto n = pod<std::uint64_t>();
+    if (n != expected && !(may_be_empty && n == 0))
+      throw InputError(source_ + ": corrupt checkpoint (array of " + std::to_string(n) +
+                       " entries, expected " + std::to_string(expected) + ")");
+    pos_ = start;
+    array(a);
   }
   template <class T>
   void array(std::vector<T>& a) {
@@ -129,9 +143,10 @@ class StateReader {
     array(keys);
     s = std::unordered_set<K>(keys.begin(), keys.end());
   }
+  std::size_t position() const { return pos_; }
   /// Every byte read: a state with bytes left over is not the state this program writes.
   void finish() const {
-    if (pos_ != bytes_.size())
+    if (pos_ != end_)
       throw InputError(source_ + ": corrupt checkpoint (state longer than this program reads)");
   }
 
@@ -139,16 +154,17 @@ class StateReader {
   /// Reads an entry count and checks that `entry_bytes` each fit in what is left.
   std::uint64_t count(std::size_t entry_bytes) {
     const auto n = pod<std::uint64_t>();
-    if (entry_bytes > 0 && n > (bytes_.size() - pos_) / entry_bytes)
+    if (entry_bytes > 0 && n > (end_ - pos_) / entry_bytes)
       throw InputError(source_ + ": corrupt checkpoint (state truncated)");
     return n;
   }
   void need(std::size_t n) const {
-    if (n > bytes_.size() - pos_)
+    if (n > end_ - pos_)
       throw InputError(source_ + ": corrupt checkpoint (state truncated)");
   }
   const std::string& bytes_;
   std::string source_;
+  std::size_t end_;
   std::size_t pos_ = 0;
 };
 

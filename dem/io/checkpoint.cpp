@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <cstring>
 #include <filesystem>
-#include <type_traits>
 #include <unordered_map>
 
 #include "dem/core/state_stream.hpp"
@@ -19,73 +18,6 @@ constexpr char kMagic[8] = {'B', 'U', 'R', 'D', 'E', 'N', 'C', 'K'};
 // 2: rolling torque array, coupling flag; 3: time step, neighbor counters, wall history
 constexpr std::uint32_t kFormatVersion = 3;
 static_assert(sizeof(Vec3) == 3 * sizeof(double), "Vec3 must be three packed doubles");
-
-class Writer {
- public:
-  template <class T>
-  void pod(const T& v) {
-    if constexpr (std::is_same_v<T, Vec3>) {
-      out.append(reinterpret_cast<const char*>(v.data()), sizeof(Vec3));
-    } else {
-      static_assert(std::is_trivially_copyable_v<T>);
-      out.append(reinterpret_cast<const char*>(&v), sizeof(T));
-    }
-  }
-  template <class T>
-  void array(const std::vector<T>& a) {
-    pod(static_cast<std::uint64_t>(a.size()));
-    out.append(reinterpret_cast<const char*>(a.data()), a.size() * sizeof(T));
-  }
-  void text(const std::string& s) {
-    pod(static_cast<std::uint64_t>(s.size()));
-    out += s;
-  }
-  std::string out;
-};
-
-class Reader {
- public:
-  Reader(const std::string& bytes, std::size_t end, std::string source)
-      : bytes_(bytes), end_(end), source_(std::move(source)) {}
-  template <class T>
-  T pod() {
-    T v;
-    need(sizeof(T));
-    // Vec3 is three packed doubles (static_assert above): a byte copy is exact.
-    std::memcpy(static_cast<void*>(&v), bytes_.data() + pos_, sizeof(T));
-    pos_ += sizeof(T);
-    return v;
-  }
-  template <class T>
-  void array(std::vector<T>& a, std::size_t expected, bool may_be_empty) {
-    const auto n = pod<std::uint64_t>();
-    if (n != expected && !(may_be_empty && n == 0))
-      throw InputError(fmt::format("{}: corrupt checkpoint (array of {} entries, expected {})",
-                                   source_, n, expected));
-    need(n * sizeof(T));
-    a.resize(n);
-    std::memcpy(static_cast<void*>(a.data()), bytes_.data() + pos_, n * sizeof(T));
-    pos_ += n * sizeof(T);
-  }
-  std::string text() {
-    const auto n = pod<std::uint64_t>();
-    need(n);
-    std::string s = bytes_.substr(pos_, n);
-    pos_ += n;
-    return s;
-  }
-  std::size_t position() const { return pos_; }
-
- private:
-  void need(std::size_t n) const {
-    if (n > end_ - pos_)
-      throw InputError(fmt::format("{}: corrupt checkpoint (truncated)", source_));
-  }
-  const std::string& bytes_;
-  std::size_t end_;
-  std::string source_;
-  std::size_t pos_ = 0;
-};
 
 // Every array of the store is written in ParticleStore::for_each_array's order. Fails when
 // ParticleStore gains (or loses) a member: check for_each_array and bump kFormatVersion, or
@@ -155,8 +87,8 @@ std::size_t restore_history(const ParticleStore& p, NeighborList& list,
 }
 
 std::string encode_checkpoint(const Checkpoint& c) {
-  Writer w;
-  w.out.append(kMagic, sizeof(kMagic));
+  StateWriter w;
+  w.raw(kMagic, sizeof(kMagic));
   w.pod(kFormatVersion);
   w.pod(c.time_s);
   w.pod(c.step_count);
@@ -185,9 +117,9 @@ std::string encode_checkpoint(const Checkpoint& c) {
     w.text(k);
     w.text(v);
   }
-  const std::uint64_t hash = fnv1a_64(w.out.data(), w.out.size());
+  const std::uint64_t hash = fnv1a_64(w.bytes().data(), w.bytes().size());
   w.pod(hash);
-  return std::move(w.out);
+  return w.release();
 }
 
 Checkpoint decode_checkpoint(const std::string& bytes, const std::string& source) {
@@ -200,7 +132,7 @@ Checkpoint decode_checkpoint(const std::string& bytes, const std::string& source
   if (stored_hash != fnv1a_64(bytes.data(), body))
     throw InputError(fmt::format("{}: corrupt checkpoint (checksum mismatch)", source));
 
-  Reader r(bytes, body, source);
+  StateReader r(bytes, source, body);
   for (std::size_t k = 0; k < sizeof(kMagic); ++k) r.pod<char>();
   const auto version = r.pod<std::uint32_t>();
   if (version != kFormatVersion)
@@ -245,8 +177,7 @@ Checkpoint decode_checkpoint(const std::string& bytes, const std::string& source
     std::string key = r.text();
     c.run_state[key] = r.text();
   }
-  if (r.position() != body)
-    throw InputError(fmt::format("{}: corrupt checkpoint (trailing bytes)", source));
+  r.finish();
   return c;
 }
 
