@@ -75,7 +75,8 @@ int main(int argc, char** argv) {
   auto* run_force =
       run_cmd->add_flag("--force", run.force, "Allow a non-empty --out folder (replaces it)");
   run_cmd->add_option("--set", run.overrides,
-                      "Override a case-file key before validation: key=value (TOML value)")
+                      "Override a case-file key before validation: key=value (TOML value); with "
+                      "--restart only simulation.end_time_s and simulation.threads")
       ->expected(1)
       ->take_all();
 

@@ -132,9 +132,14 @@ def exact(burden, case, work, sets, threads, rng):
     wall = time.time() - t0
     check(rc == 0, f"uninterrupted run: exit {rc}\n{log}")
     delay = rng.uniform(0.1, 0.6) * wall
-    print(f"uninterrupted: {wall:.1f} s; SIGINT {delay:.2f} s after the first step")
-    rc, log = run_interrupted([burden, "run", case, "--out", cut] + sets, cut, delay,
-                              signal.SIGINT)
+    for attempt in range(4):  # a loaded machine may finish the run before the signal
+        print(f"uninterrupted: {wall:.1f} s; SIGINT {delay:.2f} s after the first step")
+        shutil.rmtree(cut, ignore_errors=True)
+        rc, log = run_interrupted([burden, "run", case, "--out", cut] + sets, cut, delay,
+                                  signal.SIGINT)
+        if rc != 0:
+            break
+        delay *= 0.5
     check(rc == 130, f"SIGINT: exit {rc}, expected 130\n{log}")
     s = summary(cut)
     check(s["status"] == "interrupted", f"status {s['status']}")
