@@ -1,5 +1,7 @@
 #include "dem/neighbor/neighbor_list.hpp"
 
+#include "dem/core/work_split.hpp"
+
 #include <fmt/format.h>
 #include <omp.h>
 
@@ -13,22 +15,13 @@
 namespace burden::dem {
 namespace {
 
-// The grid holds at most this many cells per particle (and at least kMinCellCap), so a
-// particle far from the others grows the cell size instead of the memory.
-constexpr double kMaxCellsPerParticle = 8.0;
-constexpr double kMinCellCap = 4096.0;
-// Extra growth per step when the cell cap forces larger cells, so rounding cannot stall it.
-constexpr double kCellGrowthMargin = 1.001;
-// Fraction of the particles, per side and direction, that may lie outside the grid's box
-// when the full bounding box would exceed the cell cap (see Grid::around).
-constexpr double kOutlierFraction = 1e-3;
 // Relative padding of the search reach: the cell range only has to contain every partner;
 // the exact decision is the distance test, shared with the brute-force reference.
 constexpr double kReachPad = 1e-9;
 
 /// The pair {i, j} belongs to the row of i: larger radius owns, equal radii -> smaller id.
 inline bool owns(double r_i, ParticleId id_i, double r_j, ParticleId id_j) {
-  return r_i > r_j || (r_i == r_j && id_i < id_j);
+  return (r_i > r_j) | ((r_i == r_j) & (id_i < id_j));  // bitwise: no branch in the search
 }
 
 /// Centre distance < r_owner + r_partner + skin, written once so that the list and the
@@ -41,139 +34,10 @@ inline bool within_reach(const Vec3& x_owner, const Vec3& x_partner, double r_ow
 
 }  // namespace
 
-/// Row-major cell grid (x fastest) spanning the particles' bounding box of one build.
-struct NeighborList::Grid {
-  Vec3 lo = Vec3::Zero();
-  double h = 1.0;                      // cell edge [m]
-  std::array<std::int64_t, 3> dims{};  // cells per direction, each >= 1
-
-  std::int64_t cells() const { return dims[0] * dims[1] * dims[2]; }
-
-  /// Grid over the particles' bounding box with cells of the smallest interaction range,
-  /// 2 r_min + skin, grown only when the box would need more cells than the cap. Particles
-  /// flagged in `remove` (may be null) are left out.
-  static Grid around(const ParticleStore& p, double skin, const std::vector<char>* remove);
-
-  /// Cell coordinate of position `x` along `d`, clamped to the grid: far-out query points and
-  /// stray particles outside the box map to edge cells instead of overflowing.
-  std::int64_t coord(double x, int d) const {
-    const double c = std::floor((x - lo[d]) / h);
-    if (!(c > 0.0)) return 0;
-    return c >= double(dims[d] - 1) ? dims[d] - 1 : std::int64_t(c);
-  }
-  std::int64_t cell(const Vec3& x) const {
-    return coord(x[0], 0) + dims[0] * (coord(x[1], 1) + dims[1] * coord(x[2], 2));
-  }
-  /// Distance from `x` to the slab of cells `c` along `d`; the edge slabs extend to infinity
-  /// because clamped particles may lie outside the box.
-  double gap(double x, std::int64_t c, int d) const {
-    const double below = c == 0 ? 0.0 : lo[d] + double(c) * h - x;
-    const double above = c == dims[d] - 1 ? 0.0 : x - (lo[d] + double(c + 1) * h);
-    return std::max({0.0, below, above});
-  }
-};
-
-namespace {
-
-/// Cells of edge `h` that a box lo..hi needs, counted in double so that a huge box cannot
-/// overflow before it is compared with the cap.
-double cells_needed(const Vec3& lo, const Vec3& hi, double h, std::array<double, 3>& dims) {
-  for (int d = 0; d < 3; ++d) dims[d] = std::floor((hi[d] - lo[d]) / h) + 1.0;
-  return dims[0] * dims[1] * dims[2];
-}
-
-}  // namespace
-
-NeighborList::Grid NeighborList::Grid::around(const ParticleStore& p, double skin,
-                                              const std::vector<char>* remove) {
-  Grid g;
-  const std::size_t n_all = p.size();
-  const auto kept = [&](std::size_t i) { return !remove || !(*remove)[i]; };
-  std::size_t n = 0;
-  Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
-  double r_min = std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i < n_all; ++i) {
-    if (!kept(i)) continue;
-    if (!p.x[i].allFinite())
-      throw InputError(fmt::format(
-          "particle {} has a non-finite position ({}, {}, {}); the time step is probably too "
-          "large for the contact stiffness",
-          p.id[i], p.x[i].x(), p.x[i].y(), p.x[i].z()));
-    lo = lo.cwiseMin(p.x[i]);
-    hi = hi.cwiseMax(p.x[i]);
-    r_min = std::min(r_min, p.radius[i]);
-    ++n;
-  }
-  if (n == 0) {  // one cell, so that lookups stay in range
-    g.dims = {1, 1, 1};
-    return g;
-  }
-  // Cell indices are stored as Index too, so the cap also keeps them in range.
-  const double cap = std::min(double(std::numeric_limits<Index>::max() - 1),
-                              std::max(kMinCellCap, kMaxCellsPerParticle * double(n)));
-  g.h = 2.0 * r_min + skin;
-  std::array<double, 3> dims{};
-  if (cells_needed(lo, hi, g.h, dims) > cap) {
-    // A few stray particles must not coarsen the grid for the bulk: span the grid over the
-    // bulk (quantiles per direction) and let the strays fall into the edge cells, which
-    // coord() clamps to and gap() treats as unbounded.
-    const auto k = static_cast<std::size_t>(kOutlierFraction * double(n - 1));
-    std::vector<double> c;
-    c.reserve(n);
-    for (int d = 0; d < 3; ++d) {
-      c.clear();
-      for (std::size_t i = 0; i < n_all; ++i)
-        if (kept(i)) c.push_back(p.x[i][d]);
-      std::nth_element(c.begin(), c.begin() + k, c.end());
-      lo[d] = c[k];
-      std::nth_element(c.begin(), c.end() - 1 - k, c.end());
-      hi[d] = c[n - 1 - k];
-    }
-  }
-  // Still too many cells (a sparse cloud): grow the cells until the cap holds.
-  for (double cells = cells_needed(lo, hi, g.h, dims); !(cells <= cap);
-       cells = cells_needed(lo, hi, g.h, dims)) {
-    if (!std::isfinite(cells)) {  // box wider than a double can hold: one cell for all
-      dims = {1.0, 1.0, 1.0};
-      break;
-    }
-    g.h *= std::cbrt(cells / cap) * kCellGrowthMargin;
-  }
-  g.lo = lo;
-  for (int d = 0; d < 3; ++d) g.dims[d] = static_cast<std::int64_t>(dims[d]);
-  return g;
-}
-
 NeighborList::NeighborList(double skin_m) : skin_(skin_m) {}
 NeighborList::~NeighborList() = default;
 NeighborList::NeighborList(NeighborList&&) noexcept = default;
 NeighborList& NeighborList::operator=(NeighborList&&) noexcept = default;
-
-void NeighborList::bin(const ParticleStore& p, const Grid& g, const std::vector<char>* remove) {
-  const std::size_t n = p.size();
-  const auto cells = static_cast<std::size_t>(g.cells());
-  constexpr Index kRemoved = ~Index(0);
-  cell_of_.resize(n);
-  cell_start_.assign(cells + 1, 0);
-  const auto n_signed = static_cast<std::int64_t>(n);
-#pragma omp parallel for schedule(static) if (n >= 4096)
-  for (std::int64_t i = 0; i < n_signed; ++i)
-    cell_of_[i] = remove && (*remove)[i] ? kRemoved : static_cast<Index>(g.cell(p.x[i]));
-  std::size_t kept = 0;
-  for (std::size_t i = 0; i < n; ++i)
-    if (cell_of_[i] != kRemoved) {
-      ++cell_start_[cell_of_[i] + 1];
-      ++kept;
-    }
-  std::partial_sum(cell_start_.begin(), cell_start_.end(), cell_start_.begin());
-  // Counting sort, stable: within a cell the particles keep their store order. cell_start_[c]
-  // serves as the fill cursor of cell c and ends as the start of cell c + 1; shift it back.
-  sorted_.resize(kept);
-  for (std::size_t i = 0; i < n; ++i)
-    if (cell_of_[i] != kRemoved) sorted_[cell_start_[cell_of_[i]]++] = static_cast<Index>(i);
-  for (std::size_t c = cells; c > 0; --c) cell_start_[c] = cell_start_[c - 1];
-  cell_start_[0] = 0;
-}
 
 void NeighborList::map_previous_rows(const ParticleStore& p,
                                      const std::vector<Index>& old_index,
@@ -227,61 +91,64 @@ void NeighborList::carry_history() {
   }
 }
 
-void NeighborList::search(const ParticleStore& p, const Grid& g) {
+void NeighborList::search(const ParticleStore& p) {
   const std::size_t n = p.size();
   const double skin = skin_;
   offsets_.assign(n + 1, 0);
   partner_.clear();
-  thread_partner_.resize(std::max(1, omp_get_max_threads()));
+  const int threads = std::max(1, omp_get_max_threads());
+  thread_partner_.resize(threads);
+  // Blocks of rows of about equal work, estimated by the pairs each particle had in the list
+  // before this build (the stream is very uneven: a dense chute, a sparse jet).
+  split_by_cost(n, threads, [&](std::size_t i) {
+    const Index r = previous_row_[i];
+    constexpr double kRowCost = 2.0, kNewRowCost = 6.0;
+    return r == kNoRow || r + 1 >= old_offsets_.size()
+               ? kNewRowCost
+               : kRowCost + double(old_offsets_[r + 1] - old_offsets_[r]);
+  }, search_split_);
   std::uint64_t checks = 0;
   bool overflow = false;  // more pairs than the 32-bit CSR offsets can count
-#pragma omp parallel reduction(+ : checks)
+#pragma omp parallel num_threads(threads) reduction(+ : checks)
   {
     // Each thread owns one contiguous block of rows; blocks are concatenated in row order,
     // so the list does not depend on the thread count.
-    const auto nt = static_cast<std::size_t>(omp_get_num_threads());
     const auto t = static_cast<std::size_t>(omp_get_thread_num());
-    const std::size_t begin = n * t / nt, end = n * (t + 1) / nt;
+    const bool all = omp_get_num_threads() != threads;  // a team smaller than asked for
+    const std::size_t begin = all ? (t == 0 ? 0 : n) : search_split_[t];
+    const std::size_t end = all ? (t == 0 ? n : n) : search_split_[t + 1];
     std::vector<Index>& out = t == 0 ? partner_ : thread_partner_[t];
     out.clear();
-    // Raw pointers: the pushes into `out` would otherwise make the compiler reload the
+    std::size_t m = 0;  // entries of `out` in use: the vector serves as a buffer grown ahead
+    // Raw pointers: the writes into `out` would otherwise make the compiler reload the
     // arrays' data pointers for every candidate.
     const Vec3* X = p.x.data();
     const double* R = p.radius.data();
     const ParticleId* ids = p.id.data();
-    const Index* sorted = sorted_.data();
-    const Index* cell_start = cell_start_.data();
+    const Index* sorted = cells_.order().data();
     for (std::size_t i = begin; i < end; ++i) {
       const Vec3 xi = X[i];
       const double ri = R[i];
       const ParticleId idi = ids[i];
       // Partners are no larger than i, so none lies beyond 2 r_i + skin.
       const double reach = (2.0 * ri + skin) * (1.0 + kReachPad);
-      const std::size_t before = out.size();
-      std::array<std::int64_t, 3> c0{}, c1{};
-      for (int d = 0; d < 3; ++d) {
-        c0[d] = g.coord(xi[d] - reach, d);
-        c1[d] = g.coord(xi[d] + reach, d);
-      }
-      for (std::int64_t cz = c0[2]; cz <= c1[2]; ++cz) {
-        const double dz = g.gap(xi[2], cz, 2);
-        for (std::int64_t cy = c0[1]; cy <= c1[1]; ++cy) {
-          const double dy = g.gap(xi[1], cy, 1);
-          if (dy * dy + dz * dz >= reach * reach) continue;
-          // Cells c0[0]..c1[0] of this row are contiguous in the sorted order.
-          const std::int64_t base = g.dims[0] * (cy + g.dims[1] * cz);
-          const Index k0 = cell_start[base + c0[0]], k1 = cell_start[base + c1[0] + 1];
-          checks += k1 - k0;
-          for (Index k = k0; k < k1; ++k) {
-            const Index j = sorted[k];
-            const double rj = R[j];
-            if (rj > ri || !owns(ri, idi, rj, ids[j])) continue;
-            if (within_reach(xi, X[j], ri, rj, skin)) out.push_back(j);
-          }
+      const std::size_t before = m;
+      cells_.for_each_cell_near(xi, reach, [&](Index k0, Index k1) {
+        checks += k1 - k0;
+        if (out.size() < m + (k1 - k0)) out.resize(std::max(2 * out.size(), m + (k1 - k0)));
+        Index* o = out.data();
+        // Without branches (whether a candidate is taken is unpredictable): every candidate
+        // is written, and the count advances over the taken ones only.
+        for (Index k = k0; k < k1; ++k) {
+          const Index j = sorted[k];
+          const double rj = R[j];
+          o[m] = j;
+          m += owns(ri, idi, rj, ids[j]) & within_reach(xi, X[j], ri, rj, skin);
         }
-      }
-      offsets_[i + 1] = static_cast<Index>(out.size() - before);
+      });
+      offsets_[i + 1] = static_cast<Index>(m - before);
     }
+    out.resize(m);
 #pragma omp barrier
 #pragma omp single
     {
@@ -325,18 +192,22 @@ void NeighborList::build(ParticleStore& p, bool resort, const std::vector<char>*
     p.permute(old_index);
   }
   const std::vector<char>* mask = removing && resort ? remove : nullptr;
-  const Grid g = Grid::around(p, skin_, mask);
-  cell_size_m_ = g.h;
-  bin(p, g, mask);
+  // Cells of the smallest interaction range, 2 r_min + skin (see the header).
+  double r_min = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (!mask || !(*mask)[i]) r_min = std::min(r_min, p.radius[i]);
+  cells_.build(p, std::isfinite(r_min) ? 2.0 * r_min + skin_ : 1.0, mask);
+  cell_size_m_ = cells_.cell_size();
 
   if (resort) {
-    bool identity = sorted_.size() == p.size();
-    for (std::size_t k = 0; k < sorted_.size() && identity; ++k) identity = sorted_[k] == k;
+    const std::vector<Index>& order = cells_.order();
+    bool identity = order.size() == p.size();
+    for (std::size_t k = 0; k < order.size() && identity; ++k) identity = order[k] == k;
     if (!identity) {
-      // The store is now in cell order, so the cell ranges of cell_start_ index it directly.
-      p.permute(sorted_);
-      old_index = sorted_;
-      std::iota(sorted_.begin(), sorted_.end(), Index(0));
+      // The store is now in cell order, so the cells' ranges of order() index it directly.
+      old_index = order;
+      p.permute(old_index);
+      cells_.order_became_identity();
     }
   }
   if (old_index.empty()) {
@@ -348,7 +219,7 @@ void NeighborList::build(ParticleStore& p, bool resort, const std::vector<char>*
   offsets_.swap(old_offsets_);
   partner_.swap(old_partner_);
   history_.swap(old_history_);
-  search(p, g);
+  search(p);
   carry_history();
   old_partner_.clear();
   old_history_.clear();
@@ -358,7 +229,6 @@ void NeighborList::build(ParticleStore& p, bool resort, const std::vector<char>*
   generation_at_build_ = p.generation();
   layout_at_build_ = p.layout();
   r_max_ = p.empty() ? 0.0 : *std::max_element(p.radius.begin(), p.radius.end());
-  grid_ = std::make_unique<Grid>(g);
   built_ = true;
   ++builds_;
 }
@@ -367,11 +237,11 @@ void NeighborList::append(const ParticleStore& p, double drift_m) {
   if (!can_append(p)) throw std::logic_error("NeighborList::append: the list is stale");
   const std::size_t first = rows(), last = p.size();
   if (first == last) return;
-  const Grid& g = *grid_;
   const double skin = skin_;
   const double drift = std::isfinite(drift_m) ? std::max(0.0, drift_m) : 0.0;
   double r_max_new = 0.0;
   for (std::size_t n = first; n < last; ++n) r_max_new = std::max(r_max_new, p.radius[n]);
+  const Index* sorted = cells_.order().data();
   for (std::size_t n = first; n < last; ++n) {
     const Vec3& xn = p.x[n];
     const double rn = p.radius[n];
@@ -380,24 +250,12 @@ void NeighborList::append(const ParticleStore& p, double drift_m) {
     // (from its build position) before the next rebuild check fires; n may move skin/2 from
     // here. So any j closer than r_n + r_j + skin + drift now may touch n before then.
     const double reach = (rn + r_max_ + skin + drift) * (1.0 + kReachPad) + drift;
-    std::array<std::int64_t, 3> c0{}, c1{};
-    for (int d = 0; d < 3; ++d) {
-      c0[d] = g.coord(xn[d] - reach, d);
-      c1[d] = g.coord(xn[d] + reach, d);
-    }
-    for (std::int64_t cz = c0[2]; cz <= c1[2]; ++cz) {
-      const double dz = g.gap(xn[2], cz, 2);
-      for (std::int64_t cy = c0[1]; cy <= c1[1]; ++cy) {
-        const double dy = g.gap(xn[1], cy, 1);
-        if (dy * dy + dz * dz >= reach * reach) continue;
-        const std::int64_t base = g.dims[0] * (cy + g.dims[1] * cz);
-        const Index k0 = cell_start_[base + c0[0]], k1 = cell_start_[base + c1[0] + 1];
-        for (Index k = k0; k < k1; ++k) {
-          const Index j = sorted_[k];
-          if (within_reach(xn, p.x[j], rn, p.radius[j], skin + drift)) partner_.push_back(j);
-        }
+    cells_.for_each_cell_near(xn, reach, [&](Index k0, Index k1) {
+      for (Index k = k0; k < k1; ++k) {
+        const Index j = sorted[k];
+        if (within_reach(xn, p.x[j], rn, p.radius[j], skin + drift)) partner_.push_back(j);
       }
-    }
+    });
     // The other particles of this batch: few, so directly.
     for (std::size_t m = n + 1; m < last; ++m)
       if (within_reach(xn, p.x[m], rn, p.radius[m], skin + drift))
@@ -431,7 +289,7 @@ double NeighborList::max_displacement(const ParticleStore& p) const {
 std::size_t NeighborList::bytes() const {
   const auto held = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
   std::size_t total = held(offsets_) + held(partner_) + held(history_) + held(x_at_build_) +
-                      held(id_at_build_) + held(cell_start_) + held(cell_of_) + held(sorted_) +
+                      held(id_at_build_) + cells_.bytes() +
                       held(previous_row_) + held(old_offsets_) + held(old_partner_) +
                       held(old_history_) + held(thread_partner_);
   for (const auto& buffer : thread_partner_) total += held(buffer);

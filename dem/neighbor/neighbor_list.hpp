@@ -9,7 +9,8 @@
 //
 // Polydispersity without quadratic cost: the grid's cell size follows the *smallest*
 // interaction range; a particle only searches for partners no larger than itself, so a small
-// particle scans a few cells and only the (few) large ones scan wider.
+// particle scans a few cells and only the (few) large ones scan wider. Only occupied cells
+// are stored (CellIndex), so the cells stay that fine however sparse the particles are.
 //
 // Insertion and deletion never force a rebuild by themselves (DESIGN.md, performance):
 //  - particles appended to the store since the last build get rows of their own
@@ -30,6 +31,7 @@
 #include <vector>
 
 #include "dem/core/types.hpp"
+#include "dem/neighbor/cell_index.hpp"
 #include "dem/particles/particle_store.hpp"
 
 namespace burden::dem {
@@ -124,25 +126,20 @@ class NeighborList {
   double cell_size_m_ = 0.0;
   // Global ids of the rows: the old list's rows refer to these particles.
   std::vector<ParticleId> id_at_build_;
-  // Scratch kept between builds to avoid reallocations.
-  std::vector<Index> cell_start_, cell_of_, sorted_;
+  // The last build's cells (appended particles search them too).
+  CellIndex cells_;
   std::vector<Index> previous_row_;
   // The list before the current build, kept only while its history is carried over.
   std::vector<Index> old_offsets_, old_partner_;
   std::vector<Vec3> old_history_;
   // Per-thread partner buffers of the search (thread 0 writes straight into partner_).
   std::vector<std::vector<Index>> thread_partner_;
+  std::vector<std::size_t> search_split_;  // the search's blocks of rows (split_by_cost)
 
- public:
-  struct Grid;  // cell grid of one build, defined in neighbor_list.cpp
-
- private:
-  std::unique_ptr<Grid> grid_;  // the last build's grid (appended particles search it)
-  void bin(const ParticleStore& p, const Grid& g, const std::vector<char>* remove);
   void map_previous_rows(const ParticleStore& p, const std::vector<Index>& old_index,
                          std::size_t old_rows, bool layout_known);
   void carry_history();
-  void search(const ParticleStore& p, const Grid& g);
+  void search(const ParticleStore& p);
 };
 
 /// All owned pairs with centre distance < r_i + r_j + skin by brute force (tests only).

@@ -6,6 +6,7 @@
 #include <algorithm>
 
 #include "dem/contact/contact_settings.hpp"
+#include "dem/core/work_split.hpp"
 
 namespace burden::dem {
 
@@ -31,24 +32,14 @@ void balance_rows(const NeighborList& list, const WallSet& walls, std::size_t n,
   if (s.split.size() == static_cast<std::size_t>(threads) + 1 && s.split_rows == n &&
       s.split_builds == list.builds() && s.split_appends == list.appends())
     return;
-  s.split.assign(static_cast<std::size_t>(threads) + 1, n);
-  s.split[0] = 0;
   const auto& off = list.offsets();
   const auto& wall_off = walls.candidate_offsets();
   const bool have_walls = wall_off.size() == n + 1;
-  const auto cost = [&](std::size_t i) {
+  split_by_cost(n, threads, [&](std::size_t i) {
     double c = kRowCost + kPairCost * double(off[i + 1] - off[i]);
     if (have_walls) c += kWallCandidateCost * double(wall_off[i + 1] - wall_off[i]);
     return c;
-  };
-  double total = 0.0;
-  for (std::size_t i = 0; i < n; ++i) total += cost(i);
-  double sum = 0.0;
-  int t = 1;
-  for (std::size_t i = 0; i < n && t < threads; ++i) {
-    sum += cost(i);
-    while (t < threads && sum >= total * double(t) / double(threads)) s.split[t++] = i + 1;
-  }
+  }, s.split);
   s.split_rows = n;
   s.split_builds = list.builds();
   s.split_appends = list.appends();

@@ -84,7 +84,11 @@ double Simulation::shortest_contact_duration() const {
 double Simulation::time_step() const { return dt_; }
 
 void Simulation::rebuild_if_needed(double moved_m) {
-  if (moved_m + walls_.max_displacement_since_build() > 0.5 * neighbors_.skin()) {
+  // A pair listed at distance >= r_i + r_j + skin cannot touch while each particle has moved
+  // less than skin/2; a wall element a particle lists within r + skin cannot be missed while
+  // the particle's and the wall's displacements add to less than the skin.
+  const double skin = neighbors_.skin();
+  if (moved_m > 0.5 * skin || moved_m + walls_.max_displacement_since_build() > skin) {
     rebuild();
   } else {
     drift_m_ = moved_m;

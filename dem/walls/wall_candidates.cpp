@@ -6,6 +6,7 @@
 #include <cmath>
 #include <utility>
 
+#include "dem/core/work_split.hpp"
 #include "dem/walls/wall_geometry.hpp"
 #include "dem/walls/wall_set_impl.hpp"
 
@@ -13,28 +14,29 @@ namespace burden::dem {
 
 namespace {
 
-// The grid never holds more cells than this (8 MB of offsets); past it the cells grow.
+// The grid never holds more cells than this (8 MB of offsets) nor more than kCellsPerTriangle
+// per triangle; past either the cells grow.
 constexpr std::size_t kMaxGridCells = std::size_t(1) << 21;
-constexpr std::size_t kCellsPerItem = 8;   // cells allowed per triangle + particle
+constexpr std::size_t kCellsPerTriangle = 64;
 constexpr double kCellGrowth = 1.25;       // cell size factor per try when over the limit
 constexpr double kMinCell_m = 1e-9;
 constexpr std::size_t kParallelMinParticles = 512;  // below this a thread team costs more
 
-// Bins every triangle into each cell whose centre is within reach + half a cell diagonal of
-// it: a particle centre within `reach` of the triangle then finds it in its own cell.
-TriangleGrid build_grid(const TriangleMesh& m, double reach, const Eigen::AlignedBox3d& where,
-                        std::size_t n_particles) {
+// Bins every triangle of the body-frame mesh into each cell whose centre is within reach +
+// half a cell diagonal of it: a point within `reach` of the triangle then finds it in its own
+// cell. The grid spans the mesh's box grown by the reach, so a point outside it has no
+// triangle within reach. Built in the body frame, it holds for every pose of a moving mesh
+// and is built once (again only if a larger reach is needed).
+TriangleGrid build_grid(const TriangleMesh& m, double reach) {
   TriangleGrid g;
+  g.reach = reach;
   Eigen::AlignedBox3d box;
   for (const Vec3& v : m.vertices) box.extend(v);
   box.min().array() -= reach;
   box.max().array() += reach;
-  box = box.intersection(where);
-  if (box.isEmpty()) return g;
-  const std::size_t limit =
-      std::min(kMaxGridCells, kCellsPerItem * (m.triangles.size() + n_particles) + 64);
+  const std::size_t limit = std::min(kMaxGridCells, kCellsPerTriangle * m.triangles.size() + 64);
   const Vec3 extent = box.sizes();
-  g.h = std::max(2.0 * reach, kMinCell_m);
+  g.h = std::max(reach, kMinCell_m);
   auto cells = [&] {
     double total = 1.0;
     for (int k = 0; k < 3; ++k) total *= std::max(1.0, std::ceil(extent[k] / g.h));
@@ -97,22 +99,24 @@ void visit_candidates(const Impl& s, const Vec3& x, double range, Emit&& emit) {
       if (gap > -range && gap < range) emit(w, 0);
       continue;
     }
-    const TriangleMesh& m = wall.world_mesh;
+    // In the body frame, where the grid is: the distances are the world ones.
+    const TriangleMesh& m = wall.body_mesh;
+    const Vec3 xb = wall.pose.R.transpose() * (x - wall.pose.T);
     const auto test = [&](std::uint32_t f) {
       const auto& t = m.triangles[f];
-      if (distance_to_triangle(x, m.vertices[t[0]], m.vertices[t[1]], m.vertices[t[2]]) < range)
-        emit(w, f);
+      const Vec3& a = m.vertices[t[0]];
+      // No point of the triangle is nearer than its plane: a cheap rejection first.
+      if (std::abs(m.normals[f].dot(xb - a)) >= range) return;
+      if (distance_to_triangle(xb, a, m.vertices[t[1]], m.vertices[t[2]]) < range) emit(w, f);
     };
     const TriangleGrid& g = s.grids[w];
-    const long long c = g.start.empty() ? -1 : g.cell(x);
-    if (c >= 0) {
-      for (Index k = g.start[c]; k < g.start[c + 1]; ++k) test(g.tris[k]);
+    if (range > g.reach) {  // not binned for this range (cannot happen through the Simulation)
+      for (std::size_t f = 0; f < m.triangles.size(); ++f) test(static_cast<std::uint32_t>(f));
       continue;
     }
-    // Outside the grid (appended far from the particles of the last build).
-    const Vec3 centre = wall.pose.R * wall.reach_centre + wall.pose.T;
-    if ((x - centre).norm() > wall.reach_radius_m + range) continue;
-    for (std::size_t f = 0; f < m.triangles.size(); ++f) test(static_cast<std::uint32_t>(f));
+    const long long c = g.cell(xb);
+    if (c < 0) continue;  // farther than the reach from every triangle
+    for (Index k = g.start[c]; k < g.start[c + 1]; ++k) test(g.tris[k]);
   }
 }
 
@@ -127,14 +131,23 @@ void collect_candidates(Impl& s, const ParticleStore& p, std::size_t first, doub
   const std::size_t rows = n - first;
   const int threads = rows >= kParallelMinParticles ? omp_get_max_threads() : 1;
   std::vector<std::vector<WallCandidate>> buffers(static_cast<std::size_t>(threads));
-  std::vector<std::size_t> block_begin(static_cast<std::size_t>(threads) + 1);
+  // Blocks of about equal work: a particle that had mesh candidates (in the chute) costs a
+  // few triangle tests per candidate, one far from the meshes a few primitive tests.
+  std::vector<std::size_t> block_begin;
+  split_by_cost(rows, threads, [&](std::size_t k) {
+    const auto [old_begin, old_end] = old_run(first + k);
+    constexpr double kRowCost = 1.0, kOldCandidateCost = 2.0;
+    return kRowCost + kOldCandidateCost * double(old_end - old_begin);
+  }, block_begin);
+  for (auto& b : block_begin) b += first;
 #pragma omp parallel num_threads(threads)
   {
     const auto t = static_cast<std::size_t>(omp_get_thread_num());
-    const auto nt = static_cast<std::size_t>(omp_get_num_threads());
-    const std::size_t begin = first + rows * t / nt, end = first + rows * (t + 1) / nt;
-    block_begin[t] = begin;
-    if (t + 1 == nt) block_begin[nt] = n;
+    const bool all = omp_get_num_threads() != threads;  // a team smaller than asked for
+    const std::size_t begin = all ? (t == 0 ? first : n) : block_begin[t];
+    const std::size_t end = all ? n : block_begin[t + 1];
+    if (all && t == 0)
+      for (std::size_t u = 1; u < block_begin.size(); ++u) block_begin[u] = n;
     std::vector<WallCandidate>& out = buffers[t];
     for (std::size_t i = begin; i < end; ++i) {
       const auto [old_begin, old_end] = old_run(i);
@@ -180,8 +193,9 @@ void WallSet::build_candidates(const ParticleStore& p, double skin_m,
     r_max = std::max(r_max, p.radius[i]);
     particle_box.extend(p.x[i]);
   }
-  // Binned for the largest radius plus two skins: a particle appended before the next build
-  // (range r + skin, walls moved up to skin/2 each way) still finds its triangles.
+  // Binned for the largest radius plus two skins: the range of a particle appended before the
+  // next build (r + skin + the walls' displacement since the build, which stays below a skin)
+  // is within it.
   const double reach = r_max + 2.0 * skin_m;
 
   s.grids.resize(s.walls.size());
@@ -190,12 +204,7 @@ void WallSet::build_candidates(const ParticleStore& p, double skin_m,
     place_wall(wall, s.time_s);
     wall.pose_at_build = wall.pose;
     if (wall.kind == WallKind::Mesh) {
-      Eigen::AlignedBox3d where = particle_box;
-      if (!where.isEmpty()) {
-        where.min().array() -= reach;
-        where.max().array() += reach;
-      }
-      s.grids[w] = build_grid(wall.world_mesh, reach, where, n);
+      if (s.grids[w].reach < reach) s.grids[w] = build_grid(wall.body_mesh, reach);
     } else if (n > 0) {
       // Surface points that can touch a particle before the next rebuild lie within the
       // particles' box, grown by a radius and twice the skin (half a skin of particle motion

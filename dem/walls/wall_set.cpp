@@ -186,6 +186,8 @@ std::size_t WallSet::bytes() const {
       b += m->vertices.capacity() * sizeof(Vec3) + m->normals.capacity() * sizeof(Vec3) +
            m->triangles.capacity() * sizeof(std::array<int, 3>) +
            m->edge_neighbour.capacity() * sizeof(std::array<int, 3>);
+  for (const TriangleGrid& g : s.grids)
+    b += g.start.capacity() * sizeof(Index) + g.tris.capacity() * sizeof(std::uint32_t);
   return b + s.walls.capacity() * sizeof(WallData);
 }
 

@@ -38,8 +38,10 @@ struct WallCandidate {
   Vec3 history;
 };
 
-/// Triangles of one mesh binned on a uniform grid at the last build (wall_candidates.cpp).
+/// Triangles of one mesh binned on a uniform grid in the mesh's body frame
+/// (wall_candidates.cpp): every triangle within `reach` of a point is in the point's cell.
 struct TriangleGrid {
+  double reach = -1.0;  // [m]; < 0: not built
   Vec3 lo = Vec3::Zero();
   double h = 1.0;
   std::array<long long, 3> n{0, 0, 0};
@@ -60,7 +62,7 @@ struct TriangleGrid {
 
 struct WallSet::Impl {
   std::vector<WallData> walls;
-  std::vector<TriangleGrid> grids;  // one per wall (empty for primitives), last build
+  std::vector<TriangleGrid> grids;  // one per wall (empty for primitives), body frame
   double radius_bound_m = 0.0;
   double time_s = 0.0;
   bool built = false;

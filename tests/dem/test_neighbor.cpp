@@ -294,6 +294,27 @@ TEST(Neighbor, StrayParticlesFarAwayAreHandled) {
   EXPECT_EQ(e.pairs(), 1u);
 }
 
+// A charging case's particles: a dense stream in a small part of a furnace-sized box (a chute
+// and a jet over several cubic metres). The cells must follow the smallest interaction range,
+// not the box (a dense array of cells capped at 8 per particle had 40 mm cells here), so a particle examines as few candidates as in a dense box of its own.
+TEST(Neighbor, DenseStreamInALargeSparseBoxKeepsFineCells) {
+  std::mt19937_64 rng(9);
+  ParticleStore dense = table1_store(4000, 0.25, rng);
+  NeighborList alone(kSkin_m);
+  alone.build(dense, true);
+  ParticleStore stream = dense;
+  // Spread beside it: 2000 particles scattered through a 1.2 m box (110 times its volume).
+  std::uniform_real_distribution<double> u(0.3, 1.2);
+  for (std::size_t k = 0; k < 2000; ++k) add_particle(stream, Vec3(u(rng), u(rng), u(rng)), 0.0025);
+  NeighborList list(kSkin_m);
+  list.build(stream, true);
+  EXPECT_EQ(listed_pairs(list, stream), reference_pairs(stream, kSkin_m));
+  EXPECT_NEAR(list.cell_size(), 2 * 0.0025 + kSkin_m, 1e-15);
+  // The scattered particles see almost nobody; the dense part costs what it costs alone.
+  EXPECT_LT(double(list.last_build_checks()), 1.3 * double(alone.last_build_checks()));
+  EXPECT_LT(list.bytes(), 400 * stream.size());
+}
+
 TEST(Neighbor, ResultDoesNotDependOnThreadCount) {
   std::mt19937_64 rng(8);
   ParticleStore p = table1_store(4000, 0.25, rng);

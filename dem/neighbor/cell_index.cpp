@@ -1,0 +1,170 @@
+#include "dem/neighbor/cell_index.hpp"
+
+#include <fmt/format.h>
+#include <omp.h>
+
+#include <algorithm>
+#include <limits>
+
+namespace burden::dem {
+namespace {
+
+// Dense (y, z) rows allowed per binned particle (and at least kMinRowCap): 4 bytes each.
+constexpr double kMaxRowsPerParticle = 8.0;
+constexpr double kMinRowCap = 4096.0;
+// Cells along x are numbered by an int32.
+constexpr double kMaxCellsAlongX = 2.0e9;
+// Extra growth per try when the cap forces larger cells, so rounding cannot stall it.
+constexpr double kCellGrowthMargin = 1.001;
+// Fraction of the particles, per side and direction, that may lie outside the grid's box
+// when the full bounding box would exceed the cap.
+constexpr double kOutlierFraction = 1e-3;
+// Bits per pass of the radix sort.
+constexpr int kRadixBits = 11;
+constexpr std::size_t kParallelMin = 4096;  // particles: below this one thread
+
+/// Cells of edge h per direction that a box lo..hi needs, counted in double so that a huge box
+/// cannot overflow before it is compared with the caps; true when both caps hold.
+bool fits(const Vec3& lo, const Vec3& hi, double h, double row_cap, std::array<double, 3>& dims) {
+  for (int d = 0; d < 3; ++d) dims[d] = std::floor((hi[d] - lo[d]) / h) + 1.0;
+  return dims[1] * dims[2] <= row_cap && dims[0] <= kMaxCellsAlongX;
+}
+
+}  // namespace
+
+void CellIndex::place_grid(const ParticleStore& p, double cell_m,
+                           const std::vector<char>* remove) {
+  const std::size_t n_all = p.size();
+  const auto kept = [&](std::size_t i) { return !remove || !(*remove)[i]; };
+  std::size_t n = 0;
+  Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+  for (std::size_t i = 0; i < n_all; ++i) {
+    if (!kept(i)) continue;
+    if (!p.x[i].allFinite())
+      throw InputError(fmt::format(
+          "particle {} has a non-finite position ({}, {}, {}); the time step is probably too "
+          "large for the contact stiffness",
+          p.id[i], p.x[i].x(), p.x[i].y(), p.x[i].z()));
+    lo = lo.cwiseMin(p.x[i]);
+    hi = hi.cwiseMax(p.x[i]);
+    ++n;
+  }
+  h_ = cell_m > 0 && std::isfinite(cell_m) ? cell_m : 1.0;
+  inv_h_ = 1.0 / h_;
+  lo_ = Vec3::Zero();
+  dims_ = {1, 1, 1};
+  if (n == 0) return;
+  const double row_cap = std::max(kMinRowCap, kMaxRowsPerParticle * double(n));
+  std::array<double, 3> dims{};
+  if (!fits(lo, hi, h_, row_cap, dims)) {
+    // A few strays far out must not coarsen the grid for the bulk: span it over the bulk
+    // (quantiles per direction); the strays fall into the edge cells, which coord() clamps
+    // to and gap() treats as unbounded.
+    const auto k = static_cast<std::size_t>(kOutlierFraction * double(n - 1));
+    std::vector<double> c;
+    c.reserve(n);
+    for (int d = 0; d < 3; ++d) {
+      c.clear();
+      for (std::size_t i = 0; i < n_all; ++i)
+        if (kept(i)) c.push_back(p.x[i][d]);
+      std::nth_element(c.begin(), c.begin() + k, c.end());
+      lo[d] = c[k];
+      std::nth_element(c.begin(), c.end() - 1 - k, c.end());
+      hi[d] = c[n - 1 - k];
+    }
+  }
+  // Still too many (a sparse cloud): grow the cells until the caps hold.
+  while (!fits(lo, hi, h_, row_cap, dims)) {
+    const double rows = dims[1] * dims[2];
+    if (!std::isfinite(rows) || !std::isfinite(dims[0])) {  // wider than a double can hold
+      dims = {1.0, 1.0, 1.0};
+      break;
+    }
+    const double grow = std::max(std::sqrt(rows / row_cap), dims[0] / kMaxCellsAlongX);
+    h_ *= std::max(grow, 1.0) * kCellGrowthMargin;
+  }
+  lo_ = lo;
+  inv_h_ = 1.0 / h_;
+  for (int d = 0; d < 3; ++d) dims_[d] = static_cast<std::int64_t>(dims[d]);
+}
+
+void CellIndex::sort_by_key(const ParticleStore& p, const std::vector<char>* remove) {
+  // Keys (row, x cell) of the kept particles, in store order.
+  order_.clear();
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (!remove || !(*remove)[i]) order_.push_back(static_cast<Index>(i));
+  const std::size_t n = order_.size();
+  keys_.resize(n);
+  const auto n_signed = static_cast<std::int64_t>(n);
+  const auto dx = static_cast<std::uint64_t>(dims_[0]);
+#pragma omp parallel for schedule(static) if (n >= kParallelMin)
+  for (std::int64_t k = 0; k < n_signed; ++k) {
+    const Vec3& x = p.x[order_[k]];
+    const auto row = static_cast<std::uint64_t>(coord(x[1], 1) + dims_[1] * coord(x[2], 2));
+    keys_[k] = row * dx + static_cast<std::uint64_t>(coord(x[0], 0));
+  }
+  // LSD radix sort, stable: equal keys keep store order. Only the passes the largest key
+  // needs are made.
+  std::uint64_t max_key = 0;
+  for (std::size_t k = 0; k < n; ++k) max_key = std::max(max_key, keys_[k]);
+  keys_tmp_.resize(n);
+  order_tmp_.resize(n);
+  constexpr std::size_t kBuckets = std::size_t(1) << kRadixBits;
+  std::vector<Index> count(kBuckets);
+  for (int shift = 0; shift < 64 && (max_key >> shift) != 0; shift += kRadixBits) {
+    std::fill(count.begin(), count.end(), 0);
+    for (std::size_t k = 0; k < n; ++k) ++count[(keys_[k] >> shift) & (kBuckets - 1)];
+    Index sum = 0;
+    for (auto& c : count) {
+      const Index here = c;
+      c = sum;
+      sum += here;
+    }
+    for (std::size_t k = 0; k < n; ++k) {
+      const Index to = count[(keys_[k] >> shift) & (kBuckets - 1)]++;
+      keys_tmp_[to] = keys_[k];
+      order_tmp_[to] = order_[k];
+    }
+    keys_.swap(keys_tmp_);
+    order_.swap(order_tmp_);
+  }
+}
+
+void CellIndex::fill_rows() {
+  const std::size_t n = keys_.size();
+  const auto dx = static_cast<std::uint64_t>(dims_[0]);
+  const auto rows = static_cast<std::size_t>(dims_[1] * dims_[2]);
+  row_start_.assign(rows + 1, 0);
+  cell_x_.clear();
+  cell_begin_.clear();
+  for (std::size_t k = 0; k < n; ++k) {
+    if (k > 0 && keys_[k] == keys_[k - 1]) continue;
+    cell_x_.push_back(static_cast<std::int32_t>(keys_[k] % dx));
+    cell_begin_.push_back(static_cast<Index>(k));
+    ++row_start_[keys_[k] / dx + 1];
+  }
+  cell_begin_.push_back(static_cast<Index>(n));
+  for (std::size_t r = 0; r < rows; ++r) row_start_[r + 1] += row_start_[r];
+}
+
+void CellIndex::build(const ParticleStore& p, double cell_m, const std::vector<char>* remove) {
+  place_grid(p, cell_m, remove);
+  sort_by_key(p, remove);
+  fill_rows();
+  // The keys are needed only while the table is filled: not kept (memory per particle).
+  keys_ = {};
+  keys_tmp_ = {};
+  order_tmp_ = {};
+}
+
+void CellIndex::order_became_identity() {
+  for (std::size_t k = 0; k < order_.size(); ++k) order_[k] = static_cast<Index>(k);
+}
+
+std::size_t CellIndex::bytes() const {
+  const auto held = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
+  return held(order_) + held(row_start_) + held(cell_x_) + held(cell_begin_) + held(keys_) +
+         held(keys_tmp_) + held(order_tmp_);
+}
+
+}  // namespace burden::dem

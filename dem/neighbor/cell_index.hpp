@@ -1,0 +1,109 @@
+#pragma once
+// Particles binned on a uniform grid of cubic cells, stored as rows along x: a dense array over
+// the (y, z) rows of the particles' bounding box, and in each row only its occupied cells
+// (sorted by x). The memory therefore follows the particle count and the box's cross-section,
+// not its volume: a charging case's stream — a feeder pipe, a chute and a jet spread over a
+// furnace top of several cubic metres — keeps cells of the smallest interaction range instead
+// of the ~3-4× coarser ones a dense array of cells capped at a few cells per particle had to
+// take (which made each particle examine about four times more candidates).
+//
+// Order: the binned particles sorted by (row, x cell) — an LSD radix sort, stable, so a cell
+// keeps its particles in store order and nothing depends on the thread count. The cells of a
+// row segment are then one contiguous run of that order, and consecutive particles search the
+// same few rows, which stay in cache.
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include "dem/core/types.hpp"
+#include "dem/particles/particle_store.hpp"
+
+namespace burden::dem {
+
+class CellIndex {
+ public:
+  /// Bins the particles not flagged in `remove` (may be null) into cells of edge `cell_m`
+  /// over their bounding box. The cells grow only if the box would need more rows than a few
+  /// per particle; a few strays far out then fall into the edge cells instead (see gap()).
+  /// Throws InputError for a non-finite position.
+  void build(const ParticleStore& p, double cell_m, const std::vector<char>* remove);
+
+  double cell_size() const { return h_; }
+  /// Store indices of the binned particles in cell order.
+  const std::vector<Index>& order() const { return order_; }
+  /// The store was permuted by order(): from now on position k of the order is index k.
+  void order_became_identity();
+
+  /// Calls visit(k0, k1) with runs [k0, k1) of order() that together hold the particles of
+  /// every cell with a point within `reach` of x (one run per row segment, rows z then y).
+  template <class Visit>
+  void for_each_cell_near(const Vec3& x, double reach, Visit&& visit) const;
+
+  std::size_t bytes() const;
+
+ private:
+  Vec3 lo_ = Vec3::Zero();
+  double h_ = 1.0;
+  double inv_h_ = 1.0;  // 1 / h_: a multiply per coordinate instead of a division
+  std::array<std::int64_t, 3> dims_{1, 1, 1};  // cells per direction
+  std::vector<Index> order_;
+  std::vector<Index> row_start_;    // per (y, z) row: its first occupied cell; + end sentinel
+  std::vector<std::int32_t> cell_x_;  // per occupied cell: its x index
+  std::vector<Index> cell_begin_;   // per occupied cell: its first position in order_; + end
+  // Scratch of the sort (released after each build).
+  std::vector<std::uint64_t> keys_, keys_tmp_;
+  std::vector<Index> order_tmp_;
+
+  void place_grid(const ParticleStore& p, double cell_m, const std::vector<char>* remove);
+  void sort_by_key(const ParticleStore& p, const std::vector<char>* remove);
+  void fill_rows();
+
+  std::int64_t coord(double x, int d) const {
+    const double c = std::floor((x - lo_[d]) * inv_h_);
+    if (!(c > 0.0)) return 0;
+    return c >= double(dims_[d] - 1) ? dims_[d] - 1 : std::int64_t(c);
+  }
+  /// Distance from x to the slab of cells c along d; the edge slabs extend to infinity
+  /// because clamped particles may lie outside the box.
+  double gap(double x, std::int64_t c, int d) const {
+    const double below = c == 0 ? 0.0 : lo_[d] + double(c) * h_ - x;
+    const double above = c == dims_[d] - 1 ? 0.0 : x - (lo_[d] + double(c + 1) * h_);
+    return std::max({0.0, below, above});
+  }
+};
+
+template <class Visit>
+void CellIndex::for_each_cell_near(const Vec3& x, double reach, Visit&& visit) const {
+  if (row_start_.empty()) return;
+  std::array<std::int64_t, 3> c0{}, c1{};
+  for (int d = 0; d < 3; ++d) {
+    c0[d] = coord(x[d] - reach, d);
+    c1[d] = coord(x[d] + reach, d);
+  }
+  const double reach2 = reach * reach;
+  const std::int32_t* cx = cell_x_.data();
+  for (std::int64_t cz = c0[2]; cz <= c1[2]; ++cz) {
+    const double dz = gap(x[2], cz, 2);
+    for (std::int64_t cy = c0[1]; cy <= c1[1]; ++cy) {
+      const double dy = gap(x[1], cy, 1);
+      if (dy * dy + dz * dz >= reach2) continue;
+      const std::int64_t row = cy + dims_[1] * cz;
+      Index u0 = row_start_[row], u1 = row_start_[row + 1];
+      if (u0 == u1) continue;
+      // The row's occupied cells with c0x <= x index <= c1x: a short scan or a binary search.
+      constexpr Index kLinear = 8;
+      if (u1 - u0 <= kLinear) {
+        while (u0 < u1 && cx[u0] < c0[0]) ++u0;
+        while (u1 > u0 && cx[u1 - 1] > c1[0]) --u1;
+      } else {
+        u0 = Index(std::lower_bound(cx + u0, cx + u1, std::int32_t(c0[0])) - cx);
+        u1 = Index(std::upper_bound(cx + u0, cx + u1, std::int32_t(c1[0])) - cx);
+      }
+      if (u0 < u1) visit(cell_begin_[u0], cell_begin_[u1]);
+    }
+  }
+}
+
+}  // namespace burden::dem
