@@ -93,30 +93,49 @@ void force_loop(ForceLoopInput& in, ForceScratch& s) {
     WallTouch touch[kMaxWallTouches];
     const std::size_t row_begin = list_current ? s.split[t] : n * t / threads;
     const std::size_t row_end = list_current ? s.split[t + 1] : n * (t + 1) / threads;
+    // Raw pointers: the stores into F, T, R and the history would otherwise make the
+    // compiler reload every array's data pointer for each pair.
+    const Vec3* X = p.x.data();
+    const Vec3* V = p.v.data();
+    const Vec3* W = p.omega.data();
+    const double* Rad = p.radius.data();
+    const double* M = p.mass.data();
+    const double* Alpha = p.alpha.data();
+    const int* Mat = p.material.data();
+    const Index* Partner = partner.data();
+    const Index* Off = off.data();
+    Vec3* Hist = history.data();
     for (std::size_t i = row_begin; i < row_end; ++i) {
-      for (Index e = off[i]; e < off[i + 1]; ++e) {
-        const Index j = partner[e];
-        const Vec3 d = p.x[i] - p.x[j];
-        const double sum_r = p.radius[i] + p.radius[j];
+      const Vec3 xi = X[i];
+      const double ri = Rad[i];
+      for (Index e = Off[i]; e < Off[i + 1]; ++e) {
+        const Index j = Partner[e];
+        const Vec3 d = xi - X[j];
+        const double rj = Rad[j];
+        const double sum_r = ri + rj;
         const double d2 = d.squaredNorm();
         if (d2 >= sum_r * sum_r) {
-          if constexpr (Tangential::has_history) history[e].setZero();  // contact ended
+          // The contact ended (or never began): clear its history, writing only if it holds
+          // one (most listed pairs are apart and already zero).
+          if constexpr (Tangential::has_history)
+            if (Hist[e][0] != 0.0 || Hist[e][1] != 0.0 || Hist[e][2] != 0.0) Hist[e].setZero();
           continue;
         }
         const double dist = std::sqrt(d2);
-        const Vec3 nrm = d / dist;
+        const Vec3 nrm = d * (1.0 / dist);
         const double overlap = sum_r - dist;
         // Contact point splits the overlap in proportion to the radii.
-        const double ri_c = p.radius[i] - overlap * p.radius[i] / sum_r;
-        const double rj_c = p.radius[j] - overlap * p.radius[j] / sum_r;
-        const Vec3 v_rel = p.v[i] - p.v[j] - (ri_c * p.omega[i] + rj_c * p.omega[j]).cross(nrm);
+        const double inv_sum_r = 1.0 / sum_r;
+        const double ri_c = ri - overlap * ri * inv_sum_r;
+        const double rj_c = rj - overlap * rj * inv_sum_r;
+        const Vec3 v_rel = V[i] - V[j] - (ri_c * W[i] + rj_c * W[j]).cross(nrm);
         const double v_n = v_rel.dot(nrm);
-        const double m_eff = p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
-        const double R_eff = p.radius[i] * p.radius[j] / sum_r;
-        const auto& pp = in.pairs(p.material[i], p.material[j]);
+        const double m_eff = M[i] * M[j] / (M[i] + M[j]);
+        const double R_eff = ri * rj * inv_sum_r;
+        const auto& pp = in.pairs(Mat[i], Mat[j]);
         const contact::NormalResult nr = Normal::eval(pp, overlap, v_n, m_eff, R_eff);
         const Vec3 v_t = v_rel - v_n * nrm;
-        const Vec3 Ft = Tangential::eval(pp, nr, nrm, v_t, history[e], m_eff, dt);
+        const Vec3 Ft = Tangential::eval(pp, nr, nrm, v_t, Hist[e], m_eff, dt);
         const Vec3 Fij = nr.force * nrm + Ft;
         F[i] += Fij;
         F[j] -= Fij;
@@ -124,8 +143,8 @@ void force_loop(ForceLoopInput& in, ForceScratch& s) {
         T[i] -= ri_c * nxF;
         T[j] -= rj_c * nxF;
         if constexpr (Rolling::enabled) {
-          R[i] += Rolling::magnitude(p.alpha[i], nr);
-          R[j] += Rolling::magnitude(p.alpha[j], nr);
+          R[i] += Rolling::magnitude(Alpha[i], nr);
+          R[j] += Rolling::magnitude(Alpha[j], nr);
         }
       }
       if (!walls) continue;

@@ -8,11 +8,11 @@ Runs `burden run CASE` (bench/cases/trough, shortened to END_TIME_S) and measure
   - hold-up: the sinter mass in the trough at the end (summary.json mass_kg.in_system) [kg];
   - exit-slab velocity: the mean velocity along the trough of the particles whose centre is in
     the last SLAB_M of the trough at the end [m/s].
-`check` compares both with REFERENCE, measured with the code before the speed work (commit
-463c129, seed 86028121), within TOLERANCE: three times the scatter between two runs of different
-seeds, from the seed-to-seed scatter of each number measured with that code (REFERENCE_SCATTER,
-4 seeds), so a change of the step loop, insertion, deletion
-or neighbor lists that alters the physics beyond the randomness of the feed fails it."""
+`check` runs three seeds and compares the means of both numbers with REFERENCE, the means of
+four seeds measured with the code before the speed work (commit 463c129), within three standard
+deviations of the difference of the means (REFERENCE_SCATTER, from the seed-to-seed scatter), so
+a change of the step loop, insertion, deletion or neighbor lists that alters the physics beyond
+the randomness of the feed fails it."""
 import json
 import os
 import subprocess
@@ -25,20 +25,25 @@ END_TIME_S = 0.6
 LENGTH_M = 1.2
 SLAB_M = 0.2
 
-# Measured with the code of commit 463c129 (before the speed work), 1 thread, the case's seed
-# 86028121: 13673 particles in the trough, 1898 in the exit slab.
-REFERENCE = {"hold_up_kg": 12.8359, "exit_velocity_m_per_s": 2.4951}
-# The same code with seeds 1, 2, 3: hold-up 12.8133, 12.7843, 12.8042 kg, exit velocity
-# 2.5276, 2.5015, 2.4875 m/s. Over the four seeds the standard deviation is 0.0216 kg and
-# 0.0175 m/s. The flow is chaotic: any change of the summation order (a re-sort, a thread
-# count) gives another realization of the same statistics, so the checked run and the
-# reference are two independent draws, which differ by sqrt(2) sigma typically. The tolerance
-# is 3 sqrt(2) sigma (a false alarm about once in 400 runs); a change that moves the physics
-# by more than the feed's randomness fails it.
-# (After the row-wise cell index, 2026-12-16, seeds 1, 2, 3 gave 12.812, 12.806, 12.774 kg and
-# 2.530, 2.483, 2.462 m/s; the case's seed 12.772 kg and 2.484 m/s: the same statistics.)
-SEED_SIGMA = {"hold_up_kg": 0.0216, "exit_velocity_m_per_s": 0.0175}
-REFERENCE_SCATTER = {k: 3.0 * 2.0 ** 0.5 * v for k, v in SEED_SIGMA.items()}
+# Measured with the code of commit 463c129 (before the speed work), 1 thread, seeds 86028121
+# (the case's), 1, 2, 3: hold-up 12.8359, 12.8133, 12.7843, 12.8042 kg, exit velocity 2.4951,
+# 2.5276, 2.5015, 2.4875 m/s. REFERENCE holds their means.
+REFERENCE = {"hold_up_kg": 12.8094, "exit_velocity_m_per_s": 2.5029}
+REFERENCE_RUNS = 4
+# The flow is chaotic: any change of the summation order (a re-sort, a thread count) gives
+# another realization of the same statistics, so one run says little (one of eleven runs of
+# equivalent codes, 2026-12-15/16, lay 2.3 standard deviations below their mean). `check`
+# therefore runs CHECK_SEEDS and compares the mean with the reference mean. SEED_SIGMA: the
+# standard deviation of one run, from those eleven runs (the four above and seven of the code
+# after the speed work, which differs from it only in summation order): hold-up 12.772,
+# 12.812, 12.806, 12.774, 12.718, 12.816, 12.771 kg, exit velocity 2.484, 2.530, 2.483, 2.462,
+# 2.513, 2.501, 2.506 m/s. The tolerance is three standard deviations of the difference of the
+# two means (a false alarm about once in 400 checks); a change that moves the physics by more
+# than the feed's randomness fails it.
+SEED_SIGMA = {"hold_up_kg": 0.032, "exit_velocity_m_per_s": 0.020}
+CHECK_SEEDS = (1, 2, 3)
+REFERENCE_SCATTER = {k: 3.0 * v * (1.0 / len(CHECK_SEEDS) + 1.0 / REFERENCE_RUNS) ** 0.5
+                     for k, v in SEED_SIGMA.items()}
 
 
 def run(burden, case, work, extra):
@@ -73,16 +78,22 @@ def main():
         sys.exit(__doc__)
     mode, burden, case, work = sys.argv[1:5]
     extra = [a for a in sys.argv[5:] if a != "--set"]
-    got = run(burden, case, work, extra)
-    print(json.dumps(got))
     if mode == "measure":
+        print(json.dumps(run(burden, case, work, extra)))
         return
+    runs = []
+    for seed in CHECK_SEEDS:
+        runs.append(run(burden, case, os.path.join(work, f"seed{seed}"),
+                        extra + [f"simulation.seed={seed}"]))
+        print(json.dumps(runs[-1]))
+    got = {k: sum(r[k] for r in runs) / len(runs) for k in REFERENCE}
     failed = False
     for key, ref in REFERENCE.items():
         tol = REFERENCE_SCATTER[key]
         ok = abs(got[key] - ref) <= tol
         failed |= not ok
-        print(f"{key}: {got[key]:.4f} vs reference {ref:.4f} +- {tol:.4f} "
+        print(f"{key}: mean {got[key]:.4f} of seeds {CHECK_SEEDS} vs reference mean {ref:.4f} "
+              f"+- {tol:.4f} "
               f"({'ok' if ok else 'FAILED'})")
     sys.exit(1 if failed else 0)
 

@@ -7,6 +7,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
+#include <random>
 
 #include "dem/contact/contact_models.hpp"
 #include "dem/simulation/pair_table.hpp"
@@ -121,3 +123,23 @@ TEST(ContactAttractiveNormal, CompressiveForceStillCapsAtMuFn) {
 }
 
 }  // namespace
+
+// The cube root of eq. (6)'s contact radius equals the C library's to a few ulp over the whole
+// range of doubles, including 0, the far ends and the special values.
+TEST(ContactCubeRoot, EqualsTheLibraryCubeRootToAFewUlp) {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> exponent(-307.0, 307.0);
+  double worst = 0.0;
+  for (int k = 0; k < 200000; ++k) {
+    const double a = std::pow(10.0, exponent(rng));
+    worst = std::max(worst, std::abs(cube_root(a) - std::cbrt(a)) / std::cbrt(a));
+  }
+  EXPECT_LT(worst, 4.0 * std::numeric_limits<double>::epsilon());
+  EXPECT_EQ(cube_root(0.0), 0.0);
+  EXPECT_EQ(cube_root(27.0), 3.0);
+  EXPECT_EQ(cube_root(std::numeric_limits<double>::infinity()),
+            std::numeric_limits<double>::infinity());
+  EXPECT_TRUE(std::isnan(cube_root(std::nan(""))));
+  EXPECT_EQ(cube_root(std::numeric_limits<double>::denorm_min()),
+            std::cbrt(std::numeric_limits<double>::denorm_min()));
+}
