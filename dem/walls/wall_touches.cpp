@@ -89,6 +89,11 @@ void mesh_contacts(const WallData& w, WallCandidate* run, std::size_t n, const V
     }
     if (dist < r) s.items.push_back({k, tp.feature, tp.index, tp.point, normal, r - dist, true});
   }
+  if (s.items.empty()) {  // no triangle touches (the usual case): every contact has ended
+    for (std::size_t k = 0; k < n; ++k)
+      if (run[k].history.squaredNorm() > 0.0) run[k].history.setZero();
+    return;
+  }
 
   // Edges and vertices that are not a closest point of every triangle around them.
   for (MeshItem& e : s.items) {
