@@ -137,7 +137,10 @@ void collect_candidates(Impl& s, const ParticleStore& p, std::size_t first, doub
     if (t + 1 == nt) block_begin[nt] = n;
     std::vector<WallCandidate>& out = buffers[t];
     for (std::size_t i = begin; i < end; ++i) {
-      const auto [old_begin, old_end] = old_run(i);
+      // Not a structured binding: C++17 lets no lambda capture one (clang refuses it).
+      const auto old = old_run(i);
+      const WallCandidate* const old_begin = old.first;
+      const WallCandidate* const old_end = old.second;
       const std::size_t before = out.size();
       visit_candidates(s, p.x[i], p.radius[i] + range_extra, [&](std::size_t w, std::size_t e) {
         WallCandidate c{static_cast<std::uint32_t>(w), static_cast<std::uint32_t>(e),
