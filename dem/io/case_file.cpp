@@ -69,6 +69,11 @@ std::vector<PathPart> split_path(const std::string& dotted, const std::string& w
       const std::string digits = piece.substr(bracket + 1, piece.size() - bracket - 2);
       if (digits.empty() || !std::all_of(digits.begin(), digits.end(), ::isdigit))
         throw InputError(fmt::format("{}: expected a non-negative index in '{}'", where, piece));
+      // More digits than a long long holds: no array has that entry (std::stoll would throw
+      // std::out_of_range, an internal error instead of bad input).
+      if (digits.size() > 18)
+        throw InputError(fmt::format("{}: expected the index of an existing entry, found '{}'",
+                                     where, piece));
       part.index = std::stoll(digits);
       piece = piece.substr(0, bracket);
     }
