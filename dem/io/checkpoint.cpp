@@ -71,9 +71,11 @@ class Reader {
     if (n != expected && !(may_be_empty && n == 0))
       throw InputError(fmt::format("{}: corrupt checkpoint (array of {} entries, expected {})",
                                    source_, n, expected));
-    need(n * sizeof(T));
+    need_items(n, sizeof(T));
     a.resize(n);
-    std::memcpy(static_cast<void*>(a.data()), bytes_.data() + pos_, n * sizeof(T));
+    // An empty vector's data() may be null, and memcpy from or to null is undefined even for
+    // 0 bytes (UBSan: the checkpoint of an empty store).
+    if (n > 0) std::memcpy(static_cast<void*>(a.data()), bytes_.data() + pos_, n * sizeof(T));
     pos_ += n * sizeof(T);
   }
   std::string text() {
@@ -84,12 +86,19 @@ class Reader {
     return s;
   }
   std::size_t position() const { return pos_; }
+  /// Room for n items of `size` bytes; a count read from a damaged file may be near 2^64, so
+  /// n * size must not be formed (it wraps) before the comparison.
+  void need_items(std::uint64_t n, std::size_t size) const {
+    if (n > (end_ - pos_) / size)
+      throw InputError(fmt::format("{}: corrupt checkpoint (truncated)", source_));
+  }
 
  private:
   void need(std::size_t n) const {
     if (n > end_ - pos_)
       throw InputError(fmt::format("{}: corrupt checkpoint (truncated)", source_));
   }
+
   const std::string& bytes_;
   std::size_t end_;
   std::string source_;
@@ -214,6 +223,7 @@ Checkpoint decode_checkpoint(const std::string& bytes, const std::string& source
                                  source));
   c.particles.set_next_id(next_id);
   const auto n_history = r.pod<std::uint64_t>();
+  r.need_items(n_history, 2 * sizeof(ParticleId) + sizeof(Vec3));  // before reserving for them
   c.history.reserve(n_history);
   for (std::uint64_t k = 0; k < n_history; ++k) {
     ContactHistoryEntry e;
