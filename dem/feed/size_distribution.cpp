@@ -24,6 +24,9 @@ constexpr double kMetresPerMillimetre = 1e-3;
 constexpr double kSmallestPlausibleDiameter_mm = 1.0;
 // Slack for the decimal round-off of a sum such as 0.142*3 + 0.115*5 = 1.001 exactly on paper.
 constexpr double kSumRoundOff = 1e-12;
+// Particle counts of a report's size table (Table 1: ~2e5 per class); 2^53 ~ 9e15 is where a
+// double stops holding whole numbers exactly.
+constexpr double kMaxCountInReport = 1e15;
 
 std::string trim(const std::string& s) {
   const auto b = s.find_first_not_of(" \t\r");
@@ -179,11 +182,14 @@ SizeDistribution SizeDistribution::from_csv(const std::string& path) {
       throw InputError(fmt::format(
           "{}:{}: column mass_fraction: expected a number >= 0, found '{}'", path, line_no,
           cells[col_w]));
+    // The bound keeps the count exact in a double and representable as long long (1e300
+    // passed as a whole number, and its conversion was undefined behaviour).
     if (col_n >= 0 && !cells[col_n].empty() &&
-        (!parse_number(cells[col_n], nv) || nv < 0 || nv != std::floor(nv)))
+        (!parse_number(cells[col_n], nv) || nv < 0 || nv > kMaxCountInReport ||
+         nv != std::floor(nv)))
       throw InputError(fmt::format(
-          "{}:{}: column count_in_report: expected a whole number >= 0 or nothing, found '{}'",
-          path, line_no, cells[col_n]));
+          "{}:{}: column count_in_report: expected a whole number in [0, {:g}] or nothing, "
+          "found '{}'", path, line_no, kMaxCountInReport, cells[col_n]));
     d.push_back(dv);
     w.push_back(wv);
     n.push_back(static_cast<long long>(nv));
