@@ -19,6 +19,10 @@ namespace {
 constexpr std::size_t kBinaryHeaderBytes = 84;  // 80-byte header + uint32 triangle count
 constexpr std::size_t kBinaryTriangleBytes = 50;  // normal, 3 vertices (12 floats), uint16
 const char* const kFix = "re-export the geometry as STL (ASCII or binary) from the CAD tool";
+// A vertex coordinate beyond +-this, in metres after the unit scale, is a unit or
+// export mistake (a blast furnace is ~50 m tall); beyond ~1e10 m the weld's spatial hash of
+// finalize() would overflow its integer cells.
+constexpr double kMaxVertexDistance_m = 1e5;
 
 [[noreturn]] void fail(const std::string& path, const std::string& what) {
   throw InputError(fmt::format("STL file '{}': {}; {}", path, what, kFix));
@@ -162,6 +166,12 @@ TriangleMesh read_stl(const std::string& path, double scale) {
 
   TriangleMesh mesh = binary ? parse_binary(path, data, scale) : parse_ascii(path, data, scale);
   if (mesh.triangles.empty()) fail(path, "the file holds zero triangles");
+  for (std::size_t v = 0; v < mesh.vertices.size(); ++v)
+    if (!(mesh.vertices[v].cwiseAbs().maxCoeff() <= kMaxVertexDistance_m))
+      fail(path, fmt::format("triangle {} has a vertex coordinate of {:g} m (after the unit "
+                             "scale {:g}), beyond +-{:g} m: check the scale and the export",
+                             v / 3, mesh.vertices[v].cwiseAbs().maxCoeff(), scale,
+                             kMaxVertexDistance_m));
   const std::size_t read = mesh.triangles.size();
   mesh.finalize();
   if (mesh.triangles.empty())
