@@ -15,6 +15,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(BURDEN_BUILD_TESTS "Build the test suite" ON)
 option(BURDEN_BUILD_COUPLING "Build cfd_coupling and burdenFoam when OpenFOAM is found" ON)
 option(BURDEN_BUILD_BENCH "Build the benchmarks in bench/ (not part of the tests)" OFF)
+include(cmake/checks.cmake)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(OpenMP REQUIRED)

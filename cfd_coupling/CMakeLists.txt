@@ -10,6 +10,10 @@ target_link_libraries(burden_coupling_core PUBLIC burden_app burden_dem)
 target_compile_options(burden_coupling_core PRIVATE -Wall -Wextra)
 set_target_properties(burden_coupling_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
+# A checking build (cmake/checks.cmake) stops here: OpenFOAM's libraries are not instrumented.
+if(BURDEN_SANITIZE)
+  return()
+endif()
 include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/OpenFOAMv1912.cmake)
 if(NOT BURDEN_OPENFOAM_FOUND)
   return()

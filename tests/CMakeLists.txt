@@ -13,12 +13,16 @@ foreach(src ${BURDEN_TEST_SOURCES})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
                        PROPERTIES TIMEOUT 600 ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE;OMP_NUM_THREADS=1")
 endforeach()
-# Smoke tests through the real binaries live in tests/cases/CMakeLists.txt.
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cases/CMakeLists.txt)
-  add_subdirectory(cases)
+# A checking build (cmake/checks.cmake) runs the unit tests and the fuzz harnesses' corpora only.
+if(BURDEN_FUZZ)
+  add_subdirectory(fuzz)
 endif()
-# Tests of the Python report/compare scripts.
-add_subdirectory(report)
+if(NOT BURDEN_SANITIZE)
+  # Smoke tests through the real binaries live in tests/cases/CMakeLists.txt.
+  add_subdirectory(cases)
+  # Tests of the Python report/compare scripts.
+  add_subdirectory(report)
+endif()
 # Coupling tests (drag laws, DEM side; burdenFoam runs when it is built).
 if(TARGET burden_coupling_core)
   add_subdirectory(coupling)

@@ -1,0 +1,27 @@
+# Checking builds (issue 9), each in a build folder of its own (scripts/sanitize, scripts/fuzz):
+#   BURDEN_SANITIZE  AddressSanitizer + UndefinedBehaviorSanitizer on every target; any report
+#                    stops the program (no recovery), so a test with a finding fails.
+#   BURDEN_FUZZ      the libFuzzer harnesses of tests/fuzz (clang only; implies BURDEN_SANITIZE).
+# A checking build leaves out what runs the real programs (OpenFOAM, the Python case tests):
+# it builds the unit tests and the harnesses only.
+option(BURDEN_SANITIZE "Build with -fsanitize=address,undefined (use a Debug build folder)" OFF)
+option(BURDEN_FUZZ "Build the libFuzzer harnesses of tests/fuzz (clang; implies BURDEN_SANITIZE)"
+       OFF)
+
+if(BURDEN_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "BURDEN_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  set(BURDEN_SANITIZE ON)
+  # Coverage feedback in every library; only the harnesses link the fuzzer's main.
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+
+if(BURDEN_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+  # -O1 keeps the physics tests' running time near a Release build's while the stacks stay
+  # readable; the Debug build type keeps every assert.
+  add_compile_options(-O1)
+endif()
