@@ -60,3 +60,11 @@ foreach(mode unit_mistake zero_steps absurd out_untouched signals write_failure 
   set_tests_properties(reliability_${mode} PROPERTIES TIMEOUT 300
                        ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE")
 endforeach()
+
+# The catalogue of bad inputs (docs/errors.md, scripts/errors_catalogue): every entry through
+# the binary with its exit code and message fragment asserted, then the docs section compared
+# with what the entries print now.
+add_test(NAME error_catalogue
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/error_catalogue.py check
+                 ${BURDEN_EXE} ${PROJECT_SOURCE_DIR} ${WORK}/error_catalogue)
+set_tests_properties(error_catalogue PROPERTIES TIMEOUT 600 ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE")
