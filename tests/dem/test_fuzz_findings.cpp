@@ -7,10 +7,10 @@
 #include <string>
 
 #include "../fuzz/checkpoint_checksum.hpp"
+#include "dem/feed/size_distribution.hpp"
 #include "dem/io/case_file.hpp"
 #include "dem/io/checkpoint.hpp"
 #include "dem/walls/triangle_mesh.hpp"
-#include "dem/feed/size_distribution.hpp"
 
 using namespace burden::dem;
 
@@ -44,7 +44,7 @@ std::string message_of_decode(const std::string& bytes) {
 // bounds check passed and resize() asked for 7.7e17 positions (std::length_error, exit 1;
 // under ASan an allocation-size-too-big abort).
 TEST(FuzzFindings, CheckpointParticleCountThatWrapsTheByteCountIsRefused) {
-  constexpr std::uint64_t kNextId = 0x5EED5EED5EED5EEDULL;  // planted just before the count
+  constexpr std::uint64_t kNextId = 0x5EED5EED5EED5EEDULL;    // planted just before the count
   constexpr std::uint64_t kWrapping = 768614336404564651ULL;  // * 24 = 2^64 + 8
   Checkpoint c;
   c.particles.set_next_id(kNextId);
@@ -88,7 +88,8 @@ TEST(FuzzFindings, SizesCsvCountBeyondAnyReportIsRefused) {
     FAIL() << "no error";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("count_in_report: expected a whole number in [0, 1e+15]"),
-              std::string::npos) << e.what();
+              std::string::npos)
+        << e.what();
   }
 }
 

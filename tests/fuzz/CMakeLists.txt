@@ -10,7 +10,7 @@ add_test(NAME fuzz_checkpoint_seeds COMMAND fuzz_checkpoint_seeds ${BURDEN_CHECK
 set_tests_properties(fuzz_checkpoint_seeds PROPERTIES FIXTURES_SETUP checkpoint_seeds LABELS fuzz)
 
 foreach(name case_file set stl sizes_csv checkpoint)
-  add_executable(fuzz_${name} fuzz_${name}.cpp)
+  add_executable(fuzz_${name} fuzz_${name}.cpp fuzz_init.cpp)
   target_link_libraries(fuzz_${name} PRIVATE burden_app)
   target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
   target_compile_definitions(fuzz_${name} PRIVATE BURDEN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

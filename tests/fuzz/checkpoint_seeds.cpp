@@ -27,8 +27,8 @@ Checkpoint small_run(int particles, bool coupled) {
     c.particles.add(p);
   }
   for (int k = 1; k < particles; ++k)
-    c.history.push_back({static_cast<ParticleId>(k - 1), static_cast<ParticleId>(k),
-                         Vec3(1e-5, 0.0, -2e-6)});
+    c.history.push_back(
+        {static_cast<ParticleId>(k - 1), static_cast<ParticleId>(k), Vec3(1e-5, 0.0, -2e-6)});
   c.run_state["pour.inserted"] = std::to_string(particles);
   c.run_state["rng"] = "1 2 3 4 5";
   return c;

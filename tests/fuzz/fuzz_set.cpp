@@ -5,11 +5,6 @@
 
 #include "fuzz_support.hpp"
 
-extern "C" int LLVMFuzzerInitialize(int*, char***) {
-  burden::fuzz::quiet_output();
-  return 0;
-}
-
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   static const burden::fuzz::ScratchCase scratch("pour");
   std::istringstream lines(std::string(reinterpret_cast<const char*>(data), size));

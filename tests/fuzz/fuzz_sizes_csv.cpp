@@ -37,11 +37,6 @@ const burden::fuzz::ScratchCase& pour_with_sizes_file() {
 
 }  // namespace
 
-extern "C" int LLVMFuzzerInitialize(int*, char***) {
-  burden::fuzz::quiet_output();
-  return 0;
-}
-
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const burden::fuzz::ScratchCase& scratch = pour_with_sizes_file();
   scratch.write("sizes.csv", data, size);

@@ -23,7 +23,8 @@ namespace fs = std::filesystem;
 /// Messages are still formatted (a bad format string is a finding) but go nowhere; stdout,
 /// where `burden check` prints what would run, goes to /dev/null.
 inline void quiet_output() {
-  auto logger = std::make_shared<spdlog::logger>("fuzz", std::make_shared<spdlog::sinks::null_sink_mt>());
+  auto logger =
+      std::make_shared<spdlog::logger>("fuzz", std::make_shared<spdlog::sinks::null_sink_mt>());
   logger->set_level(spdlog::level::trace);
   spdlog::set_default_logger(logger);
   if (!std::freopen("/dev/null", "w", stdout)) std::abort();
@@ -44,7 +45,8 @@ class ScratchCase {
     if (!mkdtemp(tmpl.data())) std::abort();
     root_ = tmpl;
     dir_ = root_ / "case";
-    fs::copy(fs::path(BURDEN_SOURCE_DIR) / "cases" / source_case, dir_, fs::copy_options::recursive);
+    fs::copy(fs::path(BURDEN_SOURCE_DIR) / "cases" / source_case, dir_,
+             fs::copy_options::recursive);
   }
   ~ScratchCase() {
     std::error_code ignored;
@@ -86,9 +88,18 @@ inline void require_valid(const ScratchCase& scratch) {
   try {
     burden::app::check_command(scratch.dir(), {});
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "fuzz: the base case %s is refused: %s\n", scratch.dir().c_str(), e.what());
+    std::fprintf(stderr, "fuzz: the base case %s is refused: %s\n", scratch.dir().c_str(),
+                 e.what());
     std::abort();
   }
+}
+
+/// The harness of one file of a copy of cases/pour: that file replaced by the fuzzer's bytes,
+/// then `burden check`.
+inline void check_pour_with(const std::string& file, const std::uint8_t* data, std::size_t size) {
+  static const ScratchCase scratch("pour");
+  scratch.write(file, data, size);
+  burden_check(scratch);
 }
 
 }  // namespace burden::fuzz
