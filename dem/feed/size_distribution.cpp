@@ -212,9 +212,12 @@ SizeDistribution SizeDistribution::from_toml(const toml::table& t, const TomlCon
   if (has_file) {
     std::filesystem::path p = require_string(t, "file", c);
     if (p.is_relative()) p = std::filesystem::path(c.file).parent_path() / p;
-    if (!std::filesystem::exists(p))
+    // A regular file only: a folder reads as empty, /dev/zero or a FIFO would never end.
+    if (!std::filesystem::is_regular_file(p))
       throw_input_error(c, "file", "an existing size-distribution CSV file",
-                        fmt::format("'{}' (not found)", p.string()));
+                        fmt::format("'{}' ({})", p.string(),
+                                    std::filesystem::exists(p) ? "not a regular file"
+                                                               : "not found"));
     return from_csv(p.string());
   }
   std::vector<double> d = get_doubles(t, "diameters_mm", c);

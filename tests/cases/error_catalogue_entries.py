@@ -286,6 +286,8 @@ CATALOGUE = (
           Entry("particles larger than the pour region", "particles that fit in the region",
                 sets=["pour.region.radius_m=0.005"]),
           sizes_csv("a sizes CSV that does not exist", None, "expected an existing size-distribution CSV file"),
+          Entry("a sizes CSV that is a device (/dev/zero)", "not a regular file",
+                replace=[(SIZES_TABLE, '[pour.sizes]\nfile = "/dev/zero"\n')]),
           sizes_csv("a sizes CSV without the header", "10.5,0.5\n15,0.5\n",
                     "expected a header with columns diameter_mm,mass_fraction"),
           sizes_csv("a sizes CSV row with a missing column", "diameter_mm,mass_fraction\n10.5,0.5\n15\n",
