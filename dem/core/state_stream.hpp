@@ -117,7 +117,8 @@ class StateReader {
   void array(std::vector<T>& a) {
     const auto n = count(sizeof(T));
     a.resize(n);
-    std::memcpy(static_cast<void*>(a.data()), bytes_.data() + pos_, n * sizeof(T));
+    // An empty vector's data() may be null, and memcpy to null is undefined even for 0 bytes.
+    if (n > 0) std::memcpy(static_cast<void*>(a.data()), bytes_.data() + pos_, n * sizeof(T));
     pos_ += n * sizeof(T);
   }
   std::string text() {

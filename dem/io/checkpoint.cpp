@@ -155,6 +155,7 @@ Checkpoint decode_checkpoint(const std::string& bytes, const std::string& source
                                  source));
   c.particles.set_next_id(next_id);
   const auto n_history = r.pod<std::uint64_t>();
+  r.need_items(n_history, 2 * sizeof(ParticleId) + sizeof(Vec3));  // before reserving for them
   c.history.reserve(n_history);
   for (std::uint64_t k = 0; k < n_history; ++k) {
     ContactHistoryEntry e;
