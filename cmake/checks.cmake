@@ -21,7 +21,7 @@ if(BURDEN_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all
                       -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
-  # -O1 keeps the physics tests' running time near a Release build's while the stacks stay
-  # readable; the Debug build type keeps every assert.
-  add_compile_options(-O1)
+  # -O2: Eigen needs its inlining (at -O1 the charging-run test took 50x its Release time); the
+  # Debug build type keeps every assert, -fno-omit-frame-pointer the stacks readable.
+  add_compile_options(-O2)
 endif()
