@@ -145,6 +145,12 @@ class StateReader {
     s = std::unordered_set<K>(keys.begin(), keys.end());
   }
   std::size_t position() const { return pos_; }
+  /// Room for n entries of `entry_bytes` each in what is left; a count read from a damaged
+  /// file may be near 2^64, so n * entry_bytes is never formed (it would wrap).
+  void need_items(std::uint64_t n, std::size_t entry_bytes) const {
+    if (entry_bytes > 0 && n > (end_ - pos_) / entry_bytes)
+      throw InputError(source_ + ": corrupt checkpoint (state truncated)");
+  }
   /// Every byte read: a state with bytes left over is not the state this program writes.
   void finish() const {
     if (pos_ != end_)
@@ -155,8 +161,7 @@ class StateReader {
   /// Reads an entry count and checks that `entry_bytes` each fit in what is left.
   std::uint64_t count(std::size_t entry_bytes) {
     const auto n = pod<std::uint64_t>();
-    if (entry_bytes > 0 && n > (end_ - pos_) / entry_bytes)
-      throw InputError(source_ + ": corrupt checkpoint (state truncated)");
+    need_items(n, entry_bytes);
     return n;
   }
   void need(std::size_t n) const {

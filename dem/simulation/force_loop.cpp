@@ -118,7 +118,7 @@ void force_loop(ForceLoopInput& in, ForceScratch& s) {
           // The contact ended (or never began): clear its history, writing only if it holds
           // one (most listed pairs are apart and already zero).
           if constexpr (Tangential::has_history)
-            if (Hist[e][0] != 0.0 || Hist[e][1] != 0.0 || Hist[e][2] != 0.0) Hist[e].setZero();
+            if (!all_bits_zero(Hist[e])) Hist[e].setZero();
           continue;
         }
         const double dist = std::sqrt(d2);

@@ -91,7 +91,7 @@ void mesh_contacts(const WallData& w, WallCandidate* run, std::size_t n, const V
   }
   if (s.items.empty()) {  // no triangle touches (the usual case): every contact has ended
     for (std::size_t k = 0; k < n; ++k)
-      if (run[k].history.squaredNorm() > 0.0) run[k].history.setZero();
+      if (!all_bits_zero(run[k].history)) run[k].history.setZero();
     return;
   }
 
