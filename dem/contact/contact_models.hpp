@@ -88,8 +88,8 @@ inline double eq6_contact_radius(const PairParams& p, double normal_force, doubl
 /// Eq. (4): Voigt spring–dashpot with constant K_n; η_n = 2 ζ sqrt(m* K_n) gives restitution e
 /// exactly for a binary collision. The contact radius sqrt(R* δ) is the geometric one.
 struct LinearNormal {
-  static NormalResult eval(const PairParams& p, double overlap, double v_n, double m_eff,
-                           double R_eff) {
+  [[gnu::always_inline]] static NormalResult eval(const PairParams& p, double overlap, double v_n,
+                                                  double m_eff, double R_eff) {
     NormalResult r;
     r.k_n = p.k_n;
     r.eta_n = 2.0 * p.damping_ratio * std::sqrt(m_eff * p.k_n);
@@ -105,8 +105,8 @@ struct LinearNormal {
 /// Hertz with the dashpot of Tsuji et al. as used by LIGGGHTS/EDEM:
 /// F = 4/3 E* sqrt(R*) δ^1.5 − 2 sqrt(5/6) β sqrt(S_n m*) v_n, S_n = 2 E* sqrt(R* δ).
 struct HertzNormal {
-  static NormalResult eval(const PairParams& p, double overlap, double v_n, double m_eff,
-                           double R_eff) {
+  [[gnu::always_inline]] static NormalResult eval(const PairParams& p, double overlap, double v_n,
+                                                  double m_eff, double R_eff) {
     NormalResult r;
     const double a = std::sqrt(R_eff * overlap);  // contact radius
     const double S_n = 2.0 * p.E_eff * a;

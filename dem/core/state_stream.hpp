@@ -86,6 +86,8 @@ class StateReader {
  public:
   /// `source` names the state in errors ("checkpoint_120.bin: feeder"); only the first `end`
   /// bytes are read (a file's trailing checksum is not state).
+  /// The reader keeps a reference to `bytes`: a temporary would dangle (deleted overload).
+  StateReader(std::string&&, std::string, std::size_t = std::string::npos) = delete;
   StateReader(const std::string& bytes, std::string source, std::size_t end = std::string::npos)
       : bytes_(bytes), source_(std::move(source)), end_(std::min(end, bytes.size())) {}
 

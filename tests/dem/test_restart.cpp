@@ -121,7 +121,8 @@ TEST(StateStream, RoundTripAndTruncation) {
         InputError)
         << "cut at " << cut;
   }
-  StateReader longer(bytes + "x", "long");
+  const std::string longer_bytes = bytes + "x";
+  StateReader longer(longer_bytes, "long");
   longer.pod<double>();
   EXPECT_THROW(longer.finish(), InputError);
 }
