@@ -116,7 +116,7 @@ void NeighborList::search(const ParticleStore& p) {
     const auto t = static_cast<std::size_t>(omp_get_thread_num());
     const bool all = omp_get_num_threads() != threads;  // a team smaller than asked for
     const std::size_t begin = all ? (t == 0 ? 0 : n) : search_split_[t];
-    const std::size_t end = all ? (t == 0 ? n : n) : search_split_[t + 1];
+    const std::size_t end = all ? n : search_split_[t + 1];
     std::vector<Index>& out = t == 0 ? partner_ : thread_partner_[t];
     out.clear();
     std::size_t m = 0;  // entries of `out` in use: the vector serves as a buffer grown ahead
@@ -197,7 +197,6 @@ void NeighborList::build(ParticleStore& p, bool resort, const std::vector<char>*
   for (std::size_t i = 0; i < p.size(); ++i)
     if (!mask || !(*mask)[i]) r_min = std::min(r_min, p.radius[i]);
   cells_.build(p, std::isfinite(r_min) ? 2.0 * r_min + skin_ : 1.0, mask);
-  cell_size_m_ = cells_.cell_size();
 
   if (resort) {
     const std::vector<Index>& order = cells_.order();

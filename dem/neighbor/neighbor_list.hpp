@@ -98,7 +98,7 @@ class NeighborList {
   /// cost, which must grow linearly with the particle count at fixed density.
   std::uint64_t last_build_checks() const { return last_build_checks_; }
   /// Edge of the cubic cells of the last build's grid [m].
-  double cell_size() const { return cell_size_m_; }
+  double cell_size() const { return built_ ? cells_.cell_size() : 0.0; }
 
   // CSR access: partners of owner i are partner()[offsets()[i] .. offsets()[i+1]).
   const std::vector<Index>& offsets() const { return offsets_; }
@@ -123,7 +123,6 @@ class NeighborList {
   std::size_t builds_ = 0;
   std::size_t appends_ = 0;
   std::uint64_t last_build_checks_ = 0;
-  double cell_size_m_ = 0.0;
   // Global ids of the rows: the old list's rows refer to these particles.
   std::vector<ParticleId> id_at_build_;
   // The last build's cells (appended particles search them too).

@@ -140,14 +140,14 @@ void collect_candidates(Impl& s, const ParticleStore& p, std::size_t first, doub
     return kRowCost + kOldCandidateCost * double(old_end - old_begin);
   }, block_begin);
   for (auto& b : block_begin) b += first;
+  bool short_team = false;  // fewer threads than asked for: thread 0 takes every row
 #pragma omp parallel num_threads(threads)
   {
     const auto t = static_cast<std::size_t>(omp_get_thread_num());
-    const bool all = omp_get_num_threads() != threads;  // a team smaller than asked for
+    const bool all = omp_get_num_threads() != threads;
+    if (t == 0) short_team = all;
     const std::size_t begin = all ? (t == 0 ? first : n) : block_begin[t];
     const std::size_t end = all ? n : block_begin[t + 1];
-    if (all && t == 0)
-      for (std::size_t u = 1; u < block_begin.size(); ++u) block_begin[u] = n;
     std::vector<WallCandidate>& out = buffers[t];
     for (std::size_t i = begin; i < end; ++i) {
       // Not a structured binding: C++17 lets no lambda capture one (clang refuses it).
@@ -168,6 +168,7 @@ void collect_candidates(Impl& s, const ParticleStore& p, std::size_t first, doub
       s.offsets[i + 1] = static_cast<Index>(out.size() - before);
     }
   }
+  if (short_team) std::fill(block_begin.begin() + 1, block_begin.end(), n);
   for (std::size_t i = first; i < n; ++i) s.offsets[i + 1] += s.offsets[i];
   s.candidates.resize(s.offsets[n]);
   for (std::size_t t = 0; t < buffers.size(); ++t)
