@@ -4,9 +4,15 @@
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include <algorithm>
 #include <cstdio>
 #include <functional>
 #include <new>
+#include <string>
+#include <vector>
 
 #include "dem/app/commands.hpp"
 #include "dem/app/fatal_errors.hpp"
@@ -115,6 +121,19 @@ int main(int argc, char** argv) {
       "compare", "Two runs side by side (gas on/off, two angles): RUN_A RUN_B [--out DIR]");
   compare_cmd->prefix_command();
   compare_cmd->set_help_flag();
+
+  // A first word that is no command (a typo, a case path without `run`): name the commands.
+  // CLI11 alone answers "A subcommand is required", which does not say which there are.
+  if (argc > 1 && argv[1][0] != '-') {
+    std::vector<std::string> names;
+    for (const CLI::App* sub : cli.get_subcommands([](CLI::App*) { return true; }))
+      names.push_back(sub->get_name());
+    if (std::find(names.begin(), names.end(), argv[1]) == names.end()) {
+      fmt::print(stderr, "burden: '{}' is not a command; the commands are {} (burden --help, "
+                 "burden COMMAND --help)\n", argv[1], fmt::join(names, ", "));
+      return kExitInputError;
+    }
+  }
 
   try {
     cli.parse(argc, argv);

@@ -4,6 +4,8 @@
 
 #include <ctime>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "dem/io/atomic_file.hpp"
 
@@ -12,7 +14,18 @@
 namespace burden::app {
 
 namespace {
-constexpr const char* kHeader = "time_s,steps,particles,particle_steps,wall_s,cpu_s,neighbor_builds";
+// Then the wall seconds by stage (dem/simulation/stage_times.hpp), cumulative like wall_s.
+constexpr const char* kHeader =
+    "time_s,steps,particles,particle_steps,wall_s,cpu_s,neighbor_builds,wall_feed_s,"
+    "wall_integrate_s,wall_neighbor_s,wall_forces_s,wall_instruments_s,wall_output_s";
+constexpr int kFirstStageColumn = 7;
+
+std::vector<std::string> split_csv_line(const std::string& line) {
+  std::vector<std::string> out;
+  std::istringstream in(line);
+  for (std::string cell; std::getline(in, cell, ',');) out.push_back(cell);
+  return out;
+}
 }  // namespace
 
 double process_cpu_seconds() {
@@ -34,14 +47,17 @@ PerformanceLog::PerformanceLog(const std::filesystem::path& case_root, double st
       dem::instrument_output_dir(case_root, "performance", start_time_s) / "performance.csv";
   std::istringstream in(std::filesystem::exists(file) ? dem::read_file_bytes(file.string())
                                                       : std::string());
-  std::string kept, line;
-  if (std::getline(in, line)) kept = line + '\n';  // the header
-  while (std::getline(in, line)) {
-    const auto a = line.find(','), b = line.find(',', a + 1);  // time_s, steps, ...
-    if (a == std::string::npos || b == std::string::npos) continue;
-    if (std::stoull(line.substr(a + 1, b - a - 1)) <= step) kept += line + '\n';
+  std::string kept = std::string(kHeader) + '\n', header, line;
+  std::getline(in, header);
+  // A log of an older version (another header) is not continued: its rows are dropped.
+  while (header == kHeader && std::getline(in, line)) {
+    const std::vector<std::string> cells = split_csv_line(line);
+    if (cells.size() != split_csv_line(kHeader).size()) continue;
+    if (std::stoull(cells[1]) > step) continue;  // steps
+    kept += line + '\n';
+    for (int s = 0; s < static_cast<int>(dem::Stage::count); ++s)
+      restored_stage_s_[s] = std::stod(cells[kFirstStageColumn + s]);
   }
-  if (kept.empty()) kept = std::string(kHeader) + '\n';
   dem::write_file_atomic(file.string(), kept);
   out_.open(file, std::ios::app);
   if (!out_)
@@ -61,10 +77,18 @@ void PerformanceLog::finish(const dem::Simulation& sim, double particle_steps, d
 
 double PerformanceLog::cpu_s() const { return cpu_offset_s_ + process_cpu_seconds(); }
 
+void PerformanceLog::restore_stage_times(dem::StageTimes& times) const {
+  for (int s = 0; s < static_cast<int>(dem::Stage::count); ++s)
+    times.set_seconds(static_cast<dem::Stage>(s), restored_stage_s_[s]);
+}
+
 void PerformanceLog::row(const dem::Simulation& sim, double particle_steps, double wall_s) {
   out_ << dem::csv_number(sim.time()) << ',' << sim.step_count() << ',' << sim.particles().size()
        << ',' << dem::csv_number(particle_steps) << ',' << dem::csv_number(wall_s) << ','
-       << dem::csv_number(cpu_s()) << ',' << sim.neighbors().builds() << '\n';
+       << dem::csv_number(cpu_s()) << ',' << sim.neighbors().builds();
+  for (int s = 0; s < static_cast<int>(dem::Stage::count); ++s)
+    out_ << ',' << dem::csv_number(sim.stage_times().seconds(static_cast<dem::Stage>(s)));
+  out_ << '\n';
   out_.flush();
 }
 

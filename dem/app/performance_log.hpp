@@ -1,9 +1,11 @@
 #pragma once
 // The run's own performance record, written as it goes (postProcessing/burden/performance/
 // <start>/performance.csv): simulated time, steps, particles, particle-steps, wall and CPU
-// seconds and neighbor-list builds, one row every few seconds of wall time and one at the
-// end. Particles over time for a long run, and the throughput of any window of it (the
-// benchmark reads the window past the filling from it).
+// seconds, neighbor-list builds and the wall seconds by stage (feed, integrate, neighbor,
+// forces, instruments, output), one row every few seconds of wall time and one at the end.
+// Particles over time for a long run, and the throughput of any window of it (the benchmark
+// reads the window past the filling from it).
+#include <array>
 #include <filesystem>
 #include <fstream>
 
@@ -25,6 +27,8 @@ class PerformanceLog {
   void finish(const dem::Simulation& sim, double particle_steps, double wall_s);
   /// CPU seconds of the run so far (continued over restarts).
   double cpu_s() const;
+  /// Restart: the stopped run's wall seconds by stage at its last kept row (zeros if none).
+  void restore_stage_times(dem::StageTimes& times) const;
 
  private:
   void row(const dem::Simulation& sim, double particle_steps, double wall_s);
@@ -32,6 +36,7 @@ class PerformanceLog {
   double interval_s_;
   double cpu_offset_s_ = 0.0;
   double next_wall_s_ = 0.0;
+  std::array<double, static_cast<int>(dem::Stage::count)> restored_stage_s_{};
 };
 
 /// CPU time of this process (all threads) [s].

@@ -92,8 +92,26 @@ void fill_summary(RunSummary& s, AssembledCase& a, const Progress& progress,
   s.set("wall_time_s", progress.wall_s());
   s.set("particle_steps", progress.particle_steps());
   s.set("particle_steps_per_s", progress.particle_steps_per_s());
+  nlohmann::json stages = nlohmann::json::object();
+  for (int k = 0; k < static_cast<int>(dem::Stage::count); ++k)
+    stages[std::string(dem::kStageNames[k])] =
+        a.sim->stage_times().seconds(static_cast<dem::Stage>(k));
+  s.set("wall_time_by_stage_s", stages);
   s.set("snapshots", snapshots);
   s.save();
+}
+
+/// Where the wall time went, as LIGGGHTS' end-of-run breakdown: seconds and share by stage.
+void log_stage_times(const dem::StageTimes& t, double wall_s) {
+  std::string line;
+  double sum = 0.0;
+  for (int k = 0; k < static_cast<int>(dem::Stage::count); ++k) {
+    const double s = t.seconds(static_cast<dem::Stage>(k));
+    sum += s;
+    line += fmt::format("{}{} {:.1f} s ({:.1f} %)", k ? ", " : "", dem::kStageNames[k], s,
+                        wall_s > 0 ? 100.0 * s / wall_s : 0.0);
+  }
+  spdlog::info("wall time by stage: {}; other {:.1f} s", line, std::max(0.0, wall_s - sum));
 }
 
 /// Everything the run depends on at an exact restart point (at_exact_restart_point): the
@@ -236,6 +254,7 @@ int run_loop(AssembledCase& a, RunFolder& folder, const RunProgressState* resume
       snapshots.restore(resume->particle_snapshots, resume->wall_snapshots);
       checkpoints.restore(resume->schedule_last_step, resume->schedule_last_time_s);
       next_write_s = resume->next_write_s;
+      performance->restore_stage_times(sim.stage_times());
       spdlog::info("continuing {} from t = {} s (step {}) to t = {} s", a.cf.file.string(),
                    sim.time(), sim.step_count(), end_time_s);
     } else {
@@ -299,6 +318,7 @@ int run_loop(AssembledCase& a, RunFolder& folder, const RunProgressState* resume
       if (checkpointing && at_restart_point && checkpoints.due(sim.time(), sim.step_count()))
         spdlog::debug("checkpoint {}", checkpoint(true));
       progress.maybe_print(a);
+      sim.stage_times().mark(dem::Stage::output);  // from the end of the step to here
     }
     const int signal = StopSignals::received();
     performance->finish(sim, progress.particle_steps(), progress.wall_s());
@@ -324,6 +344,7 @@ int run_loop(AssembledCase& a, RunFolder& folder, const RunProgressState* resume
                  signal ? "interrupted (" + StopSignals::name(signal) + ")" : "done", sim.time(),
                  sim.step_count(), sim.particles().size(), progress.particle_steps_per_s(),
                  summary.path());
+    log_stage_times(sim.stage_times(), progress.wall_s());
     return signal ? StopSignals::exit_code(signal) : kExitOk;
   } catch (const WriteError& e) {
     return record_failure(a, summary, progress, snapshot_count, e.what(), kExitWriteFailed);
@@ -403,9 +424,9 @@ int restart_command(const RunOptions& o) {
   check_something_to_continue(folder.root(), point, a->end_time_s());
   const int threads = saved_threads(c);
   if (threads > 0 && threads != omp_get_max_threads())
-    spdlog::warn("the run went with {} threads, the restart with {}: it goes on, but not bit "
+    spdlog::warn("the run went with {} thread{}, the restart with {}: it goes on, but not bit "
                  "for bit as the run would have (the force sums follow the thread count)",
-                 threads, omp_get_max_threads());
+                 threads, threads == 1 ? "" : "s", omp_get_max_threads());
   if (!restore_simulation(*a->sim, c, point.file))
     spdlog::warn("{}: not taken at a neighbor-list rebuild; the restart goes on, but not bit "
                  "for bit as the run would have", point.file);

@@ -83,35 +83,33 @@ void MeteringRod::sample(const ParticleStore& p, double t_s) {
   const Vec3 lo = a.cwiseMin(b), hi = a.cwiseMax(b);
   const double dt = samples_ > 0 ? t_s - last_time_s_ : 0.0;
 
-  std::unordered_map<ParticleId, Previous> now;
-  now.reserve(p.size());
+  previous_.begin(p);
   for (std::size_t i = 0; i < p.size(); ++i) {
     const ParticleId id = p.id[i];
-    if (recorded_.count(id)) continue;
     const Vec3& x1 = p.x[i];
-    const auto prev = previous_.find(id);
-    const bool has_prev = prev != previous_.end();
-    const Vec3 x0 = has_prev ? prev->second.x : x1;
-    now.emplace(id, Previous{x1, p.v[i]});
+    const Previous* stored = previous_.previous(id);
+    const bool has_prev = stored != nullptr;
+    const Previous prev = has_prev ? *stored : Previous{x1, p.v[i]};
+    previous_.store(id, Previous{x1, p.v[i]});
+    const Vec3 x0 = prev.x;
     const double reach = rod_r + p.radius[i];
     // Cheap rejection: the path's box against the rod's box grown by the contact distance.
     if ((x0.cwiseMax(x1).array() < lo.array() - reach).any() ||
         (x0.cwiseMin(x1).array() > hi.array() + reach).any())
       continue;
     const auto hit = first_capsule_contact(x0, x1, a, direction_, settings_.length_m, reach);
-    if (!hit) continue;
+    // A particle counts at its first impact only (a rebound may touch the rod again).
+    if (!hit || recorded_.count(id)) continue;
     RodImpact r;
     r.time_s = has_prev ? last_time_s_ + hit->tau * dt : t_s;
     r.id = id;
     r.position_m = hit->axial_m;
     r.mass_kg = p.mass[i];
     r.diameter_m = 2.0 * p.radius[i];
-    r.velocity = has_prev ? Vec3(prev->second.v + hit->tau * (p.v[i] - prev->second.v)) : p.v[i];
+    r.velocity = has_prev ? Vec3(prev.v + hit->tau * (p.v[i] - prev.v)) : p.v[i];
     impacts_.push_back(r);
     recorded_.insert(id);
-    now.erase(id);
   }
-  previous_.swap(now);
   if (samples_ == 0) first_time_s_ = t_s;
   last_time_s_ = t_s;
   ++samples_;
@@ -174,7 +172,7 @@ void MeteringRod::write_csv(const std::filesystem::path& case_root) const {
 }
 
 void MeteringRod::save_state(StateWriter& w) const {
-  w.map(previous_);
+  previous_.save(w);
   w.set(recorded_);
   w.array(impacts_);
   w.pod(static_cast<std::uint64_t>(samples_));
@@ -183,7 +181,7 @@ void MeteringRod::save_state(StateWriter& w) const {
 }
 
 void MeteringRod::load_state(StateReader& r) {
-  r.map(previous_);
+  previous_.load(r);
   r.set(recorded_);
   r.array(impacts_);
   samples_ = r.pod<std::uint64_t>();

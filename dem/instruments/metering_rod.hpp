@@ -18,12 +18,12 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
-#include <unordered_map>
 #include <unordered_set>
 #include <vector>
 
 #include "dem/core/state_stream.hpp"
 #include "dem/core/types.hpp"
+#include "dem/instruments/previous_sample.hpp"
 #include "dem/particles/particle_store.hpp"
 
 namespace burden::dem {
@@ -99,7 +99,7 @@ class MeteringRod {
   };
   MeteringRodSettings settings_;
   Vec3 direction_;
-  std::unordered_map<ParticleId, Previous> previous_;
+  PreviousSample<Previous> previous_;
   std::unordered_set<ParticleId> recorded_;
   std::vector<RodImpact> impacts_;
   std::size_t samples_ = 0;

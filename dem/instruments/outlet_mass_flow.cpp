@@ -38,15 +38,13 @@ void OutletMassFlow::add_crossing(double t_s, double mass_kg, bool forward) {
 
 void OutletMassFlow::sample(const ParticleStore& p, double t_s, const ChuteFrame& frame) {
   assert(frame.is_orthonormal(1e-6));
-  std::unordered_map<ParticleId, Previous> now;
-  now.reserve(p.size());
+  previous_.begin(p);
   for (std::size_t i = 0; i < p.size(); ++i) {
     const OutletCoords c = to_outlet_coords(frame, p.x[i]);
-    now.emplace(p.id[i], Previous{c});
-    if (samples_ == 0) continue;
-    const auto it = previous_.find(p.id[i]);
-    if (it == previous_.end()) continue;
-    const OutletCoords& a = it->second.c;
+    const Previous* stored = samples_ == 0 ? nullptr : previous_.previous(p.id[i]);
+    const OutletCoords a = stored ? stored->c : c;
+    previous_.store(p.id[i], Previous{c});
+    if (!stored) continue;
     const bool forward = a.along < 0.0 && c.along >= 0.0;
     const bool backward = a.along >= 0.0 && c.along < 0.0;
     if (!forward && !backward) continue;
@@ -56,7 +54,6 @@ void OutletMassFlow::sample(const ParticleStore& p, double t_s, const ChuteFrame
     if (!settings_.window.in_section(hit)) continue;
     add_crossing(last_time_s_ + tau * (t_s - last_time_s_), p.mass[i], forward);
   }
-  previous_.swap(now);
   if (samples_ == 0) first_time_s_ = t_s;
   last_time_s_ = t_s;
   ++samples_;
@@ -112,7 +109,7 @@ void OutletMassFlow::write_csv(const std::filesystem::path& case_root) const {
 }
 
 void OutletMassFlow::save_state(StateWriter& w) const {
-  w.map(previous_);
+  previous_.save(w);
   w.map(bins_);
   w.pod(static_cast<std::uint64_t>(samples_));
   w.pod(first_time_s_);
@@ -120,7 +117,7 @@ void OutletMassFlow::save_state(StateWriter& w) const {
 }
 
 void OutletMassFlow::load_state(StateReader& r) {
-  r.map(previous_);
+  previous_.load(r);
   r.map(bins_);
   samples_ = r.pod<std::uint64_t>();
   r.pod(first_time_s_);

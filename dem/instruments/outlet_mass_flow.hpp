@@ -14,11 +14,11 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <string>
-#include <unordered_map>
 #include <vector>
 
 #include "dem/core/state_stream.hpp"
 #include "dem/instruments/outlet_window.hpp"
+#include "dem/instruments/previous_sample.hpp"
 #include "dem/particles/particle_store.hpp"
 
 namespace burden::dem {
@@ -71,7 +71,7 @@ class OutletMassFlow {
   };
   void add_crossing(double t_s, double mass_kg, bool forward);
   OutletMassFlowSettings settings_;
-  std::unordered_map<ParticleId, Previous> previous_;
+  PreviousSample<Previous> previous_;
   std::map<long long, MassFlowBin> bins_;
   std::size_t samples_ = 0;
   double first_time_s_ = 0.0;

@@ -30,16 +30,15 @@ TrajectoryBand::TrajectoryBand(TrajectoryBandSettings settings) : settings_(std:
 
 void TrajectoryBand::sample(const ParticleStore& p, double t_s) {
   const std::size_t n_planes = settings_.planes.size();
-  std::unordered_map<ParticleId, Previous> now;
-  now.reserve(p.size());
+  previous_.begin(p);
   for (std::size_t i = 0; i < p.size(); ++i) {
     const Vec3& x1 = p.x[i];
-    const auto it = previous_.find(p.id[i]);
-    if (it == previous_.end()) {
-      now.emplace(p.id[i], Previous{x1, 0});
+    const Previous* stored = previous_.previous(p.id[i]);
+    if (!stored) {
+      previous_.store(p.id[i], Previous{x1, 0});
       continue;
     }
-    Previous state = it->second;
+    Previous state = *stored;
     const Vec3 x0 = state.x;
     for (std::size_t k = 0; k < n_planes; ++k) {
       const std::uint64_t bit = std::uint64_t{1} << k;
@@ -59,9 +58,8 @@ void TrajectoryBand::sample(const ParticleStore& p, double t_s) {
       state.crossed |= bit;
     }
     state.x = x1;
-    now.emplace(p.id[i], state);
+    previous_.store(p.id[i], state);
   }
-  previous_.swap(now);
   if (samples_ == 0) first_time_s_ = t_s;
   last_time_s_ = t_s;
   ++samples_;
@@ -129,7 +127,7 @@ void TrajectoryBand::write_csv(const std::filesystem::path& case_root) const {
 }
 
 void TrajectoryBand::save_state(StateWriter& w) const {
-  w.map(previous_);
+  previous_.save(w);
   w.array(crossings_);
   w.pod(static_cast<std::uint64_t>(samples_));
   w.pod(first_time_s_);
@@ -137,7 +135,7 @@ void TrajectoryBand::save_state(StateWriter& w) const {
 }
 
 void TrajectoryBand::load_state(StateReader& r) {
-  r.map(previous_);
+  previous_.load(r);
   r.array(crossings_);
   samples_ = r.pod<std::uint64_t>();
   r.pod(first_time_s_);

@@ -19,10 +19,10 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
-#include <unordered_map>
 #include <vector>
 
 #include "dem/core/state_stream.hpp"
+#include "dem/instruments/previous_sample.hpp"
 #include "dem/particles/particle_store.hpp"
 
 namespace burden::dem {
@@ -85,7 +85,7 @@ class TrajectoryBand {
     std::uint64_t crossed = 0;  // bit k: plane k already crossed
   };
   TrajectoryBandSettings settings_;
-  std::unordered_map<ParticleId, Previous> previous_;
+  PreviousSample<Previous> previous_;
   std::vector<TrajectoryCrossing> crossings_;
   std::size_t samples_ = 0;
   double first_time_s_ = 0.0;

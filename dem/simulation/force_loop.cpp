@@ -15,34 +15,65 @@ std::size_t ForceScratch::bytes() const {
   for (const auto& v : force) b += v.capacity() * sizeof(Vec3);
   for (const auto& v : torque) b += v.capacity() * sizeof(Vec3);
   for (const auto& v : rolling) b += v.capacity() * sizeof(double);
-  return b;
+  return b + row_cost.capacity() * sizeof(double) + split.capacity() * sizeof(std::size_t);
 }
 
 namespace {
 
 constexpr int kMaxWallTouches = 16;
 
-// Relative cost of a row in the contact loop: a base for the row, per listed pair, per wall
-// candidate (a mesh triangle costs about as much as a pair).
-constexpr double kRowCost = 1.0, kPairCost = 3.0, kWallCandidateCost = 2.0;
+// Relative cost of a row in the contact loop: a base for the row (its loads, the wall call),
+// per listed pair, per pair in contact (model, history, accumulation), per wall candidate (a
+// closest-point test on a triangle). Fitted on the rig's plateau (docs/performance.md): with
+// the row at 1 and no contact term the second of two threads did 37 % more than the first.
+constexpr double kRowCost = 8.0, kPairCost = 1.0, kContactCost = 10.0, kWallCandidateCost = 3.0;
+
+/// Estimated work of rows [first, last): the contacts counted at the positions of the list's
+/// build (each row's insertion position for an appended one), so that the blocks are a
+/// function of the run's state alone: the same after a restart as in the uninterrupted run.
+void estimate_row_costs(const NeighborList& list, const WallSet& walls, const ParticleStore& p,
+                        std::size_t first, std::size_t last, std::vector<double>& cost) {
+  const auto& off = list.offsets();
+  const auto& partner = list.partner();
+  const auto& wall_off = walls.candidate_offsets();
+  const bool have_walls = wall_off.size() == last + 1;
+  const Vec3* X = list.positions_at_build().data();
+  const double* R = p.radius.data();
+  cost.resize(last);
+  const auto lo = static_cast<std::int64_t>(first), hi = static_cast<std::int64_t>(last);
+#pragma omp parallel for schedule(static) if (hi - lo >= 4096)
+  for (std::int64_t i = lo; i < hi; ++i) {
+    int touching = 0;
+    for (Index e = off[i]; e < off[i + 1]; ++e) {
+      const Index j = partner[e];
+      const double sum_r = R[i] + R[j];
+      touching += (X[i] - X[j]).squaredNorm() < sum_r * sum_r;
+    }
+    double c = kRowCost + kPairCost * double(off[i + 1] - off[i]) + kContactCost * touching;
+    if (have_walls) c += kWallCandidateCost * double(wall_off[i + 1] - wall_off[i]);
+    cost[i] = c;
+  }
+}
 
 /// Splits the rows into `threads` contiguous blocks of about equal work (see ForceScratch).
-void balance_rows(const NeighborList& list, const WallSet& walls, std::size_t n, int threads,
-                  ForceScratch& s) {
+void balance_rows(const NeighborList& list, const WallSet& walls, const ParticleStore& p,
+                  std::size_t n, int threads, ForceScratch& s) {
+  const bool same_build = s.split_builds == list.builds();
   if (s.split.size() == static_cast<std::size_t>(threads) + 1 && s.split_rows == n &&
-      s.split_builds == list.builds() && s.split_appends == list.appends())
+      same_build && s.split_appends == list.appends())
     return;
-  const auto& off = list.offsets();
-  const auto& wall_off = walls.candidate_offsets();
-  const bool have_walls = wall_off.size() == n + 1;
-  split_by_cost(n, threads, [&](std::size_t i) {
-    double c = kRowCost + kPairCost * double(off[i + 1] - off[i]);
-    if (have_walls) c += kWallCandidateCost * double(wall_off[i + 1] - wall_off[i]);
-    return c;
-  }, s.split);
   s.split_rows = n;
   s.split_builds = list.builds();
   s.split_appends = list.appends();
+  if (threads == 1) {
+    s.split = {0, n};
+    s.row_cost.clear();
+    return;
+  }
+  // After appends only, the rows before them keep their costs.
+  const std::size_t first = same_build && s.row_cost.size() <= n ? s.row_cost.size() : 0;
+  estimate_row_costs(list, walls, p, first, n, s.row_cost);
+  split_by_cost(n, threads, [&](std::size_t i) { return s.row_cost[i]; }, s.split);
 }
 
 template <class Normal, class Tangential, class Rolling>
@@ -67,7 +98,7 @@ void force_loop(ForceLoopInput& in, ForceScratch& s) {
   const bool walls = in.walls.size() > 0;
   const HalfKick* kick = in.kick;
   const bool list_current = in.neighbors.rows() == n;
-  if (list_current) balance_rows(in.neighbors, in.walls, n, threads, s);
+  if (list_current) balance_rows(in.neighbors, in.walls, p, n, threads, s);
 
 #pragma omp parallel num_threads(threads)
   {

@@ -19,10 +19,12 @@ namespace burden::dem {
 struct ForceScratch {
   std::vector<std::vector<Vec3>> force, torque;
   std::vector<std::vector<double>> rolling;  // Σ 3/8 α b |F_n| of eq. (6) per particle
-  // Rows of each thread in the contact loop: contiguous blocks of equal estimated work (pairs
-  // and wall candidates), recomputed when the lists change. Deterministic for a given thread
-  // count, unlike a dynamic schedule, so runs stay reproducible.
+  // Rows of each thread in the contact loop: contiguous blocks of equal estimated work
+  // (pairs, contacts at the list's build, wall candidates), recomputed when the lists change.
+  // Deterministic for a given thread count, unlike a dynamic schedule, so runs stay
+  // reproducible.
   std::vector<std::size_t> split;
+  std::vector<double> row_cost;  // estimated work per row
   std::size_t split_builds = 0, split_appends = 0, split_rows = 0;
   std::size_t bytes() const;
 };

@@ -173,16 +173,24 @@ void Simulation::compute_forces(bool kick) {
 }
 
 void Simulation::step() {
+  StageTimes& clock = stage_times_;
+  clock.start();  // what happened between steps is the caller's to charge
   for (auto& h : pre_step_) h(*this);
   if (!initialised_) initialise();
+  clock.mark(Stage::feed);
   absorb_insertions();
+  clock.mark(Stage::neighbor);
   const double moved_m = kick_and_drift();
   time_s_ += dt_;
   walls_.update(time_s_);
+  clock.mark(Stage::integrate);
   rebuild_if_needed(moved_m);
+  clock.mark(Stage::neighbor);
   compute_forces(true);  // and the second half kick
   ++steps_;
+  clock.mark(Stage::forces);
   for (auto& h : post_step_) h(*this);
+  clock.mark(Stage::instruments);
 }
 
 void Simulation::run(std::uint64_t n_steps) {

@@ -17,6 +17,7 @@
 #include "dem/particles/material.hpp"
 #include "dem/particles/particle_store.hpp"
 #include "dem/simulation/integrator.hpp"
+#include "dem/simulation/stage_times.hpp"
 #include "dem/walls/wall_set.hpp"
 
 namespace burden::dem {
@@ -70,6 +71,9 @@ class Simulation {
 
   void step();
   void run(std::uint64_t n_steps);
+  /// Wall seconds by stage since the start of the run (the caller charges its output).
+  StageTimes& stage_times() { return stage_times_; }
+  const StageTimes& stage_times() const { return stage_times_; }
 
   /// Called at the start of every step (insertion) and at its end (sampling).
   void add_pre_step(Hook h) { pre_step_.push_back(std::move(h)); }
@@ -126,6 +130,7 @@ class Simulation {
   std::vector<Sink> sinks_;
   std::vector<char> remove_;  // the sinks' flags, scratch
   double drift_m_ = 0.0;      // largest displacement since the last build, after this step
+  StageTimes stage_times_;
   struct ForceKernel;
   std::unique_ptr<ForceKernel> kernel_;
 };

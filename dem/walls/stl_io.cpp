@@ -97,6 +97,9 @@ TriangleMesh parse_ascii(const std::string& path, const std::string& data, doubl
       if (!in_facet)
         fail(path, fmt::format("line {}: '{}' outside a facet (expected 'facet normal ...')",
                                line_no, key));
+      std::string loop;
+      if (key == "outer" && !(words >> loop && loop == "loop"))
+        fail(path, fmt::format("line {}: 'outer {}' (expected 'outer loop')", line_no, loop));
     } else if (key == "vertex") {
       if (!in_facet)
         fail(path, fmt::format("line {}: 'vertex' outside a facet", line_no));

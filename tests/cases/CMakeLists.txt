@@ -63,8 +63,10 @@ endforeach()
 
 # Issue 9, exact restart: a run stopped by SIGINT / SIGTERM at a random step and restarted
 # (twice) ends byte for byte as the uninterrupted run, at 1 and 2 threads, on the pour and the
-# charging demo; a restart with a later end time; refused checkpoints (restart_smoke.py).
-foreach(mode exact_pour_1 exact_pour_2 exact_charging_1 exact_charging_2 extend refusals)
+# charging demo; a restart with a later end time; refused checkpoints; a stop with no rebuild
+# ahead and a restart with another thread count (restart_smoke.py).
+foreach(mode exact_pour_1 exact_pour_2 exact_charging_1 exact_charging_2 extend refusals
+             fallbacks)
   add_test(NAME restart_${mode}
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/restart_smoke.py ${mode}
                    ${BURDEN_EXE} ${DEMO} ${PROJECT_SOURCE_DIR}/cases/demo ${WORK}/restart_${mode})

@@ -13,6 +13,9 @@ extend       a completed run restarted with a later end time equals a run to tha
 refusals     exit 2 naming the file, the fault and the fix: no checkpoint, not a run folder, a
              damaged and a truncated checkpoint, one of another case, a --set of another key,
              nothing left to run
+fallbacks    a stop signal where no neighbor-list rebuild comes (particles at rest): the run
+             stops after its bound without a checkpoint, says so, and the restart goes on from
+             the last one; a restart with another thread count says it is not bit for bit
 The random stop times are printed (RESTART_SEED=N repeats them).
 """
 import glob
@@ -28,7 +31,7 @@ import time
 ENV = dict(os.environ, OMP_WAIT_POLICY="PASSIVE")
 # What an uninterrupted run and a restarted one may differ in: wall-clock numbers, the store's
 # capacity (memory per particle), and the path of the run folder.
-TIMING_KEYS = {"wall_time_s", "particle_steps_per_s", "memory", "case"}
+TIMING_KEYS = {"wall_time_s", "wall_time_by_stage_s", "particle_steps_per_s", "memory", "case"}
 # The charging demo shortened: a 0.6 m chute, a third of the feed, the chute passing the PIV
 # camera while the stream leaves it, so that every instrument has something to keep.
 CHARGING = ["--set", "simulation.end_time_s=0.5", "--set", "simulation.write_interval_s=0.1",
@@ -90,7 +93,9 @@ def last_row(csv_path):
     with open(csv_path) as f:
         lines = f.read().splitlines()
     header = lines[0].split(",")
-    return {k: v for k, v in zip(header, lines[-1].split(",")) if k not in ("wall_s", "cpu_s")}
+    # wall_s, wall_<stage>_s and cpu_s are timings
+    return {k: v for k, v in zip(header, lines[-1].split(","))
+            if not k.startswith("wall_") and k != "cpu_s"}
 
 
 def same_outputs(a, b, also_skip=()):
@@ -261,6 +266,50 @@ def refusals(burden, pour, demo, work):
     print("ok: every faulty restart refused with exit 2, the file and the fix")
 
 
+def fallbacks(burden, pour, work):
+    shutil.rmtree(work, ignore_errors=True)
+    os.makedirs(work)
+    # No gravity, particles placed at rest: after the first build nothing moves, so no
+    # rebuild (no exact restart point) ever comes again. The checkpoint at step 1 (the first
+    # build) is the only one.
+    still = os.path.join(work, "still")
+    sets = ["--set", "simulation.gravity_m_per_s2=[0.0, 0.0, 0.0]",
+            "--set", "pour.velocity_m_per_s=[0.0, 0.0, 0.0]", "--set", "pour.count=40",
+            "--set", "pour.rate_per_s=1e6", "--set", "simulation.end_time_s=30",
+            "--set", "simulation.threads=1", "--set", "simulation.checkpoint_every_steps=1"]
+    rc, log = run_interrupted([burden, "run", pour, "--out", still] + sets, still, 0.5,
+                              signal.SIGINT)
+    check(rc == 130, f"stop with no rebuild ahead: exit {rc}, expected 130\n{log[-2000:]}")
+    check("no neighbor-list rebuild within" in log and "stopping without a checkpoint" in log,
+          f"stop with no rebuild ahead: no warning\n{log[-2000:]}")
+    s = summary(still)
+    check(s["status"] == "interrupted", f"status {s['status']}")
+    stopped_at = s["steps"]
+    points = glob.glob(os.path.join(still, "checkpoints", "*.bin"))
+    check(len(points) == 1, f"checkpoints: {points}")
+    rc, log = run([burden, "run", "--restart", still, "--set", "simulation.end_time_s=0.05"])
+    check(rc == 0, f"restart from the first build's checkpoint: exit {rc}\n{log[-2000:]}")
+    s = summary(still)
+    check(s["status"] == "completed" and s["end_time_s"] == 0.05 and s["steps"] < stopped_at,
+          f"after the restart: {s['status']}, end {s['end_time_s']}, steps {s['steps']} "
+          f"(stopped at {stopped_at})")
+    print(f"ok: stopped after {stopped_at} steps without a checkpoint, restarted from step 1")
+
+    # The thread count changed at a restart: it goes on, and says it is not bit for bit.
+    moved = os.path.join(work, "threads")
+    rc, log = run([burden, "run", pour, "--out", moved, "--set", "simulation.threads=1",
+                   "--set", "simulation.end_time_s=0.1", "--set", "simulation.write_interval_s=0.05",
+                   "--set", "simulation.checkpoint_interval_s=0.05"])
+    check(rc == 0, f"run at 1 thread: exit {rc}\n{log[-2000:]}")
+    rc, log = run([burden, "run", "--restart", moved, "--set", "simulation.threads=2",
+                   "--set", "simulation.end_time_s=0.15"])
+    check(rc == 0, f"restart at 2 threads: exit {rc}\n{log[-2000:]}")
+    check("the run went with 1 thread, the restart with 2" in log and "not bit" in log,
+          f"restart at 2 threads: no warning\n{log[-2000:]}")
+    check(summary(moved)["status"] == "completed", "restart at 2 threads: not completed")
+    print("ok: a restart with another thread count goes on and says so")
+
+
 def main():
     mode, burden, pour, demo, work = sys.argv[1:6]
     seed = int(os.environ.get("RESTART_SEED", time.time_ns() % 100000))
@@ -274,6 +323,8 @@ def main():
         extend(burden, pour, work)
     elif mode == "refusals":
         refusals(burden, pour, demo, work)
+    elif mode == "fallbacks":
+        fallbacks(burden, pour, work)
     else:
         check(False, f"unknown mode {mode}")
 

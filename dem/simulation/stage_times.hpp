@@ -1,0 +1,45 @@
+#pragma once
+// Where a run's wall time goes, stage by stage (the breakdown LIGGGHTS prints as Pair, Neigh,
+// Modify, Output, ...): seconds accumulated over the run, read by the performance log and
+// printed at the end of `burden run`. Seven clock reads per step: ~0.2 µs against a step of
+// milliseconds.
+#include <array>
+#include <chrono>
+#include <string_view>
+
+namespace burden::dem {
+
+enum class Stage : int {
+  feed,         // pre-step hooks: insertion
+  integrate,    // half kick + drift, wall motion
+  neighbor,     // rebuilds (with deletion and re-sort) and in-place appends
+  forces,       // contacts (pair and wall), reduction, second half kick
+  instruments,  // post-step hooks: sampling
+  output,       // snapshots, checkpoints, progress (the caller's)
+  count
+};
+
+constexpr std::array<std::string_view, static_cast<int>(Stage::count)> kStageNames{
+    "feed", "integrate", "neighbor", "forces", "instruments", "output"};
+
+class StageTimes {
+ public:
+  using Clock = std::chrono::steady_clock;
+  /// Charges the time since the previous mark (or since start()) to `s`.
+  void mark(Stage s) {
+    const Clock::time_point now = Clock::now();
+    seconds_[static_cast<int>(s)] += std::chrono::duration<double>(now - last_).count();
+    last_ = now;
+  }
+  /// Starts a new interval without charging the time before it.
+  void start() { last_ = Clock::now(); }
+  double seconds(Stage s) const { return seconds_[static_cast<int>(s)]; }
+  /// A restart goes on from the stopped run's figures.
+  void set_seconds(Stage s, double v) { seconds_[static_cast<int>(s)] = v; }
+
+ private:
+  std::array<double, static_cast<int>(Stage::count)> seconds_{};
+  Clock::time_point last_ = Clock::now();
+};
+
+}  // namespace burden::dem
