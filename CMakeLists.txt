@@ -15,7 +15,21 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(BURDEN_BUILD_TESTS "Build the test suite" ON)
 option(BURDEN_BUILD_COUPLING "Build cfd_coupling and burdenFoam when OpenFOAM is found" ON)
 option(BURDEN_BUILD_BENCH "Build the benchmarks in bench/ (not part of the tests)" OFF)
+option(BURDEN_NATIVE "Compile for this machine's processor (-march=native): the contact loop is
+  vectorised with its widest vectors (AVX2, AVX-512)" ON)
 include(cmake/checks.cmake)
+
+# For every target alike: Eigen's alignment follows the instruction set, so objects that share
+# its types must share the flags. Built on the machine that runs it, as users build burden.
+include(CheckCXXCompilerFlag)
+if(BURDEN_NATIVE)
+  check_cxx_compiler_flag(-march=native BURDEN_HAS_MARCH_NATIVE)
+  if(BURDEN_HAS_MARCH_NATIVE)
+    add_compile_options(-march=native)
+  endif()
+endif()
+# sqrt without the errno branch, so that it vectorises (burden never reads errno after math).
+add_compile_options(-fno-math-errno)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(OpenMP REQUIRED)

@@ -46,32 +46,54 @@ struct NormalResult {
 };
 
 /// The part of a normal force that presses the bodies together [N].
-inline double compressive(double normal_force) { return std::max(normal_force, 0.0); }
+[[gnu::always_inline]] inline double compressive(double normal_force) {
+  return std::max(normal_force, 0.0);
+}
 
-/// Cube root of a >= 0 to a few ulp (tests/dem/test_contact_models.cpp): a bit-level first
-/// guess (within ~6 %) and three Halley steps (cubic convergence: 6e-2 -> 1e-4 -> 1e-12 ->
-/// round-off). Faster than the C library's cbrt (17 against 27 ns here), which was ~5 % of a
-/// charging run: eq. (6) on the physical modulus takes one per contact and step.
-inline double cube_root(double a) {
-  if (!(a > 0.0) || !std::isfinite(a)) return std::cbrt(a);  // 0, subnormal-safe path, inf/NaN
-  if (a < 1e-290 || a > 1e290) return std::cbrt(a);          // far ends: no overflow in y³
+/// Cube root of a >= 0 without branches or calls, for the vectorised contact loop: exact to a
+/// few ulp for 1e-280 <= a <= 1e290 and 0 for a <= 0 (tests/dem/test_contact_models.cpp); a
+/// contact's 3 F R*/(4 E*) is above 1e-30 (F >= 1e-16 N at the smallest overlap a double
+/// resolves). A bit-level first guess (within ~6 %) and three Halley steps (cubic convergence:
+/// 6e-2 -> 1e-4 -> 1e-12 -> round-off). Faster than the C library's cbrt (17 against 27 ns
+/// here, scalar), which was ~5 % of a charging run: eq. (6) on the physical modulus takes one
+/// per contact and step.
+[[gnu::always_inline]] inline double cube_root_nonnegative(double a) {
+  // 0 -> 1e-300 keeps the guess and the steps finite; above 1e-280 the sum is a exactly. (Not a
+  // select: GCC keeps a select feeding the bit copy as a branch, and the loop scalar.)
+  const double s = a + 1e-300;
   std::uint64_t bits;
-  std::memcpy(&bits, &a, sizeof bits);
+  std::memcpy(&bits, &s, sizeof bits);
   // Dividing the biased exponent (and mantissa) by three approximates the cube root; the
   // constant restores the bias (1023 - 1023/3 in the exponent field, tuned for the mantissa).
-  bits = bits / 3 + 0x2A9F7893782DA1CEull;
+  // The division goes through a double (exact to 2^-53 of the bits, plenty for a guess) so
+  // that it vectorises: there is no vector 64-bit integer division.
+  // Signed: s > 0 leaves the sign bit clear, and the unsigned conversions are branches.
+  const auto third = static_cast<std::int64_t>(
+      static_cast<double>(static_cast<std::int64_t>(bits)) * (1.0 / 3.0));
+  bits = static_cast<std::uint64_t>(third) + 0x2A9F7893782DA1CEull;
   double y;
   std::memcpy(&y, &bits, sizeof y);
-  for (int k = 0; k < 3; ++k) {
+  // Halley's step for y³ = s, three times (written out: a loop here would be a loop inside
+  // the vectorised contact loop).
+  const auto halley = [s](double y) {
     const double y3 = y * y * y;
-    y *= (y3 + 2.0 * a) / (2.0 * y3 + a);  // Halley's step for y³ = a
-  }
-  return y;
+    return y * ((y3 + 2.0 * s) / (2.0 * y3 + s));
+  };
+  y = halley(halley(halley(y)));
+  // 0 · y, not 0: written so, GCC 12 if-converts the select (otherwise the loop stays scalar).
+  return a > 0.0 ? y : 0.0 * y;
+}
+
+/// Cube root with the C library's meaning everywhere (negative, subnormal, inf, NaN), the
+/// branch-free one where that is exact.
+inline double cube_root(double a) {
+  if (a > 1e-280 && a < 1e290) return cube_root_nonnegative(a);
+  return std::cbrt(a);  // 0, subnormal-safe path, far ends, inf/NaN
 }
 
 /// Hertz contact radius at normal force F: b = (3 F R* / (4 E*))^(1/3) [m].
 inline double hertz_contact_radius(double normal_force, double R_eff, double E_eff) {
-  return cube_root(3.0 * compressive(normal_force) * R_eff / (4.0 * E_eff));
+  return cube_root_nonnegative(3.0 * compressive(normal_force) * R_eff / (4.0 * E_eff));
 }
 
 /// b of eq. (6): under a reduced modulus the Hertz radius of the physical modulus at the
@@ -79,8 +101,11 @@ inline double hertz_contact_radius(double normal_force, double R_eff, double E_e
 /// radius sqrt(R* δ) (unchanged from the unreduced model).
 inline double eq6_contact_radius(const PairParams& p, double normal_force, double R_eff,
                                  double stiffness_contact_radius) {
-  return p.rolling_E_eff_Pa > 0 ? hertz_contact_radius(normal_force, R_eff, p.rolling_E_eff_Pa)
-                                : stiffness_contact_radius;
+  // Both evaluated, then selected (no conditional division: see tangential_force).
+  const bool physical = p.rolling_E_eff_Pa > 0;
+  const double hertz =
+      hertz_contact_radius(normal_force, R_eff, physical ? p.rolling_E_eff_Pa : 1.0);
+  return physical ? hertz : stiffness_contact_radius;
 }
 
 // --- normal sub-models ---------------------------------------------------------------------
@@ -122,60 +147,109 @@ struct HertzNormal {
 
 // --- tangential sub-models -----------------------------------------------------------------
 
-namespace detail {
-/// Rotates the stored displacement onto the current tangent plane, keeping its length.
-inline void project_history(Vec3& xi, const Vec3& n) {
-  const double before = xi.squaredNorm();
-  if (before == 0.0) return;
-  xi -= xi.dot(n) * n;
-  const double after = xi.squaredNorm();
-  if (after > 0.0) xi *= std::sqrt(before / after);
+/// A tangential law's constants for one contact and step: spring k_t, dashpot η_t and the
+/// Coulomb cap μ max(F_n, 0) of eq. (5).
+struct TangentialLaw {
+  double k_t = 0.0;
+  double eta_t = 0.0;
+  double mu_Fn = 0.0;
+};
+
+/// Three components by value (no address taken: inside a vector loop an addressed local
+/// becomes a per-lane array in memory).
+struct Components {
+  double x, y, z;
+};
+
+/// What eq. (5) gives for one contact and step: the force on i and the updated displacement.
+struct TangentialResult {
+  Components force;
+  Components history;
+};
+
+/// Eq. (5) in components, for one contact: the stored displacement ξ (h) is first turned onto
+/// the current tangent plane keeping its length, then the spring–dashpot force −k_t ξ − η_t v_t
+/// is capped by the Coulomb slider; while sliding, the spring is reset so that it alone carries
+/// the capped force (the dashpot does no work in the slider). Plain doubles with selects, no
+/// branches or loops, so that the batch of contacts in dem/simulation/force_loop.cpp
+/// vectorises (a factor of exactly 1 leaves the bits as they were); the Vec3 form below is the
+/// same arithmetic.
+[[gnu::always_inline]] inline TangentialResult tangential_force(const TangentialLaw& law,
+                                                                Components n, Components v_t,
+                                                                Components h, double dt) {
+  const double before = h.x * h.x + h.y * h.y + h.z * h.z;
+  const double h_n = h.x * n.x + h.y * n.y + h.z * n.z;
+  double h0 = h.x - h_n * n.x, h1 = h.y - h_n * n.y, h2 = h.z - h_n * n.z;
+  const double after = h0 * h0 + h1 * h1 + h2 * h2;  // a zero history stays zero
+  // Every operation runs whatever the selects pick: a division that runs only under a
+  // condition is one the compiler may not hoist into the vector loop (it could trap).
+  const bool turned = after > 0.0;
+  const double keep_turned = std::sqrt(before / (turned ? after : 1.0));
+  const double keep = turned ? keep_turned : 1.0;
+  h0 = h0 * keep + v_t.x * dt;
+  h1 = h1 * keep + v_t.y * dt;
+  h2 = h2 * keep + v_t.z * dt;
+  double f0 = -law.k_t * h0 - law.eta_t * v_t.x;
+  double f1 = -law.k_t * h1 - law.eta_t * v_t.y;
+  double f2 = -law.k_t * h2 - law.eta_t * v_t.z;
+  const double f_sq = f0 * f0 + f1 * f1 + f2 * f2;
+  const bool sliding = f_sq > law.mu_Fn * law.mu_Fn;  // then f_sq > 0
+  const double cap_sliding = law.mu_Fn / std::sqrt(sliding ? f_sq : 1.0);
+  const double cap = sliding ? cap_sliding : 1.0;
+  f0 *= cap;
+  f1 *= cap;
+  f2 *= cap;
+  const double inv_k_t = 1.0 / (law.k_t != 0.0 ? law.k_t : 1.0);
+  const double s0 = -f0 * inv_k_t, s1 = -f1 * inv_k_t, s2 = -f2 * inv_k_t;
+  return {{f0, f1, f2}, {sliding ? s0 : h0, sliding ? s1 : h1, sliding ? s2 : h2}};
 }
-/// Eq. (5): spring–dashpot, capped by the Coulomb slider mu_Fn = μ max(F_n, 0). While sliding,
-/// the spring is reset so that it alone carries the capped force (the dashpot does no work in
-/// the slider).
-inline Vec3 spring_dashpot_slider(Vec3& xi, const Vec3& v_t, double k_t, double eta_t,
-                                  double mu_Fn, double dt) {
-  xi += v_t * dt;
-  Vec3 F = -k_t * xi - eta_t * v_t;
-  const double F2 = F.squaredNorm();
-  if (F2 > mu_Fn * mu_Fn) {
-    F *= mu_Fn / std::sqrt(F2);
-    xi = -F / k_t;
-  }
-  return F;
+
+namespace detail {
+/// tangential_force on Eigen vectors (wall contacts, tests).
+inline Vec3 tangential_force(const TangentialLaw& law, const Vec3& n, const Vec3& v_t, Vec3& xi,
+                             double dt) {
+  const TangentialResult r = contact::tangential_force(law, {n[0], n[1], n[2]},
+                                                       {v_t[0], v_t[1], v_t[2]},
+                                                       {xi[0], xi[1], xi[2]}, dt);
+  xi = Vec3(r.history.x, r.history.y, r.history.z);
+  return Vec3(r.force.x, r.force.y, r.force.z);
 }
 }  // namespace detail
 
 /// Linear tangential spring K_t = ratio · K_n and dashpot, with history, eq. (5).
 struct LinearHistoryTangential {
   static constexpr bool has_history = true;
+  [[gnu::always_inline]] static TangentialLaw law(const PairParams& p, const NormalResult& nr,
+                                                  double m_eff) {
+    const double k_t = p.kt_over_kn * nr.k_n;
+    return {k_t, p.tangential_damping_ratio * 2.0 * p.damping_ratio * std::sqrt(m_eff * k_t),
+            p.friction * compressive(nr.force)};
+  }
   static Vec3 eval(const PairParams& p, const NormalResult& nr, const Vec3& n, const Vec3& v_t,
                    Vec3& xi, double m_eff, double dt) {
-    detail::project_history(xi, n);
-    const double k_t = p.kt_over_kn * nr.k_n;
-    const double eta_t = p.tangential_damping_ratio * 2.0 * p.damping_ratio * std::sqrt(m_eff * k_t);
-    const double mu_Fn = p.friction * compressive(nr.force);
-    return detail::spring_dashpot_slider(xi, v_t, k_t, eta_t, mu_Fn, dt);
+    return detail::tangential_force(law(p, nr, m_eff), n, v_t, xi, dt);
   }
 };
 
 /// Mindlin no-slip stiffness S_t = 8 G* sqrt(R* δ) with the Tsuji-type dashpot and the slider.
 struct MindlinTangential {
   static constexpr bool has_history = true;
+  [[gnu::always_inline]] static TangentialLaw law(const PairParams& p, const NormalResult& nr,
+                                                  double m_eff) {
+    const double S_t = 8.0 * p.G_eff * nr.contact_radius;
+    return {S_t, -2.0 * std::sqrt(5.0 / 6.0) * p.beta * std::sqrt(S_t * m_eff),
+            p.friction * compressive(nr.force)};
+  }
   static Vec3 eval(const PairParams& p, const NormalResult& nr, const Vec3& n, const Vec3& v_t,
                    Vec3& xi, double m_eff, double dt) {
-    detail::project_history(xi, n);
-    const double S_t = 8.0 * p.G_eff * nr.contact_radius;
-    const double eta_t = -2.0 * std::sqrt(5.0 / 6.0) * p.beta * std::sqrt(S_t * m_eff);
-    const double mu_Fn = p.friction * compressive(nr.force);
-    return detail::spring_dashpot_slider(xi, v_t, S_t, eta_t, mu_Fn, dt);
+    return detail::tangential_force(law(p, nr, m_eff), n, v_t, xi, dt);
   }
 };
 
 /// Frictionless contact.
 struct NoTangential {
   static constexpr bool has_history = false;
+  static TangentialLaw law(const PairParams&, const NormalResult&, double) { return {}; }
   static Vec3 eval(const PairParams&, const NormalResult&, const Vec3&, const Vec3&, Vec3&,
                    double, double) {
     return Vec3::Zero();
@@ -191,7 +265,7 @@ struct NoTangential {
 /// sphere jitter).
 struct Eq6Rolling {
   static constexpr bool enabled = true;
-  static double magnitude(double alpha, const NormalResult& nr) {
+  [[gnu::always_inline]] static double magnitude(double alpha, const NormalResult& nr) {
     return 0.375 * alpha * nr.rolling_contact_radius * compressive(nr.force);
   }
 };

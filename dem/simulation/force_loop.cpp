@@ -15,6 +15,7 @@ std::size_t ForceScratch::bytes() const {
   for (const auto& v : force) b += v.capacity() * sizeof(Vec3);
   for (const auto& v : torque) b += v.capacity() * sizeof(Vec3);
   for (const auto& v : rolling) b += v.capacity() * sizeof(double);
+  for (const auto& c : batch) b += c.bytes();
   return b + row_cost.capacity() * sizeof(double) + split.capacity() * sizeof(std::size_t);
 }
 
@@ -76,6 +77,119 @@ void balance_rows(const NeighborList& list, const WallSet& walls, const Particle
   split_by_cost(n, threads, [&](std::size_t i) { return s.row_cost[i]; }, s.split);
 }
 
+/// What the batch evaluation reads: the store's arrays, the pair table, the pair histories.
+struct ContactInputs {
+  const Vec3* x;
+  const Vec3* v;
+  const Vec3* omega;
+  const double* radius;
+  const double* mass;
+  const double* alpha;
+  const int* material;
+  const PairTable* pairs;
+  const Vec3* history;
+  double dt;
+};
+
+/// Eqs. (3)-(6) for the m contacts of a batch: normal and tangential force on i, the torques
+/// on i and j, eq. (6)'s rolling magnitudes, and the pair's updated history. One iteration per
+/// contact without calls or branches the compiler cannot turn into selects (the contact laws
+/// are written so), so that the loop runs several contacts per vector instruction; the
+/// contacts of a batch are distinct pairs, so no iteration reads what another writes.
+template <class Normal, class Tangential, class Rolling>
+void evaluate_contacts(const ContactInputs& in, ContactBatch& b, std::size_t m) {
+  const Index* bi = b.i.data();
+  const Index* bj = b.j.data();
+  const Index* be = b.e.data();
+  double* fx = b.fx.data();
+  double* fy = b.fy.data();
+  double* fz = b.fz.data();
+  double* tix = b.tix.data();
+  double* tiy = b.tiy.data();
+  double* tiz = b.tiz.data();
+  double* tjx = b.tjx.data();
+  double* tjy = b.tjy.data();
+  double* tjz = b.tjz.data();
+  double* rolling_i = b.rolling_i.data();
+  double* rolling_j = b.rolling_j.data();
+  double* hx = b.hx.data();
+  double* hy = b.hy.data();
+  double* hz = b.hz.data();
+  // The Vec3 arrays as plain doubles (three per particle, no padding): an index 3 i + d is
+  // what a vector gather takes.
+  static_assert(sizeof(Vec3) == 3 * sizeof(double));
+  const double* X = in.x->data();
+  const double* V = in.v->data();
+  const double* W = in.omega->data();
+  const double* Hist = in.history->data();
+  const double* Rad = in.radius;
+  const double* M = in.mass;
+  const double* Alpha = in.alpha;
+  const int* Mat = in.material;
+  const PairTable& pairs = *in.pairs;
+  const double dt = in.dt;
+#pragma omp simd
+  for (std::size_t c = 0; c < m; ++c) {
+    const Index i = bi[c], j = bj[c];
+    const std::size_t i3 = 3 * std::size_t(i), j3 = 3 * std::size_t(j);
+    // Plain scalars throughout: an array (or anything whose address is taken) would be kept
+    // per lane in memory.
+    const double dx = X[i3] - X[j3], dy = X[i3 + 1] - X[j3 + 1], dz = X[i3 + 2] - X[j3 + 2];
+    const double ri = Rad[i], rj = Rad[j];
+    const double sum_r = ri + rj;
+    const double dist = std::sqrt(dx * dx + dy * dy + dz * dz);
+    const double inv_dist = 1.0 / dist;
+    const double nx = dx * inv_dist, ny = dy * inv_dist, nz = dz * inv_dist;
+    const double overlap = sum_r - dist;
+    // Contact point splits the overlap in proportion to the radii.
+    const double inv_sum_r = 1.0 / sum_r;
+    const double ri_c = ri - overlap * ri * inv_sum_r;
+    const double rj_c = rj - overlap * rj * inv_sum_r;
+    // v_rel = v_i - v_j - (r_i,c ω_i + r_j,c ω_j) × n
+    const double sx = ri_c * W[i3] + rj_c * W[j3];
+    const double sy = ri_c * W[i3 + 1] + rj_c * W[j3 + 1];
+    const double sz = ri_c * W[i3 + 2] + rj_c * W[j3 + 2];
+    const double vx = V[i3] - V[j3] - (sy * nz - sz * ny);
+    const double vy = V[i3 + 1] - V[j3 + 1] - (sz * nx - sx * nz);
+    const double vz = V[i3 + 2] - V[j3 + 2] - (sx * ny - sy * nx);
+    const double v_n = vx * nx + vy * ny + vz * nz;
+    const double m_eff = M[i] * M[j] / (M[i] + M[j]);
+    const double R_eff = ri * rj * inv_sum_r;
+    const contact::PairParams& pp = pairs(Mat[i], Mat[j]);
+    const contact::NormalResult nr = Normal::eval(pp, overlap, v_n, m_eff, R_eff);
+    double ftx = 0.0, fty = 0.0, ftz = 0.0;
+    if constexpr (Tangential::has_history) {
+      const std::size_t e3 = 3 * std::size_t(be[c]);
+      const contact::TangentialResult t = contact::tangential_force(
+          Tangential::law(pp, nr, m_eff), {nx, ny, nz},
+          {vx - v_n * nx, vy - v_n * ny, vz - v_n * nz}, {Hist[e3], Hist[e3 + 1], Hist[e3 + 2]},
+          dt);
+      // Stored by the accumulation loop: a scatter here would keep the loop scalar.
+      hx[c] = t.history.x;
+      hy[c] = t.history.y;
+      hz[c] = t.history.z;
+      ftx = t.force.x;
+      fty = t.force.y;
+      ftz = t.force.z;
+    }
+    fx[c] = nr.force * nx + ftx;
+    fy[c] = nr.force * ny + fty;
+    fz[c] = nr.force * nz + ftz;
+    // Torques −r_c n × F_t on both (the normal force has no arm).
+    const double cx = ny * ftz - nz * fty, cy = nz * ftx - nx * ftz, cz = nx * fty - ny * ftx;
+    tix[c] = -ri_c * cx;
+    tiy[c] = -ri_c * cy;
+    tiz[c] = -ri_c * cz;
+    tjx[c] = -rj_c * cx;
+    tjy[c] = -rj_c * cy;
+    tjz[c] = -rj_c * cz;
+    if constexpr (Rolling::enabled) {
+      rolling_i[c] = Rolling::magnitude(Alpha[i], nr);
+      rolling_j[c] = Rolling::magnitude(Alpha[j], nr);
+    }
+  }
+}
+
 template <class Normal, class Tangential, class Rolling>
 void force_loop(ForceLoopInput& in, ForceScratch& s) {
   ParticleStore& p = in.p;
@@ -86,6 +200,7 @@ void force_loop(ForceLoopInput& in, ForceScratch& s) {
   s.force.resize(threads);
   s.torque.resize(threads);
   s.rolling.resize(threads);
+  s.batch.resize(threads);
   for (int u = 1; u < threads; ++u) {
     s.force[u].resize(n);
     s.torque[u].resize(n);
@@ -119,79 +234,82 @@ void force_loop(ForceLoopInput& in, ForceScratch& s) {
         if constexpr (Rolling::enabled) s.rolling[u][i] = 0.0;
       }
     }
-    // Contacts of row i: its half-list pairs, then its walls (which touch only i), over the
-    // thread's block of rows of equal work; each thread writes only its own accumulators.
+    // The thread's block of rows of equal work, in chunks: the chunk's pairs in contact are
+    // gathered into a batch (the distance test for every listed pair, branch-free), the batch
+    // is evaluated in one loop the compiler vectorises (the contact law across contacts, see
+    // ContactBatch), the results are added to the accumulators in batch order, then the
+    // chunk's walls (which touch only their row's particle). Each thread writes only its own
+    // accumulators; the order of the sums depends on the rows alone (deterministic).
     WallTouch touch[kMaxWallTouches];
     const std::size_t row_begin = list_current ? s.split[t] : n * t / threads;
     const std::size_t row_end = list_current ? s.split[t + 1] : n * (t + 1) / threads;
     // Raw pointers: the stores into F, T, R and the history would otherwise make the
     // compiler reload every array's data pointer for each pair.
     const Vec3* X = p.x.data();
-    const Vec3* V = p.v.data();
-    const Vec3* W = p.omega.data();
     const double* Rad = p.radius.data();
-    const double* M = p.mass.data();
-    const double* Alpha = p.alpha.data();
-    const int* Mat = p.material.data();
     const Index* Partner = partner.data();
     const Index* Off = off.data();
     Vec3* Hist = history.data();
-    for (std::size_t i = row_begin; i < row_end; ++i) {
-      const Vec3 xi = X[i];
-      const double ri = Rad[i];
-      for (Index e = Off[i]; e < Off[i + 1]; ++e) {
-        const Index j = Partner[e];
-        const Vec3 d = xi - X[j];
-        const double rj = Rad[j];
-        const double sum_r = ri + rj;
-        const double d2 = d.squaredNorm();
-        if (d2 >= sum_r * sum_r) {
+    ContactBatch& b = s.batch[t];
+    const ContactInputs c_in{X, p.v.data(), p.omega.data(), Rad, p.mass.data(), p.alpha.data(),
+                             p.material.data(), &in.pairs, Hist, dt};
+    for (std::size_t i = row_begin; i < row_end;) {
+      const std::size_t chunk_begin = i;
+      std::size_t m = 0;
+      for (; i < row_end; ++i) {
+        const Index listed = Off[i + 1] - Off[i];
+        if (m + listed > ContactBatch::kSize && i > chunk_begin) break;
+        b.reserve(m + listed);
+        Index* bi = b.i.data();
+        Index* bj = b.j.data();
+        Index* be = b.e.data();
+        const Vec3 xi = X[i];
+        const double ri = Rad[i];
+        for (Index e = Off[i]; e < Off[i + 1]; ++e) {
+          const Index j = Partner[e];
+          const double sum_r = ri + Rad[j];
+          const bool touching = (xi - X[j]).squaredNorm() < sum_r * sum_r;
           // The contact ended (or never began): clear its history, writing only if it holds
           // one (most listed pairs are apart and already zero).
           if constexpr (Tangential::has_history)
-            if (!all_bits_zero(Hist[e])) Hist[e].setZero();
-          continue;
-        }
-        const double dist = std::sqrt(d2);
-        const Vec3 nrm = d * (1.0 / dist);
-        const double overlap = sum_r - dist;
-        // Contact point splits the overlap in proportion to the radii.
-        const double inv_sum_r = 1.0 / sum_r;
-        const double ri_c = ri - overlap * ri * inv_sum_r;
-        const double rj_c = rj - overlap * rj * inv_sum_r;
-        const Vec3 v_rel = V[i] - V[j] - (ri_c * W[i] + rj_c * W[j]).cross(nrm);
-        const double v_n = v_rel.dot(nrm);
-        const double m_eff = M[i] * M[j] / (M[i] + M[j]);
-        const double R_eff = ri * rj * inv_sum_r;
-        const auto& pp = in.pairs(Mat[i], Mat[j]);
-        const contact::NormalResult nr = Normal::eval(pp, overlap, v_n, m_eff, R_eff);
-        const Vec3 v_t = v_rel - v_n * nrm;
-        const Vec3 Ft = Tangential::eval(pp, nr, nrm, v_t, Hist[e], m_eff, dt);
-        const Vec3 Fij = nr.force * nrm + Ft;
-        F[i] += Fij;
-        F[j] -= Fij;
-        const Vec3 nxF = nrm.cross(Ft);
-        T[i] -= ri_c * nxF;
-        T[j] -= rj_c * nxF;
-        if constexpr (Rolling::enabled) {
-          R[i] += Rolling::magnitude(Alpha[i], nr);
-          R[j] += Rolling::magnitude(Alpha[j], nr);
+            if (!touching && !all_bits_zero(Hist[e])) Hist[e].setZero();
+          bi[m] = static_cast<Index>(i);
+          bj[m] = j;
+          be[m] = e;
+          m += touching;
         }
       }
+      evaluate_contacts<Normal, Tangential, Rolling>(c_in, b, m);
+      for (std::size_t c = 0; c < m; ++c) {
+        const Index ci = b.i[c], cj = b.j[c];
+        const Vec3 Fij(b.fx[c], b.fy[c], b.fz[c]);
+        F[ci] += Fij;
+        F[cj] -= Fij;
+        T[ci] += Vec3(b.tix[c], b.tiy[c], b.tiz[c]);
+        T[cj] += Vec3(b.tjx[c], b.tjy[c], b.tjz[c]);
+        if constexpr (Rolling::enabled) {
+          R[ci] += b.rolling_i[c];
+          R[cj] += b.rolling_j[c];
+        }
+        if constexpr (Tangential::has_history) Hist[b.e[c]] = Vec3(b.hx[c], b.hy[c], b.hz[c]);
+      }
       if (!walls) continue;
-      const int k = in.walls.touches(static_cast<Index>(i), p, touch, kMaxWallTouches);
-      for (int c = 0; c < k; ++c) {
-        const WallTouch& w = touch[c];
-        const double ri_c = p.radius[i] - w.overlap_m;
-        const Vec3 v_rel = p.v[i] - ri_c * p.omega[i].cross(w.normal) - w.wall_velocity;
-        const double v_n = v_rel.dot(w.normal);
-        const auto& pp = in.pairs(p.material[i], w.material);
-        const contact::NormalResult nr = Normal::eval(pp, w.overlap_m, v_n, p.mass[i], p.radius[i]);
-        const Vec3 v_t = v_rel - v_n * w.normal;
-        const Vec3 Ft = Tangential::eval(pp, nr, w.normal, v_t, *w.history, p.mass[i], dt);
-        F[i] += nr.force * w.normal + Ft;
-        T[i] -= ri_c * w.normal.cross(Ft);
-        if constexpr (Rolling::enabled) R[i] += Rolling::magnitude(p.alpha[i], nr);
+      for (std::size_t w_row = chunk_begin; w_row < i; ++w_row) {
+        const int k = in.walls.touches(static_cast<Index>(w_row), p, touch, kMaxWallTouches);
+        for (int c = 0; c < k; ++c) {
+          const WallTouch& w = touch[c];
+          const double ri_c = p.radius[w_row] - w.overlap_m;
+          const Vec3 v_rel = p.v[w_row] - ri_c * p.omega[w_row].cross(w.normal) - w.wall_velocity;
+          const double v_n = v_rel.dot(w.normal);
+          const auto& pp = in.pairs(p.material[w_row], w.material);
+          const contact::NormalResult nr =
+              Normal::eval(pp, w.overlap_m, v_n, p.mass[w_row], p.radius[w_row]);
+          const Vec3 v_t = v_rel - v_n * w.normal;
+          const Vec3 Ft = Tangential::eval(pp, nr, w.normal, v_t, *w.history, p.mass[w_row], dt);
+          F[w_row] += nr.force * w.normal + Ft;
+          T[w_row] -= ri_c * w.normal.cross(Ft);
+          if constexpr (Rolling::enabled) R[w_row] += Rolling::magnitude(p.alpha[w_row], nr);
+        }
       }
     }
     // Reduction of the per-thread blocks in thread order (deterministic for fixed threads),

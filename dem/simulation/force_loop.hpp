@@ -1,5 +1,7 @@
 #pragma once
 // The contact force loops, instantiated once per combination of sub-models.
+#include <algorithm>
+#include <cstddef>
 #include <vector>
 
 #include "dem/contact/contact_models.hpp"
@@ -16,6 +18,27 @@ namespace burden::dem {
 /// particle's contact forces is grouped differently than with 1 thread, so trajectories agree
 /// to round-off (not bitwise) across thread counts; for a fixed thread count they are
 /// reproducible run to run (static schedule).
+/// The pairs in contact of a chunk of rows, in row order, and what the contact law gives for
+/// each (structure of arrays, so that the evaluation is one vector loop).
+struct ContactBatch {
+  /// Contacts per batch (a chunk ends before it would hold more; a row with more listed pairs
+  /// than this makes a batch of its own): a few tens of kB, within the first-level cache.
+  static constexpr std::size_t kSize = 256;
+  std::vector<Index> i, j, e;  // owner row, partner, list entry (history)
+  std::vector<double> fx, fy, fz, tix, tiy, tiz, tjx, tjy, tjz, rolling_i, rolling_j;
+  std::vector<double> hx, hy, hz;  // the updated tangential history (eq. (5))
+  /// Room for n contacts.
+  void reserve(std::size_t n) {
+    if (i.size() >= n) return;
+    const std::size_t size = std::max(n, kSize);
+    for (auto* a : {&i, &j, &e}) a->resize(size);
+    for (auto* a : {&fx, &fy, &fz, &tix, &tiy, &tiz, &tjx, &tjy, &tjz, &rolling_i, &rolling_j,
+                    &hx, &hy, &hz})
+      a->resize(size);
+  }
+  std::size_t bytes() const { return i.capacity() * (3 * sizeof(Index) + 14 * sizeof(double)); }
+};
+
 struct ForceScratch {
   std::vector<std::vector<Vec3>> force, torque;
   std::vector<std::vector<double>> rolling;  // Σ 3/8 α b |F_n| of eq. (6) per particle
@@ -25,6 +48,7 @@ struct ForceScratch {
   // reproducible.
   std::vector<std::size_t> split;
   std::vector<double> row_cost;  // estimated work per row
+  std::vector<ContactBatch> batch;  // one per thread
   std::size_t split_builds = 0, split_appends = 0, split_rows = 0;
   std::size_t bytes() const;
 };

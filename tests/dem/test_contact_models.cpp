@@ -126,15 +126,31 @@ TEST(ContactAttractiveNormal, CompressiveForceStillCapsAtMuFn) {
 
 // The cube root of eq. (6)'s contact radius equals the C library's to a few ulp over the whole
 // range of doubles, including 0, the far ends and the special values.
-TEST(ContactCubeRoot, EqualsTheLibraryCubeRootToAFewUlp) {
-  std::mt19937_64 rng(11);
-  std::uniform_real_distribution<double> exponent(-307.0, 307.0);
+// Largest relative difference from the C library's cbrt over a ∈ [10^lo, 10^hi], log-uniform.
+template <class F>
+double worst_against_cbrt(F cube_root_of, double lo, double hi, unsigned seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> exponent(lo, hi);
   double worst = 0.0;
   for (int k = 0; k < 200000; ++k) {
     const double a = std::pow(10.0, exponent(rng));
-    worst = std::max(worst, std::abs(cube_root(a) - std::cbrt(a)) / std::cbrt(a));
+    worst = std::max(worst, std::abs(cube_root_of(a) - std::cbrt(a)) / std::cbrt(a));
   }
-  EXPECT_LT(worst, 4.0 * std::numeric_limits<double>::epsilon());
+  return worst;
+}
+
+// The branch-free form the vectorised contact loop uses: the same few ulp over the range it
+// promises (a contact's argument is above 1e-30), 0 at 0.
+TEST(ContactCubeRoot, BranchFreeFormEqualsTheLibraryOverItsRange) {
+  EXPECT_LT(worst_against_cbrt(cube_root_nonnegative, -280.0, 290.0, 12),
+            4.0 * std::numeric_limits<double>::epsilon());
+  EXPECT_EQ(cube_root_nonnegative(0.0), 0.0);
+  EXPECT_EQ(cube_root_nonnegative(-0.0), 0.0);
+}
+
+TEST(ContactCubeRoot, EqualsTheLibraryCubeRootToAFewUlp) {
+  EXPECT_LT(worst_against_cbrt(cube_root, -307.0, 307.0, 11),
+            4.0 * std::numeric_limits<double>::epsilon());
   EXPECT_EQ(cube_root(0.0), 0.0);
   EXPECT_EQ(cube_root(27.0), 3.0);
   EXPECT_EQ(cube_root(std::numeric_limits<double>::infinity()),
