@@ -24,4 +24,9 @@ if(BURDEN_SANITIZE)
   # -O2: Eigen needs its inlining (at -O1 the charging-run test took 50x its Release time); the
   # Debug build type keeps every assert, -fno-omit-frame-pointer the stacks readable.
   add_compile_options(-O2)
+  # The sanitizers' instrumentation keeps clang from vectorising the contact batch's
+  # `omp simd` loop, and it says so once per contact model: expected here, not a defect.
+  if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    add_compile_options(-Wno-pass-failed)
+  endif()
 endif()

@@ -190,6 +190,82 @@ void evaluate_contacts(const ContactInputs& in, ContactBatch& b, std::size_t m) 
   }
 }
 
+/// The distance test over the listed pairs of rows first, first + 1, ... (up to `end`, and
+/// while the batch has room for a whole row): the pairs in contact are appended to the batch
+/// (m counts them), branch-free; a pair apart has its history cleared. Returns the row after
+/// the last one taken (at least one row: a row longer than the batch grows it).
+template <class Tangential>
+std::size_t collect_contacts(const Vec3* X, const double* Rad, const Index* Off,
+                             const Index* Partner, Vec3* Hist, std::size_t first, std::size_t end,
+                             ContactBatch& b, std::size_t& m) {
+  std::size_t i = first;
+  for (; i < end; ++i) {
+    const Index listed = Off[i + 1] - Off[i];
+    if (m + listed > ContactBatch::kSize && i > first) break;
+    b.reserve(m + listed);
+    Index* bi = b.i.data();
+    Index* bj = b.j.data();
+    Index* be = b.e.data();
+    const Vec3 xi = X[i];
+    const double ri = Rad[i];
+    for (Index e = Off[i]; e < Off[i + 1]; ++e) {
+      const Index j = Partner[e];
+      const double sum_r = ri + Rad[j];
+      const bool touching = (xi - X[j]).squaredNorm() < sum_r * sum_r;
+      // The contact ended (or never began): clear its history, writing only if it holds one
+      // (most listed pairs are apart and already zero).
+      if constexpr (Tangential::has_history)
+        if (!touching && !all_bits_zero(Hist[e])) Hist[e].setZero();
+      // Every pair is written, and the count advances over those in contact only.
+      bi[m] = static_cast<Index>(i);
+      bj[m] = j;
+      be[m] = e;
+      m += touching;
+    }
+  }
+  return i;
+}
+
+/// Adds the batch's results to the thread's accumulators, in batch order, and stores the
+/// updated histories.
+template <class Tangential, class Rolling>
+void add_batch(const ContactBatch& b, std::size_t m, Vec3* F, Vec3* T, double* R, Vec3* Hist) {
+  for (std::size_t c = 0; c < m; ++c) {
+    const Index i = b.i[c], j = b.j[c];
+    const Vec3 Fij(b.fx[c], b.fy[c], b.fz[c]);
+    F[i] += Fij;
+    F[j] -= Fij;
+    T[i] += Vec3(b.tix[c], b.tiy[c], b.tiz[c]);
+    T[j] += Vec3(b.tjx[c], b.tjy[c], b.tjz[c]);
+    if constexpr (Rolling::enabled) {
+      R[i] += b.rolling_i[c];
+      R[j] += b.rolling_j[c];
+    }
+    if constexpr (Tangential::has_history) Hist[b.e[c]] = Vec3(b.hx[c], b.hy[c], b.hz[c]);
+  }
+}
+
+/// The wall contacts of one particle (they touch only it), one at a time.
+template <class Normal, class Tangential, class Rolling>
+void wall_contacts(ForceLoopInput& in, std::size_t i, WallTouch* touch, Vec3* F, Vec3* T,
+                   double* R) {
+  const ParticleStore& p = in.p;
+  const int k = in.walls.touches(static_cast<Index>(i), p, touch, kMaxWallTouches);
+  for (int c = 0; c < k; ++c) {
+    const WallTouch& w = touch[c];
+    const double ri_c = p.radius[i] - w.overlap_m;
+    const Vec3 v_rel = p.v[i] - ri_c * p.omega[i].cross(w.normal) - w.wall_velocity;
+    const double v_n = v_rel.dot(w.normal);
+    const auto& pp = in.pairs(p.material[i], w.material);
+    const contact::NormalResult nr = Normal::eval(pp, w.overlap_m, v_n, p.mass[i], p.radius[i]);
+    const Vec3 v_t = v_rel - v_n * w.normal;
+    const Vec3 Ft = Tangential::eval(pp, nr, w.normal, v_t, *w.history, p.mass[i], in.dt);
+    F[i] += nr.force * w.normal + Ft;
+    T[i] -= ri_c * w.normal.cross(Ft);
+    if constexpr (Rolling::enabled) R[i] += Rolling::magnitude(p.alpha[i], nr);
+  }
+}
+
 template <class Normal, class Tangential, class Rolling>
 void force_loop(ForceLoopInput& in, ForceScratch& s) {
   ParticleStore& p = in.p;
@@ -256,61 +332,12 @@ void force_loop(ForceLoopInput& in, ForceScratch& s) {
     for (std::size_t i = row_begin; i < row_end;) {
       const std::size_t chunk_begin = i;
       std::size_t m = 0;
-      for (; i < row_end; ++i) {
-        const Index listed = Off[i + 1] - Off[i];
-        if (m + listed > ContactBatch::kSize && i > chunk_begin) break;
-        b.reserve(m + listed);
-        Index* bi = b.i.data();
-        Index* bj = b.j.data();
-        Index* be = b.e.data();
-        const Vec3 xi = X[i];
-        const double ri = Rad[i];
-        for (Index e = Off[i]; e < Off[i + 1]; ++e) {
-          const Index j = Partner[e];
-          const double sum_r = ri + Rad[j];
-          const bool touching = (xi - X[j]).squaredNorm() < sum_r * sum_r;
-          // The contact ended (or never began): clear its history, writing only if it holds
-          // one (most listed pairs are apart and already zero).
-          if constexpr (Tangential::has_history)
-            if (!touching && !all_bits_zero(Hist[e])) Hist[e].setZero();
-          bi[m] = static_cast<Index>(i);
-          bj[m] = j;
-          be[m] = e;
-          m += touching;
-        }
-      }
+      i = collect_contacts<Tangential>(X, Rad, Off, Partner, Hist, i, row_end, b, m);
       evaluate_contacts<Normal, Tangential, Rolling>(c_in, b, m);
-      for (std::size_t c = 0; c < m; ++c) {
-        const Index ci = b.i[c], cj = b.j[c];
-        const Vec3 Fij(b.fx[c], b.fy[c], b.fz[c]);
-        F[ci] += Fij;
-        F[cj] -= Fij;
-        T[ci] += Vec3(b.tix[c], b.tiy[c], b.tiz[c]);
-        T[cj] += Vec3(b.tjx[c], b.tjy[c], b.tjz[c]);
-        if constexpr (Rolling::enabled) {
-          R[ci] += b.rolling_i[c];
-          R[cj] += b.rolling_j[c];
-        }
-        if constexpr (Tangential::has_history) Hist[b.e[c]] = Vec3(b.hx[c], b.hy[c], b.hz[c]);
-      }
-      if (!walls) continue;
-      for (std::size_t w_row = chunk_begin; w_row < i; ++w_row) {
-        const int k = in.walls.touches(static_cast<Index>(w_row), p, touch, kMaxWallTouches);
-        for (int c = 0; c < k; ++c) {
-          const WallTouch& w = touch[c];
-          const double ri_c = p.radius[w_row] - w.overlap_m;
-          const Vec3 v_rel = p.v[w_row] - ri_c * p.omega[w_row].cross(w.normal) - w.wall_velocity;
-          const double v_n = v_rel.dot(w.normal);
-          const auto& pp = in.pairs(p.material[w_row], w.material);
-          const contact::NormalResult nr =
-              Normal::eval(pp, w.overlap_m, v_n, p.mass[w_row], p.radius[w_row]);
-          const Vec3 v_t = v_rel - v_n * w.normal;
-          const Vec3 Ft = Tangential::eval(pp, nr, w.normal, v_t, *w.history, p.mass[w_row], dt);
-          F[w_row] += nr.force * w.normal + Ft;
-          T[w_row] -= ri_c * w.normal.cross(Ft);
-          if constexpr (Rolling::enabled) R[w_row] += Rolling::magnitude(p.alpha[w_row], nr);
-        }
-      }
+      add_batch<Tangential, Rolling>(b, m, F, T, R, Hist);
+      if (walls)
+        for (std::size_t row = chunk_begin; row < i; ++row)
+          wall_contacts<Normal, Tangential, Rolling>(in, row, touch, F, T, R);
     }
     // Reduction of the per-thread blocks in thread order (deterministic for fixed threads),
     // then the second half kick of the particle, once every block is complete.
