@@ -77,17 +77,24 @@ void balance_rows(const NeighborList& list, const WallSet& walls, const Particle
   split_by_cost(n, threads, [&](std::size_t i) { return s.row_cost[i]; }, s.split);
 }
 
+/// The Vec3 array as plain doubles, three per entry (no padding): an index 3 i + d is what a
+/// vector gather takes. Null for an empty array (no Vec3 to ask for its data).
+inline const double* as_doubles(const std::vector<Vec3>& a) {
+  static_assert(sizeof(Vec3) == 3 * sizeof(double));
+  return a.empty() ? nullptr : a.front().data();
+}
+
 /// What the batch evaluation reads: the store's arrays, the pair table, the pair histories.
 struct ContactInputs {
-  const Vec3* x;
-  const Vec3* v;
-  const Vec3* omega;
+  const double* x;      // positions, 3 per particle (as_doubles)
+  const double* v;      // velocities
+  const double* omega;  // angular velocities
   const double* radius;
   const double* mass;
   const double* alpha;
   const int* material;
   const PairTable* pairs;
-  const Vec3* history;
+  const double* history;  // tangential displacements, 3 per listed pair
   double dt;
 };
 
@@ -115,13 +122,10 @@ void evaluate_contacts(const ContactInputs& in, ContactBatch& b, std::size_t m) 
   double* hx = b.hx.data();
   double* hy = b.hy.data();
   double* hz = b.hz.data();
-  // The Vec3 arrays as plain doubles (three per particle, no padding): an index 3 i + d is
-  // what a vector gather takes.
-  static_assert(sizeof(Vec3) == 3 * sizeof(double));
-  const double* X = in.x->data();
-  const double* V = in.v->data();
-  const double* W = in.omega->data();
-  const double* Hist = in.history->data();
+  const double* X = in.x;
+  const double* V = in.v;
+  const double* W = in.omega;
+  const double* Hist = in.history;
   const double* Rad = in.radius;
   const double* M = in.mass;
   const double* Alpha = in.alpha;
@@ -327,8 +331,9 @@ void force_loop(ForceLoopInput& in, ForceScratch& s) {
     const Index* Off = off.data();
     Vec3* Hist = history.data();
     ContactBatch& b = s.batch[t];
-    const ContactInputs c_in{X, p.v.data(), p.omega.data(), Rad, p.mass.data(), p.alpha.data(),
-                             p.material.data(), &in.pairs, Hist, dt};
+    const ContactInputs c_in{as_doubles(p.x), as_doubles(p.v), as_doubles(p.omega), Rad,
+                             p.mass.data(), p.alpha.data(), p.material.data(), &in.pairs,
+                             as_doubles(history), dt};
     for (std::size_t i = row_begin; i < row_end;) {
       const std::size_t chunk_begin = i;
       std::size_t m = 0;
