@@ -81,7 +81,7 @@ void MeteringRod::sample(const ParticleStore& p, double t_s) {
   const Vec3 b = tip();
   const double rod_r = 0.5 * settings_.rod_diameter_m;
   const Vec3 lo = a.cwiseMin(b), hi = a.cwiseMax(b);
-  const double dt = samples_ > 0 ? t_s - last_time_s_ : 0.0;
+  const double dt = span_.count > 0 ? t_s - span_.last_s : 0.0;
 
   previous_.begin(p);
   for (std::size_t i = 0; i < p.size(); ++i) {
@@ -101,7 +101,7 @@ void MeteringRod::sample(const ParticleStore& p, double t_s) {
     // A particle counts at its first impact only (a rebound may touch the rod again).
     if (!hit || recorded_.count(id)) continue;
     RodImpact r;
-    r.time_s = has_prev ? last_time_s_ + hit->tau * dt : t_s;
+    r.time_s = has_prev ? span_.last_s + hit->tau * dt : t_s;
     r.id = id;
     r.position_m = hit->axial_m;
     r.mass_kg = p.mass[i];
@@ -110,9 +110,7 @@ void MeteringRod::sample(const ParticleStore& p, double t_s) {
     impacts_.push_back(r);
     recorded_.insert(id);
   }
-  if (samples_ == 0) first_time_s_ = t_s;
-  last_time_s_ = t_s;
-  ++samples_;
+  span_.advance(t_s);
 }
 
 MeteringRodResults MeteringRod::results() const {
@@ -154,7 +152,7 @@ nlohmann::json MeteringRod::summary() const {
 }
 
 void MeteringRod::write_csv(const std::filesystem::path& case_root) const {
-  const auto dir = instrument_output_dir(case_root, settings_.name, first_time_s_);
+  const auto dir = instrument_output_dir(case_root, settings_.name, span_.first_s);
   {
     auto out = open_csv(dir, "impacts.csv",
                         "time_s,id,position_from_wall_m,mass_kg,diameter_m,vx_m_per_s,"
@@ -175,18 +173,14 @@ void MeteringRod::save_state(StateWriter& w) const {
   previous_.save(w);
   w.set(recorded_);
   w.array(impacts_);
-  w.pod(static_cast<std::uint64_t>(samples_));
-  w.pod(first_time_s_);
-  w.pod(last_time_s_);
+  span_.save(w);
 }
 
 void MeteringRod::load_state(StateReader& r) {
   previous_.load(r);
   r.set(recorded_);
   r.array(impacts_);
-  samples_ = r.pod<std::uint64_t>();
-  r.pod(first_time_s_);
-  r.pod(last_time_s_);
+  span_.load(r);
 }
 
 }  // namespace burden::dem

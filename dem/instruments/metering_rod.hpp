@@ -102,9 +102,7 @@ class MeteringRod {
   PreviousSample<Previous> previous_;
   std::unordered_set<ParticleId> recorded_;
   std::vector<RodImpact> impacts_;
-  std::size_t samples_ = 0;
-  double first_time_s_ = 0.0;
-  double last_time_s_ = 0.0;
+  SampleSpan span_;
 };
 
 }  // namespace burden::dem

@@ -41,7 +41,7 @@ void OutletMassFlow::sample(const ParticleStore& p, double t_s, const ChuteFrame
   previous_.begin(p);
   for (std::size_t i = 0; i < p.size(); ++i) {
     const OutletCoords c = to_outlet_coords(frame, p.x[i]);
-    const Previous* stored = samples_ == 0 ? nullptr : previous_.previous(p.id[i]);
+    const Previous* stored = span_.count == 0 ? nullptr : previous_.previous(p.id[i]);
     const OutletCoords a = stored ? stored->c : c;
     previous_.store(p.id[i], Previous{c});
     if (!stored) continue;
@@ -52,20 +52,18 @@ void OutletMassFlow::sample(const ParticleStore& p, double t_s, const ChuteFrame
     const OutletCoords hit{0.0, a.lateral + tau * (c.lateral - a.lateral),
                            a.normal + tau * (c.normal - a.normal)};
     if (!settings_.window.in_section(hit)) continue;
-    add_crossing(last_time_s_ + tau * (t_s - last_time_s_), p.mass[i], forward);
+    add_crossing(span_.last_s + tau * (t_s - span_.last_s), p.mass[i], forward);
   }
-  if (samples_ == 0) first_time_s_ = t_s;
-  last_time_s_ = t_s;
-  ++samples_;
+  span_.advance(t_s);
 }
 
 OutletMassFlowResults OutletMassFlow::results() const {
   OutletMassFlowResults r;
-  if (samples_ > 0) {
+  if (span_.count > 0) {
     // Every bin of the sampled interval, empty ones included, so the series has no gaps.
     const double dt = settings_.bin_width_s;
-    const auto k_first = static_cast<long long>(std::floor(first_time_s_ / dt));
-    const auto k_last = static_cast<long long>(std::floor(last_time_s_ / dt));
+    const auto k_first = static_cast<long long>(std::floor(span_.first_s / dt));
+    const auto k_last = static_cast<long long>(std::floor(span_.last_s / dt));
     for (long long k = k_first; k <= k_last; ++k) {
       const auto it = bins_.find(k);
       MassFlowBin b;
@@ -79,11 +77,11 @@ OutletMassFlowResults OutletMassFlow::results() const {
       r.backward_count += b.backward_count;
     }
   }
-  r.sampled_from_s = first_time_s_;
-  r.sampled_to_s = last_time_s_;
+  r.sampled_from_s = span_.first_s;
+  r.sampled_to_s = span_.last_s;
   r.mean_mass_flow_kg_per_s =
-      samples_ > 1 && last_time_s_ > first_time_s_
-          ? (r.forward_mass_kg - r.backward_mass_kg) / (last_time_s_ - first_time_s_)
+      span_.count > 1 && span_.last_s > span_.first_s
+          ? (r.forward_mass_kg - r.backward_mass_kg) / (span_.last_s - span_.first_s)
           : std::numeric_limits<double>::quiet_NaN();
   return r;
 }
@@ -97,7 +95,7 @@ nlohmann::json OutletMassFlow::summary() const {
 }
 
 void OutletMassFlow::write_csv(const std::filesystem::path& case_root) const {
-  const auto dir = instrument_output_dir(case_root, settings_.name, first_time_s_);
+  const auto dir = instrument_output_dir(case_root, settings_.name, span_.first_s);
   auto out = open_csv(dir, "mass_flow.csv",
                       "t_start_s,t_end_s,forward_mass_kg,backward_mass_kg,forward_count,"
                       "backward_count,mass_flow_kg_per_s");
@@ -111,17 +109,13 @@ void OutletMassFlow::write_csv(const std::filesystem::path& case_root) const {
 void OutletMassFlow::save_state(StateWriter& w) const {
   previous_.save(w);
   w.map(bins_);
-  w.pod(static_cast<std::uint64_t>(samples_));
-  w.pod(first_time_s_);
-  w.pod(last_time_s_);
+  span_.save(w);
 }
 
 void OutletMassFlow::load_state(StateReader& r) {
   previous_.load(r);
   r.map(bins_);
-  samples_ = r.pod<std::uint64_t>();
-  r.pod(first_time_s_);
-  r.pod(last_time_s_);
+  span_.load(r);
 }
 
 }  // namespace burden::dem

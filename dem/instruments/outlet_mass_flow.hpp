@@ -73,9 +73,7 @@ class OutletMassFlow {
   OutletMassFlowSettings settings_;
   PreviousSample<Previous> previous_;
   std::map<long long, MassFlowBin> bins_;
-  std::size_t samples_ = 0;
-  double first_time_s_ = 0.0;
-  double last_time_s_ = 0.0;
+  SampleSpan span_;
 };
 
 }  // namespace burden::dem

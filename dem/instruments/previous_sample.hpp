@@ -18,6 +18,30 @@
 
 namespace burden::dem {
 
+/// How many samples an instrument took and when the first and the last were (the interval a
+/// crossing between two samples is placed in; the CSVs' time folder).
+struct SampleSpan {
+  std::size_t count = 0;
+  double first_s = 0.0;
+  double last_s = 0.0;
+  /// After a sample at simulated time t_s.
+  void advance(double t_s) {
+    if (count == 0) first_s = t_s;
+    last_s = t_s;
+    ++count;
+  }
+  void save(StateWriter& w) const {
+    w.pod(static_cast<std::uint64_t>(count));
+    w.pod(first_s);
+    w.pod(last_s);
+  }
+  void load(StateReader& r) {
+    count = r.pod<std::uint64_t>();
+    r.pod(first_s);
+    r.pod(last_s);
+  }
+};
+
 template <class T>
 class PreviousSample {
  public:

@@ -47,7 +47,7 @@ void TrajectoryBand::sample(const ParticleStore& p, double t_s) {
       if (!(x0.z() > zp && x1.z() <= zp)) continue;
       const double tau = (x0.z() - zp) / (x0.z() - x1.z());
       TrajectoryCrossing c;
-      c.time_s = last_time_s_ + tau * (t_s - last_time_s_);
+      c.time_s = span_.last_s + tau * (t_s - span_.last_s);
       c.id = p.id[i];
       c.plane = k;
       c.position = x0 + tau * (x1 - x0);
@@ -60,9 +60,7 @@ void TrajectoryBand::sample(const ParticleStore& p, double t_s) {
     state.x = x1;
     previous_.store(p.id[i], state);
   }
-  if (samples_ == 0) first_time_s_ = t_s;
-  last_time_s_ = t_s;
-  ++samples_;
+  span_.advance(t_s);
 }
 
 std::vector<TrajectoryPlaneResult> TrajectoryBand::results() const {
@@ -105,7 +103,7 @@ nlohmann::json TrajectoryBand::summary() const {
 }
 
 void TrajectoryBand::write_csv(const std::filesystem::path& case_root) const {
-  const auto dir = instrument_output_dir(case_root, settings_.name, first_time_s_);
+  const auto dir = instrument_output_dir(case_root, settings_.name, span_.first_s);
   {
     auto out = open_csv(dir, "lines.csv",
                         "depth_below_tip_m,z_m,count,mass_kg,lower_radius_m,main_radius_m,"
@@ -129,17 +127,13 @@ void TrajectoryBand::write_csv(const std::filesystem::path& case_root) const {
 void TrajectoryBand::save_state(StateWriter& w) const {
   previous_.save(w);
   w.array(crossings_);
-  w.pod(static_cast<std::uint64_t>(samples_));
-  w.pod(first_time_s_);
-  w.pod(last_time_s_);
+  span_.save(w);
 }
 
 void TrajectoryBand::load_state(StateReader& r) {
   previous_.load(r);
   r.array(crossings_);
-  samples_ = r.pod<std::uint64_t>();
-  r.pod(first_time_s_);
-  r.pod(last_time_s_);
+  span_.load(r);
 }
 
 }  // namespace burden::dem

@@ -87,9 +87,7 @@ class TrajectoryBand {
   TrajectoryBandSettings settings_;
   PreviousSample<Previous> previous_;
   std::vector<TrajectoryCrossing> crossings_;
-  std::size_t samples_ = 0;
-  double first_time_s_ = 0.0;
-  double last_time_s_ = 0.0;
+  SampleSpan span_;
 };
 
 }  // namespace burden::dem
