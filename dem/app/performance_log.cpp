@@ -50,9 +50,10 @@ PerformanceLog::PerformanceLog(const std::filesystem::path& case_root, double st
   std::string kept = std::string(kHeader) + '\n', header, line;
   std::getline(in, header);
   // A log of an older version (another header) is not continued: its rows are dropped.
+  const std::size_t columns = split_csv_line(kHeader).size();
   while (header == kHeader && std::getline(in, line)) {
     const std::vector<std::string> cells = split_csv_line(line);
-    if (cells.size() != split_csv_line(kHeader).size()) continue;
+    if (cells.size() != columns) continue;
     if (std::stoull(cells[1]) > step) continue;  // steps
     kept += line + '\n';
     for (int s = 0; s < static_cast<int>(dem::Stage::count); ++s)
