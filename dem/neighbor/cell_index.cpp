@@ -19,20 +19,25 @@ constexpr double kCellGrowthMargin = 1.001;
 // Fraction of the particles, per side and direction, that may lie outside the grid's box
 // when the full bounding box would exceed the cap.
 constexpr double kOutlierFraction = 1e-3;
+// A row of the cell table is laid out densely (its empty cells stored too, so that a search
+// indexes it instead of bisecting it) when that takes at most this many entries per occupied
+// cell: the memory stays proportional to the particles.
+constexpr double kMaxPaddingPerOccupiedCell = 4.0;
 // Bits per pass of the radix sort.
 constexpr int kRadixBits = 11;
 constexpr std::size_t kParallelMin = 4096;  // particles: below this one thread
 
-/// Cells of edge h per direction that a box lo..hi needs, counted in double so that a huge box
-/// cannot overflow before it is compared with the caps; true when both caps hold.
-bool fits(const Vec3& lo, const Vec3& hi, double h, double row_cap, std::array<double, 3>& dims) {
-  for (int d = 0; d < 3; ++d) dims[d] = std::floor((hi[d] - lo[d]) / h) + 1.0;
+/// Cells of edges h per direction that a box lo..hi needs, counted in double so that a huge
+/// box cannot overflow before it is compared with the caps; true when both caps hold.
+bool fits(const Vec3& lo, const Vec3& hi, const std::array<double, 3>& h, double row_cap,
+          std::array<double, 3>& dims) {
+  for (int d = 0; d < 3; ++d) dims[d] = std::floor((hi[d] - lo[d]) / h[d]) + 1.0;
   return dims[1] * dims[2] <= row_cap && dims[0] <= kMaxCellsAlongX;
 }
 
 }  // namespace
 
-void CellIndex::place_grid(const ParticleStore& p, double cell_m,
+void CellIndex::place_grid(const ParticleStore& p, double cell_x_m, double cell_yz_m,
                            const std::vector<char>* remove) {
   const std::size_t n_all = p.size();
   const auto kept = [&](std::size_t i) { return !remove || !(*remove)[i]; };
@@ -49,8 +54,12 @@ void CellIndex::place_grid(const ParticleStore& p, double cell_m,
     hi = hi.cwiseMax(p.x[i]);
     ++n;
   }
-  h_ = cell_m > 0 && std::isfinite(cell_m) ? cell_m : 1.0;
-  inv_h_ = 1.0 / h_;
+  const auto edge = [](double h) { return h > 0 && std::isfinite(h) ? h : 1.0; };
+  h_ = {edge(cell_x_m), edge(cell_yz_m), edge(cell_yz_m)};
+  const auto set_inverse = [&] {
+    for (int d = 0; d < 3; ++d) inv_h_[d] = 1.0 / h_[d];
+  };
+  set_inverse();
   lo_ = Vec3::Zero();
   dims_ = {1, 1, 1};
   if (n == 0) return;
@@ -81,10 +90,10 @@ void CellIndex::place_grid(const ParticleStore& p, double cell_m,
       break;
     }
     const double grow = std::max(std::sqrt(rows / row_cap), dims[0] / kMaxCellsAlongX);
-    h_ *= std::max(grow, 1.0) * kCellGrowthMargin;
+    for (double& h : h_) h *= std::max(grow, 1.0) * kCellGrowthMargin;
   }
   lo_ = lo;
-  inv_h_ = 1.0 / h_;
+  set_inverse();
   for (int d = 0; d < 3; ++d) dims_[d] = static_cast<std::int64_t>(dims[d]);
 }
 
@@ -137,24 +146,53 @@ void CellIndex::fill_rows() {
   row_start_.assign(rows + 1, 0);
   cell_x_.clear();
   cell_begin_.clear();
-  for (std::size_t k = 0; k < n; ++k) {
-    if (k > 0 && keys_[k] == keys_[k - 1]) continue;
-    cell_x_.push_back(static_cast<std::int32_t>(keys_[k] % dx));
-    cell_begin_.push_back(static_cast<Index>(k));
-    ++row_start_[keys_[k] / dx + 1];
+  // One row at a time: its occupied cells, then, where the row is dense enough, the empty
+  // cells between them as empty runs, so that a search indexes the row directly instead of
+  // bisecting it (see for_each_cell_near).
+  std::size_t k = 0;
+  while (k < n) {
+    const std::uint64_t row = keys_[k] / dx;
+    const std::size_t first_cell = cell_x_.size();
+    for (; k < n && keys_[k] / dx == row; ++k) {
+      if (cell_x_.size() > first_cell && keys_[k] == keys_[k - 1]) continue;
+      cell_x_.push_back(static_cast<std::int32_t>(keys_[k] % dx));
+      cell_begin_.push_back(static_cast<Index>(k));
+    }
+    const std::size_t occupied = cell_x_.size() - first_cell;
+    const std::int64_t x0 = cell_x_[first_cell], x1 = cell_x_.back();
+    const auto extent = static_cast<std::size_t>(x1 - x0 + 1);
+    if (extent > occupied && double(extent) <= kMaxPaddingPerOccupiedCell * double(occupied)) {
+      // Lay the row out densely from x0 to x1: an empty cell is an empty run that starts
+      // where the next occupied cell does.
+      row_x_.assign(cell_x_.begin() + first_cell, cell_x_.end());
+      row_begin_.assign(cell_begin_.begin() + first_cell, cell_begin_.end());
+      cell_x_.resize(first_cell + extent);
+      cell_begin_.resize(first_cell + extent);
+      std::size_t next = occupied - 1;  // the occupied cell at or after x (walking down)
+      for (std::size_t e = extent; e-- > 0;) {
+        const auto x = static_cast<std::int32_t>(x0 + std::int64_t(e));
+        if (next > 0 && row_x_[next - 1] >= x) --next;
+        cell_x_[first_cell + e] = x;
+        cell_begin_[first_cell + e] = row_begin_[next];
+      }
+    }
+    row_start_[row + 1] = static_cast<Index>(cell_x_.size() - first_cell);
   }
   cell_begin_.push_back(static_cast<Index>(n));
   for (std::size_t r = 0; r < rows; ++r) row_start_[r + 1] += row_start_[r];
 }
 
-void CellIndex::build(const ParticleStore& p, double cell_m, const std::vector<char>* remove) {
-  place_grid(p, cell_m, remove);
+void CellIndex::build(const ParticleStore& p, double cell_x_m, double cell_yz_m,
+                      const std::vector<char>* remove) {
+  place_grid(p, cell_x_m, cell_yz_m, remove);
   sort_by_key(p, remove);
   fill_rows();
   // The keys are needed only while the table is filled: not kept (memory per particle).
   keys_ = {};
   keys_tmp_ = {};
   order_tmp_ = {};
+  row_x_ = {};
+  row_begin_ = {};
 }
 
 void CellIndex::order_became_identity() {
@@ -164,7 +202,51 @@ void CellIndex::order_became_identity() {
 std::size_t CellIndex::bytes() const {
   const auto held = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
   return held(order_) + held(row_start_) + held(cell_x_) + held(cell_begin_) + held(keys_) +
-         held(keys_tmp_) + held(order_tmp_);
+         held(keys_tmp_) + held(order_tmp_) + held(row_x_) + held(row_begin_);
+}
+
+double local_number_density(const ParticleStore& p, const std::vector<char>* remove,
+                            double cell_m) {
+  // Every stride-th particle by id; a few thousand samples are plenty for a mean.
+  constexpr std::size_t kSamples = 4096;
+  const std::size_t n = p.size();
+  // The kept particles only: a restart rebuilds from the survivors alone, and must sample
+  // the same ones.
+  const auto kept = [&](std::size_t i) { return !remove || !(*remove)[i]; };
+  std::size_t n_kept = 0;
+  for (std::size_t i = 0; i < n; ++i) n_kept += kept(i);
+  const std::uint64_t stride = std::max<std::uint64_t>(1, n_kept / kSamples);
+  const auto sampled = [&](std::size_t i) { return kept(i) && p.id[i] % stride == 0; };
+  std::size_t n_sampled = 0;
+  for (std::size_t i = 0; i < n; ++i) n_sampled += sampled(i);
+  // Open addressing, at most half full: cell key (hashed) -> samples in the cell.
+  std::size_t slots = 16;
+  while (slots < 2 * n_sampled) slots *= 2;
+  std::vector<std::uint64_t> key(slots, 0);
+  std::vector<std::uint32_t> count(slots, 0);
+  const double inv = 1.0 / cell_m;
+  std::uint64_t samples = 0, cellmates = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!sampled(i)) continue;
+    std::uint64_t h = 0x9e3779b97f4a7c15ULL;
+    for (int d = 0; d < 3; ++d) {
+      // Cells far out (or not finite: the grid's build rejects those) are clamped; they
+      // only share a hash bucket, which changes an estimate, never a list.
+      double c = std::floor(p.x[i][d] * inv);
+      if (!(c > -4.0e18 && c < 4.0e18)) c = c > 0.0 ? 4.0e18 : -4.0e18;
+      h = (h ^ static_cast<std::uint64_t>(static_cast<std::int64_t>(c))) * 0xff51afd7ed558ccdULL;
+      h ^= h >> 33;
+    }
+    h |= 1;  // 0 marks an empty slot
+    std::size_t s = h & (slots - 1);
+    while (key[s] != 0 && key[s] != h) s = (s + 1) & (slots - 1);
+    key[s] = h;
+    cellmates += count[s]++;  // the earlier samples in its cell: Σ_cells c (c − 1) / 2 in all
+    ++samples;
+  }
+  if (samples == 0) return 0.0;
+  // Others in a sample's cell, Σ c (c − 1) / Σ c; each sample stands for `stride` particles.
+  return 2.0 * double(cellmates) / double(samples) * double(stride) / (cell_m * cell_m * cell_m);
 }
 
 }  // namespace burden::dem

@@ -24,13 +24,16 @@ namespace burden::dem {
 
 class CellIndex {
  public:
-  /// Bins the particles not flagged in `remove` (may be null) into cells of edge `cell_m`
+  /// Bins the particles not flagged in `remove` (may be null) into cells of edge `cell_x_m`
+  /// along x (the rows) and `cell_yz_m` across
   /// over their bounding box. The cells grow only if the box would need more rows than a few
   /// per particle; a few strays far out then fall into the edge cells instead (see gap()).
   /// Throws InputError for a non-finite position.
-  void build(const ParticleStore& p, double cell_m, const std::vector<char>* remove);
+  void build(const ParticleStore& p, double cell_x_m, double cell_yz_m,
+             const std::vector<char>* remove);
 
-  double cell_size() const { return h_; }
+  /// Edges of the cells along x, y and z [m] (y and z equal).
+  const std::array<double, 3>& cell_edges() const { return h_; }
   /// Store indices of the binned particles in cell order.
   const std::vector<Index>& order() const { return order_; }
   /// The store was permuted by order(): from now on position k of the order is index k.
@@ -45,31 +48,37 @@ class CellIndex {
 
  private:
   Vec3 lo_ = Vec3::Zero();
-  double h_ = 1.0;
-  double inv_h_ = 1.0;  // 1 / h_: a multiply per coordinate instead of a division
+  std::array<double, 3> h_{1.0, 1.0, 1.0};
+  std::array<double, 3> inv_h_{1.0, 1.0, 1.0};  // 1 / h_: a multiply instead of a division
   std::array<std::int64_t, 3> dims_{1, 1, 1};  // cells per direction
   std::vector<Index> order_;
-  std::vector<Index> row_start_;    // per (y, z) row: its first occupied cell; + end sentinel
-  std::vector<std::int32_t> cell_x_;  // per occupied cell: its x index
-  std::vector<Index> cell_begin_;   // per occupied cell: its first position in order_; + end
+  // Per (y, z) row: its first cell in cell_x_/cell_begin_; + end sentinel. A row holds its
+  // occupied cells in x order, and where that costs little memory also the empty cells
+  // between them (then its x indices are consecutive and a search indexes it directly).
+  std::vector<Index> row_start_;
+  std::vector<std::int32_t> cell_x_;  // per stored cell: its x index
+  std::vector<Index> cell_begin_;   // per stored cell: its first position in order_; + end
   // Scratch of the sort (released after each build).
   std::vector<std::uint64_t> keys_, keys_tmp_;
   std::vector<Index> order_tmp_;
+  std::vector<std::int32_t> row_x_;  // one row's occupied cells while it is laid out densely
+  std::vector<Index> row_begin_;
 
-  void place_grid(const ParticleStore& p, double cell_m, const std::vector<char>* remove);
+  void place_grid(const ParticleStore& p, double cell_x_m, double cell_yz_m,
+                  const std::vector<char>* remove);
   void sort_by_key(const ParticleStore& p, const std::vector<char>* remove);
   void fill_rows();
 
   std::int64_t coord(double x, int d) const {
-    const double c = std::floor((x - lo_[d]) * inv_h_);
+    const double c = std::floor((x - lo_[d]) * inv_h_[d]);
     if (!(c > 0.0)) return 0;
     return c >= double(dims_[d] - 1) ? dims_[d] - 1 : std::int64_t(c);
   }
   /// Distance from x to the slab of cells c along d; the edge slabs extend to infinity
   /// because clamped particles may lie outside the box.
   double gap(double x, std::int64_t c, int d) const {
-    const double below = c == 0 ? 0.0 : lo_[d] + double(c) * h_ - x;
-    const double above = c == dims_[d] - 1 ? 0.0 : x - (lo_[d] + double(c + 1) * h_);
+    const double below = c == 0 ? 0.0 : lo_[d] + double(c) * h_[d] - x;
+    const double above = c == dims_[d] - 1 ? 0.0 : x - (lo_[d] + double(c + 1) * h_[d]);
     return std::max({0.0, below, above});
   }
 };
@@ -92,9 +101,16 @@ void CellIndex::for_each_cell_near(const Vec3& x, double reach, Visit&& visit) c
       const std::int64_t row = cy + dims_[1] * cz;
       Index u0 = row_start_[row], u1 = row_start_[row + 1];
       if (u0 == u1) continue;
-      // The row's occupied cells with c0x <= x index <= c1x: a short scan or a binary search.
-      constexpr Index kLinear = 8;
-      if (u1 - u0 <= kLinear) {
+      // The row's cells with c0x <= x index <= c1x: by index where the row is laid out
+      // densely, else by a short scan or a bisection.
+      const std::int32_t x_first = cx[u0];
+      if (std::int64_t(cx[u1 - 1]) - x_first == std::int64_t(u1 - u0) - 1) {
+        const std::int64_t n_cells = u1 - u0;
+        const std::int64_t a = std::clamp<std::int64_t>(c0[0] - x_first, 0, n_cells);
+        const std::int64_t b = std::clamp<std::int64_t>(c1[0] - x_first + 1, 0, n_cells);
+        u1 = u0 + Index(b);
+        u0 = u0 + Index(a);
+      } else if (constexpr Index kLinear = 8; u1 - u0 <= kLinear) {
         while (u0 < u1 && cx[u0] < c0[0]) ++u0;
         while (u1 > u0 && cx[u1 - 1] > c1[0]) --u1;
       } else {
@@ -105,5 +121,12 @@ void CellIndex::for_each_cell_near(const Vec3& x, double reach, Visit&& visit) c
     }
   }
 }
+
+/// The number density the particles not flagged in `remove` see around themselves [1/m³]:
+/// the mean count of other particles in a particle's cube of edge `cell_m`, over the cube's
+/// volume. Taken on a sample of the particles chosen by global id, so it neither depends on
+/// the store's order nor costs a sort.
+double local_number_density(const ParticleStore& p, const std::vector<char>* remove,
+                            double cell_m);
 
 }  // namespace burden::dem

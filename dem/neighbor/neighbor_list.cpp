@@ -34,6 +34,23 @@ inline bool within_reach(const Vec3& x_owner, const Vec3& x_partner, double r_ow
 
 }  // namespace
 
+double NeighborList::row_edge(const ParticleStore& p, const std::vector<char>* mask, double h_x,
+                              double reach_max) {
+  // A search pays tens of ns for each (y, z) row it visits (the row's lookup, and a loop of
+  // unpredictable length: a mispredicted branch) and about a ns per candidate it tests. Rows
+  // of edge H cost per particle ~ a (2R/H + 1)² + b n (2R + H)² (2R + h_x), R the reach and
+  // n the number density, least near H³ ≈ 2a / (b n) whatever R: a few mean spacings.
+  // kRowEdgePerSpacing was timed on bench/cases/trough (n ≈ 7e5 /m³, H ≈ 26 mm) and the rig's
+  // stream at its plateau (n ≈ 1.2e6 /m³, H ≈ 21 mm): each within a few % of its best fixed
+  // edge, the neighbor stage 2.3x (trough) and 1.2x (rig) faster than with cubic cells of h_x.
+  constexpr double kRowEdgePerSpacing = 2.3;
+  // The density from how many share cubes of twice the x edge: large enough to hold a few.
+  const double density = local_number_density(p, mask, 2.0 * h_x);
+  const double upper = std::max(h_x, 2.0 * reach_max);
+  if (!(density > 0.0)) return upper;
+  return std::clamp(kRowEdgePerSpacing * std::cbrt(1.0 / density), h_x, upper);
+}
+
 NeighborList::NeighborList(double skin_m) : skin_(skin_m) {}
 NeighborList::~NeighborList() = default;
 NeighborList::NeighborList(NeighborList&&) noexcept = default;
@@ -192,11 +209,15 @@ void NeighborList::build(ParticleStore& p, bool resort, const std::vector<char>*
     p.permute(old_index);
   }
   const std::vector<char>* mask = removing && resort ? remove : nullptr;
-  // Cells of the smallest interaction range, 2 r_min + skin (see the header).
-  double r_min = std::numeric_limits<double>::infinity();
+  // Cells of the smallest interaction range along x, coarser across (see the header).
+  double r_min = std::numeric_limits<double>::infinity(), r_max = 0.0;
   for (std::size_t i = 0; i < p.size(); ++i)
-    if (!mask || !(*mask)[i]) r_min = std::min(r_min, p.radius[i]);
-  cells_.build(p, std::isfinite(r_min) ? 2.0 * r_min + skin_ : 1.0, mask);
+    if (!mask || !(*mask)[i]) {
+      r_min = std::min(r_min, p.radius[i]);
+      r_max = std::max(r_max, p.radius[i]);
+    }
+  const double h_x = std::isfinite(r_min) ? 2.0 * r_min + skin_ : 1.0;
+  cells_.build(p, h_x, row_edge(p, mask, h_x, 2.0 * r_max + skin_), mask);
 
   if (resort) {
     const std::vector<Index>& order = cells_.order();

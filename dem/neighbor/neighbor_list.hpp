@@ -7,10 +7,13 @@
 // decided by radius and id, never by position in the store, a pair keeps its owner (and its
 // history its orientation) through re-sorts, insertions and deletions.
 //
-// Polydispersity without quadratic cost: the grid's cell size follows the *smallest*
-// interaction range; a particle only searches for partners no larger than itself, so a small
-// particle scans a few cells and only the (few) large ones scan wider. Only occupied cells
-// are stored (CellIndex), so the cells stay that fine however sparse the particles are.
+// Polydispersity without quadratic cost: a particle only searches for partners no larger than
+// itself, so a small particle scans a short reach and only the (few) large ones scan wider.
+// The cells are boxes: along x (the rows of CellIndex) of the *smallest* interaction range,
+// 2 r_min + skin, so a search takes the x range it needs cell by cell at no cost; across
+// (y, z) a few mean particle spacings (row_edge()), since each row visited costs far more
+// than a candidate tested. Only occupied cells are stored (CellIndex), so the cells stay that
+// fine however sparse the particles are.
 //
 // Insertion and deletion never force a rebuild by themselves (DESIGN.md, performance):
 //  - particles appended to the store since the last build get rows of their own
@@ -97,8 +100,9 @@ class NeighborList {
   /// Candidate pairs looked at (distance or ownership tested) by the last build: the search
   /// cost, which must grow linearly with the particle count at fixed density.
   std::uint64_t last_build_checks() const { return last_build_checks_; }
-  /// Edge of the cubic cells of the last build's grid [m].
-  double cell_size() const { return built_ ? cells_.cell_size() : 0.0; }
+  /// Edges of the last build's cells [m]: along x (2 r_min + skin) and across (y, z).
+  double cell_size() const { return built_ ? cells_.cell_edges()[0] : 0.0; }
+  double row_cell_size() const { return built_ ? cells_.cell_edges()[1] : 0.0; }
 
   // CSR access: partners of owner i are partner()[offsets()[i] .. offsets()[i+1]).
   const std::vector<Index>& offsets() const { return offsets_; }
@@ -139,6 +143,10 @@ class NeighborList {
                          std::size_t old_rows, bool layout_known);
   void carry_history();
   void search(const ParticleStore& p);
+  /// Cell edge across the rows for this build: from the particles' local number density,
+  /// between h_x and twice the largest reach (a function of the state alone: restart-exact).
+  static double row_edge(const ParticleStore& p, const std::vector<char>* mask, double h_x,
+                         double reach_max);
 };
 
 /// All owned pairs with centre distance < r_i + r_j + skin by brute force (tests only).

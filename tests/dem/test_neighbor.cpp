@@ -315,6 +315,46 @@ TEST(Neighbor, DenseStreamInALargeSparseBoxKeepsFineCells) {
   EXPECT_LT(list.bytes(), 400 * stream.size());
 }
 
+// Across (y, z) the cells take a few mean spacings (a visited row costs far more than a
+// tested candidate): they follow the number density as n^(-1/3), while along x they keep the
+// smallest interaction range. The choice is a function of the particles alone, not of their
+// order in the store (a restart rebuilds a store in another order and must find the same
+// grid), and the list stays exact whatever the cells.
+TEST(Neighbor, RowCellsFollowTheDensityNotTheStoreOrder) {
+  std::mt19937_64 rng(10);
+  ParticleStore dense = table1_store(6000, 0.15, rng);
+  ParticleStore dilute = table1_store(6000, 0.20, rng);
+  NeighborList a(kSkin_m), b(kSkin_m);
+  a.build(dense, true);
+  b.build(dilute, true);
+  EXPECT_EQ(listed_pairs(a, dense), reference_pairs(dense, kSkin_m));
+  EXPECT_EQ(listed_pairs(b, dilute), reference_pairs(dilute, kSkin_m));
+  EXPECT_NEAR(a.cell_size(), 2 * 0.0025 + kSkin_m, 1e-15);
+  EXPECT_NEAR(b.cell_size(), 2 * 0.0025 + kSkin_m, 1e-15);
+  // 6000 particles in 0.15³ m³: spacing 8.3 mm, so about 19 mm rows (2.3 spacings); the
+  // count of cellmates misses a little at the box's faces, so the tolerance is 15 %.
+  EXPECT_NEAR(a.row_cell_size(), 2.3 * 0.15 / std::cbrt(6000.0), 0.15 * a.row_cell_size());
+  EXPECT_NEAR(b.row_cell_size() / a.row_cell_size(), 0.20 / 0.15, 0.1);
+
+  ParticleStore shuffled = dense;
+  std::vector<Index> order(shuffled.size());
+  std::iota(order.begin(), order.end(), Index(0));
+  std::shuffle(order.begin(), order.end(), rng);
+  shuffled.permute(order);
+  NeighborList c(kSkin_m);
+  c.build(shuffled, true);
+  EXPECT_EQ(c.row_cell_size(), a.row_cell_size());  // bit for bit
+  EXPECT_EQ(listed_pairs(c, shuffled), listed_pairs(a, dense));
+
+  // A cloud too sparse for any two to share a probe cube: rows of twice the largest reach
+  // (2 m box: few enough rows that the grid's cap does not coarsen them further).
+  ParticleStore sparse = table1_store(200, 2.0, rng);
+  NeighborList s(kSkin_m);
+  s.build(sparse, true);
+  EXPECT_EQ(listed_pairs(s, sparse), reference_pairs(sparse, kSkin_m));
+  EXPECT_NEAR(s.row_cell_size(), 2.0 * (2 * 0.010 + kSkin_m), 1e-12);
+}
+
 TEST(Neighbor, ResultDoesNotDependOnThreadCount) {
   std::mt19937_64 rng(8);
   ParticleStore p = table1_store(4000, 0.25, rng);
