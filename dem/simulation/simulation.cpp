@@ -83,12 +83,22 @@ double Simulation::shortest_contact_duration() const {
 
 double Simulation::time_step() const { return dt_; }
 
-void Simulation::rebuild_if_needed(double moved_m) {
+void Simulation::rebuild_if_needed(double max_speed) {
   // A pair listed at distance >= r_i + r_j + skin cannot touch while each particle has moved
   // less than skin/2; a wall element a particle lists within r + skin cannot be missed while
   // the particle's and the wall's displacements add to less than the skin.
   const double skin = neighbors_.skin();
-  if (moved_m > 0.5 * skin || moved_m + walls_.max_displacement_since_build() > skin) {
+  const double wall_moved = walls_.max_displacement_since_build();
+  drift_bound_m_ += dt_ * max_speed;
+  // The exact largest displacement (a pass over the positions and those at the build) only
+  // where the bound might cross a threshold; below, it cannot, so the rebuilds fall on the
+  // same steps as with the exact test every step. The margin covers the rounding of the
+  // drift and of the bound.
+  constexpr double kBelow = 1.0 - 1e-6;
+  const bool maybe = !neighbors_.built_for(particles_) || drift_bound_m_ > kBelow * 0.5 * skin ||
+                     drift_bound_m_ + wall_moved > kBelow * skin;
+  const double moved_m = maybe ? neighbors_.max_displacement(particles_) : drift_bound_m_;
+  if (moved_m > 0.5 * skin || moved_m + wall_moved > skin) {
     rebuild();
   } else {
     drift_m_ = moved_m;
@@ -106,6 +116,7 @@ void Simulation::build_lists(const std::vector<char>* remove) {
   neighbors_.build(particles_, true, remove);
   walls_.build_candidates(particles_, neighbors_.skin(), &neighbors_.previous_row());
   drift_m_ = 0.0;
+  drift_bound_m_ = 0.0;
 }
 
 void Simulation::rebuild() { build_lists(mark_for_sinks()); }
@@ -147,12 +158,10 @@ double Simulation::kick_and_drift() {
   const std::size_t n = p.size();
   const HalfKick kick = half_kick();
   const double dt = dt_;
-  // The displacement since the last neighbor build is taken in the same pass (one sweep
-  // over the positions instead of two); +inf when the list is stale anyway.
-  const bool aligned = neighbors_.built_for(p);
-  const Vec3* x0 = aligned ? neighbors_.positions_at_build().data() : nullptr;
-  double max_sq = 0.0;
-#pragma omp parallel for schedule(static) reduction(max : max_sq) if (n >= kMinParticlesPerThreadedLoop)
+  // The largest speed, not the displacement since the build: that would stream the positions
+  // at the build through the cache every step (see rebuild_if_needed).
+  double max_v2 = 0.0;
+#pragma omp parallel for schedule(static) reduction(max : max_v2) if (n >= kMinParticlesPerThreadedLoop)
   for (std::size_t i = 0; i < n; ++i) {
     half_kick_one(p, i, kick);
     Vec3& x = p.x[i];
@@ -160,9 +169,9 @@ double Simulation::kick_and_drift() {
     x[0] += dt * v[0];
     x[1] += dt * v[1];
     x[2] += dt * v[2];
-    if (x0) max_sq = std::max(max_sq, (x - x0[i]).squaredNorm());
+    max_v2 = std::max(max_v2, v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
   }
-  return aligned ? std::sqrt(max_sq) : std::numeric_limits<double>::infinity();
+  return std::sqrt(max_v2);
 }
 
 void Simulation::compute_forces(bool kick) {
@@ -180,11 +189,11 @@ void Simulation::step() {
   clock.mark(Stage::feed);
   absorb_insertions();
   clock.mark(Stage::neighbor);
-  const double moved_m = kick_and_drift();
+  const double max_speed = kick_and_drift();
   time_s_ += dt_;
   walls_.update(time_s_);
   clock.mark(Stage::integrate);
-  rebuild_if_needed(moved_m);
+  rebuild_if_needed(max_speed);
   clock.mark(Stage::neighbor);
   compute_forces(true);  // and the second half kick
   ++steps_;

@@ -44,6 +44,9 @@ class Simulation {
   Simulation(Simulation&&) noexcept;
   Simulation& operator=(Simulation&&) = delete;
 
+  /// The particles. Between steps their velocities and forces may be changed freely; a
+  /// position moved by hand (not by the drift) must stay within the same skin/2 budget or be
+  /// followed by a rebuild: the step's rebuild test bounds displacements by the drift speeds.
   ParticleStore& particles() { return particles_; }
   const ParticleStore& particles() const { return particles_; }
   WallSet& walls() { return walls_; }
@@ -102,7 +105,9 @@ class Simulation {
   std::size_t particles_bytes() const;
 
  private:
-  void rebuild_if_needed(double moved_m);
+  /// Rebuilds when a listed pair or wall element could be missed; `max_speed` is the largest
+  /// particle speed of this step's drift.
+  void rebuild_if_needed(double max_speed);
   /// Rebuilds the neighbor list and wall candidates, deleting what the sinks flag.
   void rebuild();
   /// Runs the sinks: their flags (one per particle), or nullptr without sinks.
@@ -111,8 +116,7 @@ class Simulation {
   void build_lists(const std::vector<char>* remove);
   /// Adds the particles inserted since the last step to the lists in place, when they can be.
   void absorb_insertions();
-  /// First half kick and drift in one pass; returns the largest displacement since the last
-  /// neighbor build (+inf when the store changed since).
+  /// First half kick and drift in one pass; returns the largest speed it drifted with.
   double kick_and_drift();
   HalfKick half_kick() const;
   /// Contact forces, their reduction and (with `kick`) the second half kick.
@@ -130,6 +134,9 @@ class Simulation {
   std::vector<Sink> sinks_;
   std::vector<char> remove_;  // the sinks' flags, scratch
   double drift_m_ = 0.0;      // largest displacement since the last build, after this step
+  // Σ over the steps since the last build of dt × the largest speed: no particle has moved
+  // farther (the exact displacement is only taken when this could cross a threshold).
+  double drift_bound_m_ = 0.0;
   StageTimes stage_times_;
   struct ForceKernel;
   std::unique_ptr<ForceKernel> kernel_;
