@@ -329,6 +329,8 @@ void force_loop(ForceLoopInput& in, ForceScratch& s) {
     const double* Rad = p.radius.data();
     const Index* Partner = partner.data();
     const Index* Off = off.data();
+    const Index* WallOff = in.walls.candidate_offsets().data();
+    const std::size_t wall_rows = in.walls.candidate_offsets().size();
     Vec3* Hist = history.data();
     ContactBatch& b = s.batch[t];
     const ContactInputs c_in{as_doubles(p.x), as_doubles(p.v), as_doubles(p.omega), Rad,
@@ -342,7 +344,8 @@ void force_loop(ForceLoopInput& in, ForceScratch& s) {
       add_batch<Tangential, Rolling>(b, m, F, T, R, Hist);
       if (walls)
         for (std::size_t row = chunk_begin; row < i; ++row)
-          wall_contacts<Normal, Tangential, Rolling>(in, row, touch, F, T, R);
+          if (row + 1 < wall_rows && WallOff[row] != WallOff[row + 1])  // else no call at all
+            wall_contacts<Normal, Tangential, Rolling>(in, row, touch, F, T, R);
     }
     // Reduction of the per-thread blocks in thread order (deterministic for fixed threads),
     // then the second half kick of the particle, once every block is complete.

@@ -54,11 +54,6 @@ double distance_to_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const V
   return (p - closest_point_on_triangle(p, a, b, c).point).norm();
 }
 
-SurfacePoint closest_on_plane(const PlaneWall& w, const Vec3& x) {
-  const double gap = w.normal.dot(x - w.point);
-  return {x - gap * w.normal, w.normal, gap};
-}
-
 SurfacePoint closest_on_cylinder(const CylinderWall& w, const Vec3& x) {
   const Vec3 rel = x - w.axis_point;
   const double s = w.axis.dot(rel);

@@ -31,7 +31,11 @@ struct SurfacePoint {
   double gap;
 };
 
-SurfacePoint closest_on_plane(const PlaneWall& w, const Vec3& x);
+/// Inline: the trough's and the stock line's planes are tested for every particle each step.
+inline SurfacePoint closest_on_plane(const PlaneWall& w, const Vec3& x) {
+  const double gap = w.normal.dot(x - w.point);
+  return {x - gap * w.normal, w.normal, gap};
+}
 SurfacePoint closest_on_cylinder(const CylinderWall& w, const Vec3& x);
 SurfacePoint closest_on_cone(const ConeWall& w, const Vec3& x);
 

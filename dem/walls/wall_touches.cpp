@@ -173,7 +173,6 @@ int WallSet::touches(Index i, const ParticleStore& p, WallTouch* out, int max_ou
   const Vec3& x = p.x[i];
   const double r = p.radius[i];
   int count = 0;
-  thread_local Scratch scratch;
 
   const Index end = s.offsets[i + 1];
   for (Index k = s.offsets[i]; k < end;) {
@@ -186,15 +185,17 @@ int WallSet::touches(Index i, const ParticleStore& p, WallTouch* out, int max_ou
     };
     if (w.kind != WallKind::Mesh) {
       const SurfacePoint sp = primitive_point(w, x);
+      Vec3& history = s.candidates[k].history;
       if (sp.gap > -r && sp.gap < r)
-        emit(sp.normal, r - sp.gap, sp.point, &s.candidates[k].history);
-      else
-        s.candidates[k].history.setZero();
+        emit(sp.normal, r - sp.gap, sp.point, &history);
+      else if (!all_bits_zero(history))  // most candidates are apart and already zero
+        history.setZero();
       ++k;
       continue;
     }
     Index run_end = k;
     while (run_end < end && s.candidates[run_end].wall == wall) ++run_end;
+    thread_local Scratch scratch;  // here: a thread_local is checked on every use
     mesh_contacts(w, &s.candidates[k], run_end - k, x, r, scratch, emit);
     k = run_end;
   }
