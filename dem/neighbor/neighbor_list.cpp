@@ -82,6 +82,8 @@ void NeighborList::map_previous_rows(const ParticleStore& p,
 
 void NeighborList::carry_history() {
   history_.assign(partner_.size(), Vec3::Zero());
+  held_.assign(partner_.size(), 0);
+  held_stale_ = false;
   if (old_partner_.empty()) return;
   const auto n = static_cast<std::int64_t>(rows());
   // Entry of the old row `row` whose partner is `partner`, or null.
@@ -104,6 +106,7 @@ void NeighborList::carry_history() {
       } else if (const Vec3* h_ji = old_entry(oj, oi)) {
         history_[e] = -*h_ji;
       }
+      held_[e] = !all_bits_zero(history_[e]);
     }
   }
 }
@@ -283,11 +286,23 @@ void NeighborList::append(const ParticleStore& p, double drift_m) {
     offsets_.push_back(offsets_.back() + static_cast<Index>(partner_.size() - before));
   }
   history_.resize(partner_.size(), Vec3::Zero());
+  if (!held_stale_) held_.resize(partner_.size(), 0);
   x_at_build_.insert(x_at_build_.end(), p.x.begin() + first, p.x.end());
   id_at_build_.insert(id_at_build_.end(), p.id.begin() + first, p.id.end());
   r_max_ = std::max(r_max_, r_max_new);
   generation_at_build_ = p.generation();
   ++appends_;
+}
+
+NeighborList::ContactHistory NeighborList::contact_history() {
+  if (held_stale_ || held_.size() != history_.size()) {
+    const auto n = static_cast<std::int64_t>(history_.size());
+    held_.resize(history_.size());
+#pragma omp parallel for schedule(static) if (n >= 65536)
+    for (std::int64_t e = 0; e < n; ++e) held_[e] = !all_bits_zero(history_[e]);
+    held_stale_ = false;
+  }
+  return {history_.data(), held_.data()};
 }
 
 bool NeighborList::needs_rebuild(const ParticleStore& p) const {
@@ -308,7 +323,7 @@ double NeighborList::max_displacement(const ParticleStore& p) const {
 
 std::size_t NeighborList::bytes() const {
   const auto held = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
-  std::size_t total = held(offsets_) + held(partner_) + held(history_) + held(x_at_build_) +
+  std::size_t total = held(offsets_) + held(partner_) + held(history_) + held(held_) + held(x_at_build_) +
                       held(id_at_build_) + cells_.bytes() +
                       held(previous_row_) + held(old_offsets_) + held(old_partner_) +
                       held(old_history_) + held(thread_partner_);

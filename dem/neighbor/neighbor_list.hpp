@@ -108,8 +108,24 @@ class NeighborList {
   const std::vector<Index>& offsets() const { return offsets_; }
   const std::vector<Index>& partner() const { return partner_; }
   /// Tangential displacement of the contact, oriented as seen by the owner (eq. (5) history).
-  std::vector<Vec3>& history() { return history_; }
+  /// Writing through this accessor is always allowed; the flags of contact_history() are
+  /// then taken afresh from the values.
+  std::vector<Vec3>& history() {
+    held_stale_ = true;
+    return history_;
+  }
   const std::vector<Vec3>& history() const { return history_; }
+
+  /// The contact loop's access: the histories, and per listed pair a flag that is 0 only if
+  /// its history is zero. The loop keeps the flag (set for a pair in contact, cleared with
+  /// the history when it parts), so that a pair apart is recognised from one byte instead of
+  /// its 24-byte history: most listed pairs are apart, and reading all their histories every
+  /// step was the contact loop's largest memory stream.
+  struct ContactHistory {
+    Vec3* history;
+    std::uint8_t* held;
+  };
+  ContactHistory contact_history();
 
   /// Bytes held by the list and its history (for the benchmark's bytes/particle).
   std::size_t bytes() const;
@@ -122,6 +138,8 @@ class NeighborList {
   std::vector<Index> offsets_;
   std::vector<Index> partner_;
   std::vector<Vec3> history_;
+  std::vector<std::uint8_t> held_;  // see contact_history()
+  bool held_stale_ = false;
   std::vector<Vec3> x_at_build_;
   std::uint64_t generation_at_build_ = ~std::uint64_t(0);
   std::size_t builds_ = 0;

@@ -200,8 +200,9 @@ void evaluate_contacts(const ContactInputs& in, ContactBatch& b, std::size_t m) 
 /// the last one taken (at least one row: a row longer than the batch grows it).
 template <class Tangential>
 std::size_t collect_contacts(const Vec3* X, const double* Rad, const Index* Off,
-                             const Index* Partner, Vec3* Hist, std::size_t first, std::size_t end,
-                             ContactBatch& b, std::size_t& m) {
+                             const Index* Partner, Vec3* Hist, std::uint8_t* Held,
+                             std::size_t first, std::size_t end, ContactBatch& b,
+                             std::size_t& m) {
   std::size_t i = first;
   for (; i < end; ++i) {
     const Index listed = Off[i + 1] - Off[i];
@@ -216,10 +217,12 @@ std::size_t collect_contacts(const Vec3* X, const double* Rad, const Index* Off,
       const Index j = Partner[e];
       const double sum_r = ri + Rad[j];
       const bool touching = (xi - X[j]).squaredNorm() < sum_r * sum_r;
-      // The contact ended (or never began): clear its history, writing only if it holds one
-      // (most listed pairs are apart and already zero).
-      if constexpr (Tangential::has_history)
-        if (!touching && !all_bits_zero(Hist[e])) Hist[e].setZero();
+      // The contact ended (or never began): clear its history if it may hold one; the flag
+      // spares reading the histories of the pairs apart (most of them, see contact_history).
+      if constexpr (Tangential::has_history) {
+        if (!touching && Held[e]) Hist[e].setZero();
+        Held[e] = touching;
+      }
       // Every pair is written, and the count advances over those in contact only.
       bi[m] = static_cast<Index>(i);
       bj[m] = j;
@@ -288,7 +291,7 @@ void force_loop(ForceLoopInput& in, ForceScratch& s) {
   }
   const auto& off = in.neighbors.offsets();
   const auto& partner = in.neighbors.partner();
-  auto& history = in.neighbors.history();
+  const NeighborList::ContactHistory history = in.neighbors.contact_history();
   const double dt = in.dt;
   const bool walls = in.walls.size() > 0;
   const HalfKick* kick = in.kick;
@@ -331,15 +334,16 @@ void force_loop(ForceLoopInput& in, ForceScratch& s) {
     const Index* Off = off.data();
     const Index* WallOff = in.walls.candidate_offsets().data();
     const std::size_t wall_rows = in.walls.candidate_offsets().size();
-    Vec3* Hist = history.data();
+    Vec3* Hist = history.history;
+    std::uint8_t* Held = history.held;
     ContactBatch& b = s.batch[t];
     const ContactInputs c_in{as_doubles(p.x), as_doubles(p.v), as_doubles(p.omega), Rad,
                              p.mass.data(), p.alpha.data(), p.material.data(), &in.pairs,
-                             as_doubles(history), dt};
+                             Hist ? Hist->data() : nullptr, dt};
     for (std::size_t i = row_begin; i < row_end;) {
       const std::size_t chunk_begin = i;
       std::size_t m = 0;
-      i = collect_contacts<Tangential>(X, Rad, Off, Partner, Hist, i, row_end, b, m);
+      i = collect_contacts<Tangential>(X, Rad, Off, Partner, Hist, Held, i, row_end, b, m);
       evaluate_contacts<Normal, Tangential, Rolling>(c_in, b, m);
       add_batch<Tangential, Rolling>(b, m, F, T, R, Hist);
       if (walls)
