@@ -16,7 +16,8 @@ std::size_t ForceScratch::bytes() const {
   for (const auto& v : torque) b += v.capacity() * sizeof(Vec3);
   for (const auto& v : rolling) b += v.capacity() * sizeof(double);
   for (const auto& c : batch) b += c.bytes();
-  return b + row_cost.capacity() * sizeof(double) + split.capacity() * sizeof(std::size_t);
+  return b + row_cost.capacity() * sizeof(double) + split.capacity() * sizeof(std::size_t) +
+         owner.capacity() * sizeof(Index);
 }
 
 namespace {
@@ -56,6 +57,16 @@ void estimate_row_costs(const NeighborList& list, const WallSet& walls, const Pa
   }
 }
 
+/// The owner row of each listed pair of rows [0, n).
+void list_owners(const NeighborList& list, std::size_t n, std::vector<Index>& owner) {
+  const auto& off = list.offsets();
+  owner.resize(list.pairs());
+  const auto rows = static_cast<std::int64_t>(n);
+#pragma omp parallel for schedule(static) if (rows >= 4096)
+  for (std::int64_t i = 0; i < rows; ++i)
+    for (Index e = off[i]; e < off[i + 1]; ++e) owner[e] = static_cast<Index>(i);
+}
+
 /// Splits the rows into `threads` contiguous blocks of about equal work (see ForceScratch).
 void balance_rows(const NeighborList& list, const WallSet& walls, const ParticleStore& p,
                   std::size_t n, int threads, ForceScratch& s) {
@@ -66,6 +77,7 @@ void balance_rows(const NeighborList& list, const WallSet& walls, const Particle
   s.split_rows = n;
   s.split_builds = list.builds();
   s.split_appends = list.appends();
+  list_owners(list, n, s.owner);
   if (threads == 1) {
     s.split = {0, n};
     s.row_cost.clear();
@@ -233,6 +245,33 @@ std::size_t collect_contacts(const Vec3* X, const double* Rad, const Index* Off,
   return i;
 }
 
+/// The distance test over the listed pairs [first, last) (at most a batch), run as one flat
+/// loop: the pairs in contact are appended to the batch (m counts them), branch-free; a pair
+/// apart has its history cleared if it may hold one (the flag spares reading the histories
+/// of the pairs apart, most of them: see NeighborList::contact_history).
+template <class Tangential>
+void collect_pairs(const Vec3* X, const double* Rad, const Index* Owner, const Index* Partner,
+                   Vec3* Hist, std::uint8_t* Held, Index first, Index last, ContactBatch& b,
+                   std::size_t& m) {
+  b.reserve(ContactBatch::kSize);
+  Index* bi = b.i.data();
+  Index* bj = b.j.data();
+  Index* be = b.e.data();
+  for (Index e = first; e < last; ++e) {
+    const Index i = Owner[e], j = Partner[e];
+    const double sum_r = Rad[i] + Rad[j];
+    const bool touching = (X[i] - X[j]).squaredNorm() < sum_r * sum_r;
+    if constexpr (Tangential::has_history) {
+      if (!touching && Held[e]) Hist[e].setZero();
+      Held[e] = touching;
+    }
+    bi[m] = i;
+    bj[m] = j;
+    be[m] = e;
+    m += touching;
+  }
+}
+
 /// Adds the batch's results to the thread's accumulators, in batch order, and stores the
 /// updated histories.
 template <class Tangential, class Rolling>
@@ -340,16 +379,38 @@ void force_loop(ForceLoopInput& in, ForceScratch& s) {
     const ContactInputs c_in{as_doubles(p.x), as_doubles(p.v), as_doubles(p.omega), Rad,
                              p.mass.data(), p.alpha.data(), p.material.data(), &in.pairs,
                              Hist ? Hist->data() : nullptr, dt};
-    for (std::size_t i = row_begin; i < row_end;) {
-      const std::size_t chunk_begin = i;
-      std::size_t m = 0;
-      i = collect_contacts<Tangential>(X, Rad, Off, Partner, Hist, Held, i, row_end, b, m);
-      evaluate_contacts<Normal, Tangential, Rolling>(c_in, b, m);
-      add_batch<Tangential, Rolling>(b, m, F, T, R, Hist);
+    const auto walls_of = [&](std::size_t first, std::size_t last) {
       if (walls)
-        for (std::size_t row = chunk_begin; row < i; ++row)
+        for (std::size_t row = first; row < last; ++row)
           if (row + 1 < wall_rows && WallOff[row] != WallOff[row + 1])  // else no call at all
             wall_contacts<Normal, Tangential, Rolling>(in, row, touch, F, T, R);
+    };
+    if (list_current) {
+      // The block's pairs a batch at a time; after each, the walls of the rows it completed.
+      const Index* Owner = s.owner.data();
+      const Index e_end = Off[row_end];
+      std::size_t walls_done = row_begin;
+      for (Index e = Off[row_begin]; e < e_end;) {
+        const Index e_next = std::min<Index>(e_end, e + Index(ContactBatch::kSize));
+        std::size_t m = 0;
+        collect_pairs<Tangential>(X, Rad, Owner, Partner, Hist, Held, e, e_next, b, m);
+        evaluate_contacts<Normal, Tangential, Rolling>(c_in, b, m);
+        add_batch<Tangential, Rolling>(b, m, F, T, R, Hist);
+        const std::size_t rows_done = e_next < e_end ? Owner[e_next] : row_end;
+        walls_of(walls_done, rows_done);
+        walls_done = rows_done;
+        e = e_next;
+      }
+      walls_of(walls_done, row_end);
+    } else {
+      for (std::size_t i = row_begin; i < row_end;) {
+        const std::size_t chunk_begin = i;
+        std::size_t m = 0;
+        i = collect_contacts<Tangential>(X, Rad, Off, Partner, Hist, Held, i, row_end, b, m);
+        evaluate_contacts<Normal, Tangential, Rolling>(c_in, b, m);
+        add_batch<Tangential, Rolling>(b, m, F, T, R, Hist);
+        walls_of(chunk_begin, i);
+      }
     }
     // Reduction of the per-thread blocks in thread order (deterministic for fixed threads),
     // then the second half kick of the particle, once every block is complete.

@@ -50,6 +50,9 @@ struct ForceScratch {
   std::vector<double> row_cost;  // estimated work per row
   std::vector<ContactBatch> batch;  // one per thread
   std::size_t split_builds = 0, split_appends = 0, split_rows = 0;
+  // The owner row of every listed pair, taken with the split: the contact loop runs over the
+  // pairs as one flat array (a loop per row of a few pairs paid a mispredicted exit per row).
+  std::vector<Index> owner;
   std::size_t bytes() const;
 };
 
