@@ -4,6 +4,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <limits>
 
 #include "dem/contact/contact_settings.hpp"
 #include "dem/core/work_split.hpp"
@@ -67,6 +68,27 @@ void list_owners(const NeighborList& list, std::size_t n, std::vector<Index>& ow
     for (Index e = off[i]; e < off[i + 1]; ++e) owner[e] = static_cast<Index>(i);
 }
 
+/// Per thread, the partners of its rows' pairs that lie outside its rows: [cross_lo, cross_hi).
+void cross_ranges(const NeighborList& list, int threads, ForceScratch& s) {
+  const auto& off = list.offsets();
+  const auto& partner = list.partner();
+  s.cross_lo.assign(threads, 0);
+  s.cross_hi.assign(threads, 0);
+#pragma omp parallel for schedule(static) num_threads(threads)
+  for (int t = 0; t < threads; ++t) {
+    const std::size_t own_lo = s.split[t], own_hi = s.split[t + 1];
+    std::size_t lo = std::numeric_limits<std::size_t>::max(), hi = 0;
+    for (Index e = off[own_lo]; e < off[own_hi]; ++e) {
+      const std::size_t j = partner[e];
+      if (j >= own_lo && j < own_hi) continue;
+      lo = std::min(lo, j);
+      hi = std::max(hi, j + 1);
+    }
+    s.cross_lo[t] = hi > 0 ? lo : 0;
+    s.cross_hi[t] = hi;
+  }
+}
+
 /// Splits the rows into `threads` contiguous blocks of about equal work (see ForceScratch).
 void balance_rows(const NeighborList& list, const WallSet& walls, const ParticleStore& p,
                   std::size_t n, int threads, ForceScratch& s) {
@@ -87,6 +109,7 @@ void balance_rows(const NeighborList& list, const WallSet& walls, const Particle
   const std::size_t first = same_build && s.row_cost.size() <= n ? s.row_cost.size() : 0;
   estimate_row_costs(list, walls, p, first, n, s.row_cost);
   split_by_cost(n, threads, [&](std::size_t i) { return s.row_cost[i]; }, s.split);
+  cross_ranges(list, threads, s);
 }
 
 /// The Vec3 array as plain doubles, three per entry (no padding): an index 3 i + d is what a
@@ -272,20 +295,32 @@ void collect_pairs(const Vec3* X, const double* Rad, const Index* Owner, const I
   }
 }
 
+/// Where a thread adds forces, torques and rolling magnitudes: the store for its own rows
+/// [lo, hi), its block for the particles beyond them (ForceScratch::cross_lo/hi).
+struct Accumulators {
+  Vec3* F;
+  Vec3* T;
+  double* R;
+  std::size_t lo, hi;
+  bool holds(std::size_t k) const { return k - lo < hi - lo; }  // lo <= k < hi
+};
+
 /// Adds the batch's results to the thread's accumulators, in batch order, and stores the
 /// updated histories.
 template <class Tangential, class Rolling>
-void add_batch(const ContactBatch& b, std::size_t m, Vec3* F, Vec3* T, double* R, Vec3* Hist) {
+void add_batch(const ContactBatch& b, std::size_t m, const Accumulators& own,
+               const Accumulators& other, Vec3* Hist) {
   for (std::size_t c = 0; c < m; ++c) {
-    const Index i = b.i[c], j = b.j[c];
+    const Index i = b.i[c], j = b.j[c];  // i is always one of the thread's own rows
+    const Accumulators& to_j = own.holds(j) ? own : other;
     const Vec3 Fij(b.fx[c], b.fy[c], b.fz[c]);
-    F[i] += Fij;
-    F[j] -= Fij;
-    T[i] += Vec3(b.tix[c], b.tiy[c], b.tiz[c]);
-    T[j] += Vec3(b.tjx[c], b.tjy[c], b.tjz[c]);
+    own.F[i] += Fij;
+    to_j.F[j] -= Fij;
+    own.T[i] += Vec3(b.tix[c], b.tiy[c], b.tiz[c]);
+    to_j.T[j] += Vec3(b.tjx[c], b.tjy[c], b.tjz[c]);
     if constexpr (Rolling::enabled) {
-      R[i] += b.rolling_i[c];
-      R[j] += b.rolling_j[c];
+      own.R[i] += b.rolling_i[c];
+      to_j.R[j] += b.rolling_j[c];
     }
     if constexpr (Tangential::has_history) Hist[b.e[c]] = Vec3(b.hx[c], b.hy[c], b.hz[c]);
   }
@@ -323,7 +358,7 @@ void force_loop(ForceLoopInput& in, ForceScratch& s) {
   s.torque.resize(threads);
   s.rolling.resize(threads);
   s.batch.resize(threads);
-  for (int u = 1; u < threads; ++u) {
+  for (int u = 0; u < threads && threads > 1; ++u) {
     s.force[u].resize(n);
     s.torque[u].resize(n);
     if constexpr (Rolling::enabled) s.rolling[u].resize(n);
@@ -336,26 +371,37 @@ void force_loop(ForceLoopInput& in, ForceScratch& s) {
   const HalfKick* kick = in.kick;
   const bool list_current = in.neighbors.rows() == n;
   if (list_current) balance_rows(in.neighbors, in.walls, p, n, threads, s);
+  if (!list_current || threads == 1) {  // no ranges known: a block may receive any particle
+    s.cross_lo.assign(threads, 0);
+    s.cross_hi.assign(threads, threads > 1 ? n : 0);
+  }
 
 #pragma omp parallel num_threads(threads)
   {
     const int t = omp_get_thread_num();
-    Vec3* F = t == 0 ? p.force.data() : s.force[t].data();
-    Vec3* T = t == 0 ? p.torque.data() : s.torque[t].data();
-    double* R = t == 0 ? p.rolling_torque.data() : s.rolling[t].data();
-    // Every thread zeroes a slice of every accumulator (the store's and the per-thread
-    // blocks), so no thread waits while another clears a whole block.
+    const std::size_t row_begin = list_current ? s.split[t] : n * t / threads;
+    const std::size_t row_end = list_current ? s.split[t + 1] : n * (t + 1) / threads;
+    const std::size_t cross_lo = s.cross_lo[t], cross_hi = s.cross_hi[t];
+    const Accumulators own{p.force.data(), p.torque.data(), p.rolling_torque.data(), row_begin,
+                           row_end};
+    const Accumulators other =
+        threads > 1 ? Accumulators{s.force[t].data(), s.torque[t].data(),
+                                   Rolling::enabled ? s.rolling[t].data() : nullptr, 0, 0}
+                    : own;
+    // The store is cleared by all threads a slice each; a thread's block only over the range
+    // its pairs reach beyond its rows.
 #pragma omp for schedule(static)
     for (std::size_t i = 0; i < n; ++i) {
       p.force[i].setZero();
       p.torque[i].setZero();
       p.rolling_torque[i] = 0.0;
-      for (int u = 1; u < threads; ++u) {
-        s.force[u][i].setZero();
-        s.torque[u][i].setZero();
-        if constexpr (Rolling::enabled) s.rolling[u][i] = 0.0;
-      }
     }
+    if (threads > 1)
+      for (std::size_t i = cross_lo; i < cross_hi; ++i) {
+        other.F[i].setZero();
+        other.T[i].setZero();
+        if constexpr (Rolling::enabled) other.R[i] = 0.0;
+      }
     // The thread's block of rows of equal work, in chunks: the chunk's pairs in contact are
     // gathered into a batch (the distance test for every listed pair, branch-free), the batch
     // is evaluated in one loop the compiler vectorises (the contact law across contacts, see
@@ -363,8 +409,6 @@ void force_loop(ForceLoopInput& in, ForceScratch& s) {
     // chunk's walls (which touch only their row's particle). Each thread writes only its own
     // accumulators; the order of the sums depends on the rows alone (deterministic).
     WallTouch touch[kMaxWallTouches];
-    const std::size_t row_begin = list_current ? s.split[t] : n * t / threads;
-    const std::size_t row_end = list_current ? s.split[t + 1] : n * (t + 1) / threads;
     // Raw pointers: the stores into F, T, R and the history would otherwise make the
     // compiler reload every array's data pointer for each pair.
     const Vec3* X = p.x.data();
@@ -383,7 +427,7 @@ void force_loop(ForceLoopInput& in, ForceScratch& s) {
       if (walls)
         for (std::size_t row = first; row < last; ++row)
           if (row + 1 < wall_rows && WallOff[row] != WallOff[row + 1])  // else no call at all
-            wall_contacts<Normal, Tangential, Rolling>(in, row, touch, F, T, R);
+            wall_contacts<Normal, Tangential, Rolling>(in, row, touch, own.F, own.T, own.R);
     };
     if (list_current) {
       // The block's pairs a batch at a time; after each, the walls of the rows it completed.
@@ -395,7 +439,7 @@ void force_loop(ForceLoopInput& in, ForceScratch& s) {
         std::size_t m = 0;
         collect_pairs<Tangential>(X, Rad, Owner, Partner, Hist, Held, e, e_next, b, m);
         evaluate_contacts<Normal, Tangential, Rolling>(c_in, b, m);
-        add_batch<Tangential, Rolling>(b, m, F, T, R, Hist);
+        add_batch<Tangential, Rolling>(b, m, own, other, Hist);
         const std::size_t rows_done = e_next < e_end ? Owner[e_next] : row_end;
         walls_of(walls_done, rows_done);
         walls_done = rows_done;
@@ -408,7 +452,7 @@ void force_loop(ForceLoopInput& in, ForceScratch& s) {
         std::size_t m = 0;
         i = collect_contacts<Tangential>(X, Rad, Off, Partner, Hist, Held, i, row_end, b, m);
         evaluate_contacts<Normal, Tangential, Rolling>(c_in, b, m);
-        add_batch<Tangential, Rolling>(b, m, F, T, R, Hist);
+        add_batch<Tangential, Rolling>(b, m, own, other, Hist);
         walls_of(chunk_begin, i);
       }
     }
@@ -418,7 +462,8 @@ void force_loop(ForceLoopInput& in, ForceScratch& s) {
     if (threads > 1 || kick) {
 #pragma omp for schedule(static)
       for (std::size_t i = 0; i < n; ++i) {
-        for (int u = 1; u < threads; ++u) {
+        for (int u = 0; u < threads && threads > 1; ++u) {
+          if (i < s.cross_lo[u] || i >= s.cross_hi[u]) continue;
           p.force[i] += s.force[u][i];
           p.torque[i] += s.torque[u][i];
           if constexpr (Rolling::enabled) p.rolling_torque[i] += s.rolling[u][i];

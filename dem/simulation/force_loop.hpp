@@ -13,8 +13,9 @@
 
 namespace burden::dem {
 
-/// Per-thread accumulators: thread 0 writes straight into the store; thread t > 0 into its own
-/// block, summed in thread order afterwards (no atomics). With T threads the sum of a
+/// Per-thread accumulators: a thread writes straight into the store for the particles of its
+/// own rows, and into its own block for the others its pairs reach; the blocks are summed in
+/// thread order afterwards (no atomics). With T threads the sum of a
 /// particle's contact forces is grouped differently than with 1 thread, so trajectories agree
 /// to round-off (not bitwise) across thread counts; for a fixed thread count they are
 /// reproducible run to run (static schedule).
@@ -53,6 +54,10 @@ struct ForceScratch {
   // The owner row of every listed pair, taken with the split: the contact loop runs over the
   // pairs as one flat array (a loop per row of a few pairs paid a mispredicted exit per row).
   std::vector<Index> owner;
+  // Per thread, the range of particles outside its own rows that its pairs reach: only those
+  // go to its block (force, torque, rolling) — its own rows are written in the store directly
+  // — so only that range of the block is cleared and summed each step.
+  std::vector<std::size_t> cross_lo, cross_hi;
   std::size_t bytes() const;
 };
 
