@@ -1,11 +1,12 @@
 #pragma once
-// Particles binned on a uniform grid of cubic cells, stored as rows along x: a dense array over
-// the (y, z) rows of the particles' bounding box, and in each row only its occupied cells
-// (sorted by x). The memory therefore follows the particle count and the box's cross-section,
-// not its volume: a charging case's stream — a feeder pipe, a chute and a jet spread over a
-// furnace top of several cubic metres — keeps cells of the smallest interaction range instead
-// of the ~3-4× coarser ones a dense array of cells capped at a few cells per particle had to
-// take (which made each particle examine about four times more candidates).
+// Particles binned on a uniform grid of box cells (one edge along x, another across), stored
+// as rows along x: a dense array over the (y, z) rows of the particles' bounding box, and in
+// each row its occupied cells (sorted by x; a row dense enough also holds the empty cells
+// between them, so that a search indexes it). The memory therefore follows the particle count
+// and the box's cross-section, not its volume: a charging case's stream — a feeder pipe, a
+// chute and a jet spread over a furnace top of several cubic metres — keeps cells as fine as
+// the search wants (NeighborList chooses the edges) instead of the ~3-4× coarser ones a dense
+// array of cells capped at a few cells per particle had to take.
 //
 // Order: the binned particles sorted by (row, x cell) — an LSD radix sort, stable, so a cell
 // keeps its particles in store order and nothing depends on the thread count. The cells of a

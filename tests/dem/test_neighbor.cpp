@@ -295,8 +295,10 @@ TEST(Neighbor, StrayParticlesFarAwayAreHandled) {
 }
 
 // A charging case's particles: a dense stream in a small part of a furnace-sized box (a chute
-// and a jet over several cubic metres). The cells must follow the smallest interaction range,
-// not the box (a dense array of cells capped at 8 per particle had 40 mm cells here), so a particle examines as few candidates as in a dense box of its own.
+// and a jet over several cubic metres). The cells must follow the particles (the smallest
+// interaction range along x, their density across), not the box (a dense array of cells capped
+// at 8 per particle had 40 mm cells here), so a particle examines as few candidates as in a
+// dense box of its own.
 TEST(Neighbor, DenseStreamInALargeSparseBoxKeepsFineCells) {
   std::mt19937_64 rng(9);
   ParticleStore dense = table1_store(4000, 0.25, rng);
