@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <limits>
+#include <stdexcept>
 
 #include "dem/contact/contact_settings.hpp"
 #include "dem/core/work_split.hpp"
@@ -229,45 +230,6 @@ void evaluate_contacts(const ContactInputs& in, ContactBatch& b, std::size_t m) 
   }
 }
 
-/// The distance test over the listed pairs of rows first, first + 1, ... (up to `end`, and
-/// while the batch has room for a whole row): the pairs in contact are appended to the batch
-/// (m counts them), branch-free; a pair apart has its history cleared. Returns the row after
-/// the last one taken (at least one row: a row longer than the batch grows it).
-template <class Tangential>
-std::size_t collect_contacts(const Vec3* X, const double* Rad, const Index* Off,
-                             const Index* Partner, Vec3* Hist, std::uint8_t* Held,
-                             std::size_t first, std::size_t end, ContactBatch& b,
-                             std::size_t& m) {
-  std::size_t i = first;
-  for (; i < end; ++i) {
-    const Index listed = Off[i + 1] - Off[i];
-    if (m + listed > ContactBatch::kSize && i > first) break;
-    b.reserve(m + listed);
-    Index* bi = b.i.data();
-    Index* bj = b.j.data();
-    Index* be = b.e.data();
-    const Vec3 xi = X[i];
-    const double ri = Rad[i];
-    for (Index e = Off[i]; e < Off[i + 1]; ++e) {
-      const Index j = Partner[e];
-      const double sum_r = ri + Rad[j];
-      const bool touching = (xi - X[j]).squaredNorm() < sum_r * sum_r;
-      // The contact ended (or never began): clear its history if it may hold one; the flag
-      // spares reading the histories of the pairs apart (most of them, see contact_history).
-      if constexpr (Tangential::has_history) {
-        if (!touching && Held[e]) Hist[e].setZero();
-        Held[e] = touching;
-      }
-      // Every pair is written, and the count advances over those in contact only.
-      bi[m] = static_cast<Index>(i);
-      bj[m] = j;
-      be[m] = e;
-      m += touching;
-    }
-  }
-  return i;
-}
-
 /// The distance test over the listed pairs [first, last) (at most a batch), run as one flat
 /// loop: the pairs in contact are appended to the batch (m counts them), branch-free; a pair
 /// apart has its history cleared if it may hold one (the flag spares reading the histories
@@ -369,18 +331,20 @@ void force_loop(ForceLoopInput& in, ForceScratch& s) {
   const double dt = in.dt;
   const bool walls = in.walls.size() > 0;
   const HalfKick* kick = in.kick;
-  const bool list_current = in.neighbors.rows() == n;
-  if (list_current) balance_rows(in.neighbors, in.walls, p, n, threads, s);
-  if (!list_current || threads == 1) {  // no ranges known: a block may receive any particle
-    s.cross_lo.assign(threads, 0);
-    s.cross_hi.assign(threads, threads > 1 ? n : 0);
+  // The step rebuilds or extends the list before its forces (Simulation::step): a list with
+  // other rows than the store is a caller's error, not a case to compute around.
+  if (in.neighbors.rows() != n)
+    throw std::logic_error("force loop: the neighbor list does not match the store");
+  balance_rows(in.neighbors, in.walls, p, n, threads, s);
+  if (threads == 1) {  // one thread: everything goes to the store
+    s.cross_lo.assign(1, 0);
+    s.cross_hi.assign(1, 0);
   }
 
 #pragma omp parallel num_threads(threads)
   {
     const int t = omp_get_thread_num();
-    const std::size_t row_begin = list_current ? s.split[t] : n * t / threads;
-    const std::size_t row_end = list_current ? s.split[t + 1] : n * (t + 1) / threads;
+    const std::size_t row_begin = s.split[t], row_end = s.split[t + 1];
     const std::size_t cross_lo = s.cross_lo[t], cross_hi = s.cross_hi[t];
     const Accumulators own{p.force.data(), p.torque.data(), p.rolling_torque.data(), row_begin,
                            row_end};
@@ -429,33 +393,22 @@ void force_loop(ForceLoopInput& in, ForceScratch& s) {
           if (row + 1 < wall_rows && WallOff[row] != WallOff[row + 1])  // else no call at all
             wall_contacts<Normal, Tangential, Rolling>(in, row, touch, own.F, own.T, own.R);
     };
-    if (list_current) {
-      // The block's pairs a batch at a time; after each, the walls of the rows it completed.
-      const Index* Owner = s.owner.data();
-      const Index e_end = Off[row_end];
-      std::size_t walls_done = row_begin;
-      for (Index e = Off[row_begin]; e < e_end;) {
-        const Index e_next = std::min<Index>(e_end, e + Index(ContactBatch::kSize));
-        std::size_t m = 0;
-        collect_pairs<Tangential>(X, Rad, Owner, Partner, Hist, Held, e, e_next, b, m);
-        evaluate_contacts<Normal, Tangential, Rolling>(c_in, b, m);
-        add_batch<Tangential, Rolling>(b, m, own, other, Hist);
-        const std::size_t rows_done = e_next < e_end ? Owner[e_next] : row_end;
-        walls_of(walls_done, rows_done);
-        walls_done = rows_done;
-        e = e_next;
-      }
-      walls_of(walls_done, row_end);
-    } else {
-      for (std::size_t i = row_begin; i < row_end;) {
-        const std::size_t chunk_begin = i;
-        std::size_t m = 0;
-        i = collect_contacts<Tangential>(X, Rad, Off, Partner, Hist, Held, i, row_end, b, m);
-        evaluate_contacts<Normal, Tangential, Rolling>(c_in, b, m);
-        add_batch<Tangential, Rolling>(b, m, own, other, Hist);
-        walls_of(chunk_begin, i);
-      }
+    // The block's pairs a batch at a time; after each, the walls of the rows it completed.
+    const Index* Owner = s.owner.data();
+    const Index e_end = Off[row_end];
+    std::size_t walls_done = row_begin;
+    for (Index e = Off[row_begin]; e < e_end;) {
+      const Index e_next = std::min<Index>(e_end, e + Index(ContactBatch::kSize));
+      std::size_t m = 0;
+      collect_pairs<Tangential>(X, Rad, Owner, Partner, Hist, Held, e, e_next, b, m);
+      evaluate_contacts<Normal, Tangential, Rolling>(c_in, b, m);
+      add_batch<Tangential, Rolling>(b, m, own, other, Hist);
+      const std::size_t rows_done = e_next < e_end ? Owner[e_next] : row_end;
+      walls_of(walls_done, rows_done);
+      walls_done = rows_done;
+      e = e_next;
     }
+    walls_of(walls_done, row_end);
     // Reduction of the per-thread blocks in thread order (deterministic for fixed threads),
     // then the second half kick of the particle, once every block is complete.
 #pragma omp barrier

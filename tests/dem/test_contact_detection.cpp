@@ -24,16 +24,8 @@ Simulation cloud(int threads) {
   s.gravity = Vec3::Zero();
   s.min_radius_m = 0.0025;
   s.max_radius_m = 0.01;
-  MaterialTable materials = make_materials(s);
-  SimulationSettings set;
-  set.gravity_m_per_s2 = s.gravity;
-  set.min_radius_m = s.min_radius_m;
-  set.max_radius_m = s.max_radius_m;
-  set.min_density_kg_per_m3 = s.density;
-  set.threads = s.threads;
-  set.contact.normal_stiffness_N_per_m = s.k_n;
-  set.skin_m = 0.004;  // the rig's
-  Simulation sim(std::move(materials), set);
+  s.skin_m = 0.004;  // the rig's
+  Simulation sim = make_simulation(s);
   std::mt19937_64 rng(21);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   // 1000 particles on a jittered 22 mm lattice (no overlap at the start: an overlap would

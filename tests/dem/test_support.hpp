@@ -19,6 +19,7 @@ struct TestSetup {
   double physical_youngs_modulus_Pa = 0.0;  // with youngs_modulus_reduced only
   Vec3 gravity = Vec3(0, 0, -9.81);
   int threads = 1;
+  double skin_m = 0.0;  // 0: the simulation's default
 };
 
 /// The sinter (index 0) and steel wall (index 1) materials of a set-up.
@@ -57,6 +58,7 @@ inline Simulation make_simulation(const TestSetup& s) {
   set.contact.tangential = s.tangential;
   set.contact.rolling = s.rolling;
   set.contact.normal_stiffness_N_per_m = s.k_n;
+  set.skin_m = s.skin_m;
   return Simulation(std::move(m), set);
 }
 
