@@ -19,6 +19,7 @@
 #include "dem/app/run_folder.hpp"
 #include "dem/app/run_limits.hpp"
 #include "dem/app/version.hpp"
+#include "dem/app/wait_policy.hpp"
 #include "dem/core/types.hpp"
 #include "dem/io/atomic_file.hpp"
 
@@ -58,6 +59,7 @@ int run_guarded(const std::function<int()>& command) {
 
 int main(int argc, char** argv) {
   using namespace burden::app;
+  choose_omp_wait_policy(argv);  // may execute the program again (see wait_policy.hpp)
   install_terminate_handler();
   // Logs and progress go to stderr; stdout carries only what a command prints as its result.
   auto logger = spdlog::stderr_color_mt("burden");

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdlib>
 #include <filesystem>
 #include <new>
 
@@ -98,6 +99,12 @@ void fill_summary(RunSummary& s, AssembledCase& a, const Progress& progress,
         a.sim->stage_times().seconds(static_cast<dem::Stage>(k));
   s.set("wall_time_by_stage_s", stages);
   s.set("snapshots", snapshots);
+  // How the threads waited (dem/app/wait_policy.hpp): a slow run on a busy machine starts here.
+  const char* policy = std::getenv("OMP_WAIT_POLICY");
+  const char* spins = std::getenv("GOMP_SPINCOUNT");
+  s.set("openmp", {{"threads", omp_get_max_threads()},
+                   {"wait_policy", policy ? policy : "runtime default"},
+                   {"spin_count", spins ? spins : "runtime default"}});
   s.save();
 }
 

@@ -53,7 +53,8 @@ endforeach()
 
 # Issue 9, "nothing lost, ever": refusals before step 0, signals, failed writes, the run-folder
 # lock, reruns (checker: reliability_smoke.py).
-foreach(mode unit_mistake zero_steps absurd out_untouched signals write_failure lock rerun cli stl)
+foreach(mode unit_mistake zero_steps absurd out_untouched signals write_failure lock rerun cli stl
+             wait_policy)
   add_test(NAME reliability_${mode}
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/reliability_smoke.py ${mode}
                    ${BURDEN_EXE} ${DEMO} ${PROJECT_SOURCE_DIR}/cases/demo ${WORK}/reliability_${mode})

@@ -14,6 +14,8 @@ lock          a second `burden run --force` into a running run's folder is refus
 rerun         a rerun in place leaves no stale VTK files or checkpoints; a run folder inside the case
               folder is not copied into the next run
 cli           bad command lines exit 2, --help 0
+wait_policy   with no OMP_WAIT_POLICY / GOMP_SPINCOUNT the run's threads wait passively (summary
+              "openmp"); a policy the user set is kept
 stl           degenerate STL triangles are counted in a warning
 """
 import glob
@@ -236,6 +238,22 @@ def mode_cli(burden, pour, demo, work):
         check(rc == 2, f"burden {' '.join(args)}: exit {rc}, expected 2:\n{log}")
     rc, log = run([burden, "run", "--help"])
     check(rc == 0 and "--out" in log, f"--help: exit {rc}")
+
+
+def mode_wait_policy(burden, pour, demo, work):
+    cases = [({}, "PASSIVE", "runtime default"), ({"OMP_WAIT_POLICY": "ACTIVE"}, "ACTIVE", "runtime default"),
+             ({"GOMP_SPINCOUNT": "1000"}, "runtime default", "1000")]
+    for extra, policy, spins in cases:
+        env = {k: v for k, v in os.environ.items() if k not in ("OMP_WAIT_POLICY", "GOMP_SPINCOUNT")}
+        env.update(extra)
+        out = fresh(os.path.join(work, "run"))
+        p = subprocess.run([burden, "run", pour, "--out", out] + SHORT, capture_output=True,
+                           text=True, timeout=240, env=env)
+        check(p.returncode == 0, f"run with {extra} exited {p.returncode}:\n{p.stderr}")
+        with open(os.path.join(out, "summary.json")) as f:
+            omp = json.load(f)["openmp"]
+        check(omp["wait_policy"] == policy and omp["spin_count"] == spins,
+              f"with {extra or 'nothing set'}: openmp {omp}, expected {policy} / {spins}")
 
 
 def mode_stl(burden, pour, demo, work):
