@@ -32,10 +32,15 @@ void fill_case_summary(RunSummary& s, AssembledCase& a, const std::string& statu
   s.set("neighbor.builds", sim.neighbors().builds());
   s.set("neighbor.appends", sim.neighbors().appends());
   s.set("neighbor.pairs", sim.neighbors().pairs());
-  s.set("memory.bytes_per_particle",
-        sim.particles().empty() ? 0.0
-                                : double(sim.bytes() + sim.particles_bytes()) /
-                                      double(sim.particles().size()));
+  // As LIGGGHTS' "Per MPI rank memory usage", by part: bytes held (capacity) per particle.
+  const double per = sim.particles().empty() ? 0.0 : 1.0 / double(sim.particles().size());
+  const dem::Simulation::MemoryParts parts = sim.memory_parts();
+  s.set("memory.bytes_per_particle", double(sim.bytes() + sim.particles_bytes()) * per);
+  s.set("memory.by_part_bytes_per_particle",
+        {{"particles", double(sim.particles_bytes()) * per},
+         {"neighbor_list", double(parts.neighbor_list) * per},
+         {"walls", double(parts.walls) * per},
+         {"contact_scratch", double(parts.contact_scratch) * per}});
   if (a.charging) {
     // The charging run's own ledger replaces the one above (same numbers, more detail).
     const nlohmann::json pieces =

@@ -1,5 +1,7 @@
 #include "dem/neighbor/cell_index.hpp"
 
+#include "dem/core/capacity.hpp"
+
 #include <fmt/format.h>
 #include <omp.h>
 
@@ -188,11 +190,11 @@ void CellIndex::build(const ParticleStore& p, double cell_x_m, double cell_yz_m,
   sort_by_key(p, remove);
   fill_rows();
   // The keys are needed only while the table is filled: not kept (memory per particle).
-  keys_ = {};
-  keys_tmp_ = {};
-  order_tmp_ = {};
-  row_x_ = {};
-  row_begin_ = {};
+  release(keys_);
+  release(keys_tmp_);
+  release(order_tmp_);
+  release(row_x_);
+  release(row_begin_);
 }
 
 void CellIndex::order_became_identity() {

@@ -1,5 +1,6 @@
 #include "dem/neighbor/neighbor_list.hpp"
 
+#include "dem/core/capacity.hpp"
 #include "dem/core/work_split.hpp"
 
 #include <fmt/format.h>
@@ -80,16 +81,38 @@ void NeighborList::map_previous_rows(const ParticleStore& p,
   }
 }
 
+void NeighborList::keep_held_history() {
+  // Only pairs with a non-zero history have anything to carry: ~10 % of the listed pairs in
+  // the rig's stream. Keeping just those (instead of the whole old list beside the new one)
+  // saves ~28 bytes per listed pair. Flags first where they are current (see
+  // contact_history()), the value decides.
+  const std::size_t n_old = rows();
+  kept_offsets_.assign(n_old + 1, 0);
+  kept_partner_.clear();
+  kept_history_.clear();
+  const bool flags = !held_stale_ && held_.size() == history_.size();
+  for (std::size_t r = 0; r < n_old; ++r) {
+    for (Index e = offsets_[r]; e < offsets_[r + 1]; ++e)
+      if ((!flags || held_[e]) && !all_bits_zero(history_[e])) {
+        kept_partner_.push_back(partner_[e]);
+        kept_history_.push_back(history_[e]);
+      }
+    kept_offsets_[r + 1] = static_cast<Index>(kept_partner_.size());
+  }
+}
+
 void NeighborList::carry_history() {
+  grow_exactly(history_, partner_.size());
   history_.assign(partner_.size(), Vec3::Zero());
+  grow_exactly(held_, partner_.size());
   held_.assign(partner_.size(), 0);
   held_stale_ = false;
-  if (old_partner_.empty()) return;
+  if (kept_partner_.empty()) return;
   const auto n = static_cast<std::int64_t>(rows());
-  // Entry of the old row `row` whose partner is `partner`, or null.
+  // The kept history of the old row `row` with partner `partner`, or null.
   const auto old_entry = [&](Index row, Index partner) -> const Vec3* {
-    for (Index e = old_offsets_[row]; e < old_offsets_[row + 1]; ++e)
-      if (old_partner_[e] == partner) return &old_history_[e];
+    for (Index e = kept_offsets_[row]; e < kept_offsets_[row + 1]; ++e)
+      if (kept_partner_[e] == partner) return &kept_history_[e];
     return nullptr;
   };
 #pragma omp parallel for schedule(static) if (n >= 4096)
@@ -103,10 +126,11 @@ void NeighborList::carry_history() {
       // hold a pair the ownership rule gives to its partner): ξ seen by j is −ξ seen by i.
       if (const Vec3* h = old_entry(oi, oj)) {
         history_[e] = *h;
+        held_[e] = 1;
       } else if (const Vec3* h_ji = old_entry(oj, oi)) {
         history_[e] = -*h_ji;
+        held_[e] = 1;
       }
-      held_[e] = !all_bits_zero(history_[e]);
     }
   }
 }
@@ -114,6 +138,7 @@ void NeighborList::carry_history() {
 void NeighborList::search(const ParticleStore& p) {
   const std::size_t n = p.size();
   const double skin = skin_;
+  grow_exactly(offsets_, n + 1);
   offsets_.assign(n + 1, 0);
   partner_.clear();
   const int threads = std::max(1, omp_get_max_threads());
@@ -155,7 +180,11 @@ void NeighborList::search(const ParticleStore& p) {
       const std::size_t before = m;
       cells_.for_each_cell_near(xi, reach, [&](Index k0, Index k1) {
         checks += k1 - k0;
-        if (out.size() < m + (k1 - k0)) out.resize(std::max(2 * out.size(), m + (k1 - k0)));
+        if (out.size() < m + (k1 - k0)) {
+          const std::size_t need = std::max(out.size() + out.size() / 8, m + (k1 - k0));
+          grow_by_little(out, need);
+          out.resize(need);
+        }
         Index* o = out.data();
         // Without branches (whether a candidate is taken is unpredictable): every candidate
         // is written, and the count advances over the taken ones only.
@@ -178,6 +207,7 @@ void NeighborList::search(const ParticleStore& p) {
       if (!overflow) {
         std::partial_sum(offsets_.begin(), offsets_.end(), offsets_.begin());
         partner_.resize(offsets_[n]);  // keeps thread 0's block, which is the prefix
+        trim_slack(partner_);
       }
     }
     if (t != 0 && !overflow)
@@ -239,16 +269,19 @@ void NeighborList::build(ParticleStore& p, bool resort, const std::vector<char>*
   }
   map_previous_rows(p, old_index, old_rows, layout_known);
 
-  offsets_.swap(old_offsets_);
-  partner_.swap(old_partner_);
-  history_.swap(old_history_);
+  keep_held_history();
+  offsets_.swap(old_offsets_);  // the old rows' pair counts estimate the search's work
   search(p);
   carry_history();
-  old_partner_.clear();
-  old_history_.clear();
+  // Scratch of this build only (a few % of the list in a flowing stream): not kept.
+  release(kept_offsets_);
+  release(kept_partner_);
+  release(kept_history_);
 
-  x_at_build_ = p.x;
-  id_at_build_ = p.id;
+  grow_exactly(x_at_build_, p.size());
+  x_at_build_.assign(p.x.begin(), p.x.end());
+  grow_exactly(id_at_build_, p.size());
+  id_at_build_.assign(p.id.begin(), p.id.end());
   generation_at_build_ = p.generation();
   layout_at_build_ = p.layout();
   r_max_ = p.empty() ? 0.0 : *std::max_element(p.radius.begin(), p.radius.end());
@@ -264,11 +297,15 @@ void NeighborList::append(const ParticleStore& p, double drift_m) {
   const double drift = std::isfinite(drift_m) ? std::max(0.0, drift_m) : 0.0;
   double r_max_new = 0.0;
   for (std::size_t n = first; n < last; ++n) r_max_new = std::max(r_max_new, p.radius[n]);
+  grow_by_little(offsets_, offsets_.size() + (last - first));
+  grow_by_little(x_at_build_, last);
+  grow_by_little(id_at_build_, last);
   const Index* sorted = cells_.order().data();
   for (std::size_t n = first; n < last; ++n) {
     const Vec3& xn = p.x[n];
     const double rn = p.radius[n];
     const std::size_t before = partner_.size();
+    grow_by_little(partner_, before + 64);
     // A listed particle j has moved up to `drift` since the build and may move skin/2 more
     // (from its build position) before the next rebuild check fires; n may move skin/2 from
     // here. So any j closer than r_n + r_j + skin + drift now may touch n before then.
@@ -285,8 +322,12 @@ void NeighborList::append(const ParticleStore& p, double drift_m) {
         partner_.push_back(static_cast<Index>(m));
     offsets_.push_back(offsets_.back() + static_cast<Index>(partner_.size() - before));
   }
+  grow_by_little(history_, partner_.size());
   history_.resize(partner_.size(), Vec3::Zero());
-  if (!held_stale_) held_.resize(partner_.size(), 0);
+  if (!held_stale_) {
+    grow_by_little(held_, partner_.size());
+    held_.resize(partner_.size(), 0);
+  }
   x_at_build_.insert(x_at_build_.end(), p.x.begin() + first, p.x.end());
   id_at_build_.insert(id_at_build_.end(), p.id.begin() + first, p.id.end());
   r_max_ = std::max(r_max_, r_max_new);
@@ -325,8 +366,8 @@ std::size_t NeighborList::bytes() const {
   const auto held = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
   std::size_t total = held(offsets_) + held(partner_) + held(history_) + held(held_) + held(x_at_build_) +
                       held(id_at_build_) + cells_.bytes() +
-                      held(previous_row_) + held(old_offsets_) + held(old_partner_) +
-                      held(old_history_) + held(thread_partner_);
+                      held(previous_row_) + held(old_offsets_) + held(kept_offsets_) +
+                      held(kept_partner_) + held(kept_history_) + held(thread_partner_);
   for (const auto& buffer : thread_partner_) total += held(buffer);
   return total;
 }

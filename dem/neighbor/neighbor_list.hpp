@@ -150,15 +150,19 @@ class NeighborList {
   // The last build's cells (appended particles search them too).
   CellIndex cells_;
   std::vector<Index> previous_row_;
-  // The list before the current build, kept only while its history is carried over.
-  std::vector<Index> old_offsets_, old_partner_;
-  std::vector<Vec3> old_history_;
+  // Pair counts of the rows before the current build (the search's work estimate).
+  std::vector<Index> old_offsets_;
+  // The pairs of the list before the current build that hold a history, by old row: all that
+  // the build carries over (keep_held_history); released at the end of the build.
+  std::vector<Index> kept_offsets_, kept_partner_;
+  std::vector<Vec3> kept_history_;
   // Per-thread partner buffers of the search (thread 0 writes straight into partner_).
   std::vector<std::vector<Index>> thread_partner_;
   std::vector<std::size_t> search_split_;  // the search's blocks of rows (split_by_cost)
 
   void map_previous_rows(const ParticleStore& p, const std::vector<Index>& old_index,
                          std::size_t old_rows, bool layout_known);
+  void keep_held_history();
   void carry_history();
   void search(const ParticleStore& p);
   /// Cell edge across the rows for this build: from the particles' local number density,

@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "dem/contact/contact_settings.hpp"
+#include "dem/core/capacity.hpp"
 #include "dem/core/work_split.hpp"
 
 namespace burden::dem {
@@ -43,6 +44,7 @@ void estimate_row_costs(const NeighborList& list, const WallSet& walls, const Pa
   const bool have_walls = wall_off.size() == last + 1;
   const Vec3* X = list.positions_at_build().data();
   const double* R = p.radius.data();
+  grow_by_little(cost, last);
   cost.resize(last);
   const auto lo = static_cast<std::int64_t>(first), hi = static_cast<std::int64_t>(last);
 #pragma omp parallel for schedule(static) if (hi - lo >= 4096)
@@ -62,6 +64,7 @@ void estimate_row_costs(const NeighborList& list, const WallSet& walls, const Pa
 /// The owner row of each listed pair of rows [0, n).
 void list_owners(const NeighborList& list, std::size_t n, std::vector<Index>& owner) {
   const auto& off = list.offsets();
+  grow_by_little(owner, list.pairs());
   owner.resize(list.pairs());
   const auto rows = static_cast<std::int64_t>(n);
 #pragma omp parallel for schedule(static) if (rows >= 4096)
@@ -242,29 +245,39 @@ void collect_pairs(const Vec3* X, const double* Rad, const Index* Owner, const I
   Index* bi = b.i.data();
   Index* bj = b.j.data();
   Index* be = b.e.data();
+  // The count in a register: through the reference it went to memory and back every pair.
+  std::size_t count = m;
   for (Index e = first; e < last; ++e) {
     const Index i = Owner[e], j = Partner[e];
     const double sum_r = Rad[i] + Rad[j];
-    const bool touching = (X[i] - X[j]).squaredNorm() < sum_r * sum_r;
+    const std::uint8_t touching = (X[i] - X[j]).squaredNorm() < sum_r * sum_r;
     if constexpr (Tangential::has_history) {
-      if (!touching && Held[e]) Hist[e].setZero();
+      // One rarely taken branch (a pair that has just come apart), not one on `touching`,
+      // which is as unpredictable as the flow.
+      if (Held[e] & ~touching & 1u) Hist[e].setZero();
       Held[e] = touching;
     }
-    bi[m] = i;
-    bj[m] = j;
-    be[m] = e;
-    m += touching;
+    bi[count] = i;
+    bj[count] = j;
+    be[count] = e;
+    count += touching;
   }
+  m = count;
 }
 
 /// Where a thread adds forces, torques and rolling magnitudes: the store for its own rows
-/// [lo, hi), its block for the particles beyond them (ForceScratch::cross_lo/hi).
+/// [lo, hi), its block for the particles beyond them (ForceScratch::cross_lo/hi), which
+/// holds particle k at k − first.
 struct Accumulators {
   Vec3* F;
   Vec3* T;
   double* R;
   std::size_t lo, hi;
+  std::size_t first = 0;
   bool holds(std::size_t k) const { return k - lo < hi - lo; }  // lo <= k < hi
+  Vec3& f(std::size_t k) const { return F[k - first]; }
+  Vec3& t(std::size_t k) const { return T[k - first]; }
+  double& r(std::size_t k) const { return R[k - first]; }
 };
 
 /// Adds the batch's results to the thread's accumulators, in batch order, and stores the
@@ -276,13 +289,13 @@ void add_batch(const ContactBatch& b, std::size_t m, const Accumulators& own,
     const Index i = b.i[c], j = b.j[c];  // i is always one of the thread's own rows
     const Accumulators& to_j = own.holds(j) ? own : other;
     const Vec3 Fij(b.fx[c], b.fy[c], b.fz[c]);
-    own.F[i] += Fij;
-    to_j.F[j] -= Fij;
-    own.T[i] += Vec3(b.tix[c], b.tiy[c], b.tiz[c]);
-    to_j.T[j] += Vec3(b.tjx[c], b.tjy[c], b.tjz[c]);
+    own.f(i) += Fij;
+    to_j.f(j) -= Fij;
+    own.t(i) += Vec3(b.tix[c], b.tiy[c], b.tiz[c]);
+    to_j.t(j) += Vec3(b.tjx[c], b.tjy[c], b.tjz[c]);
     if constexpr (Rolling::enabled) {
-      own.R[i] += b.rolling_i[c];
-      to_j.R[j] += b.rolling_j[c];
+      own.r(i) += b.rolling_i[c];
+      to_j.r(j) += b.rolling_j[c];
     }
     if constexpr (Tangential::has_history) Hist[b.e[c]] = Vec3(b.hx[c], b.hy[c], b.hz[c]);
   }
@@ -320,11 +333,6 @@ void force_loop(ForceLoopInput& in, ForceScratch& s) {
   s.torque.resize(threads);
   s.rolling.resize(threads);
   s.batch.resize(threads);
-  for (int u = 0; u < threads && threads > 1; ++u) {
-    s.force[u].resize(n);
-    s.torque[u].resize(n);
-    if constexpr (Rolling::enabled) s.rolling[u].resize(n);
-  }
   const auto& off = in.neighbors.offsets();
   const auto& partner = in.neighbors.partner();
   const NeighborList::ContactHistory history = in.neighbors.contact_history();
@@ -340,6 +348,19 @@ void force_loop(ForceLoopInput& in, ForceScratch& s) {
     s.cross_lo.assign(1, 0);
     s.cross_hi.assign(1, 0);
   }
+  // A thread's block spans only the particles beyond its rows that its pairs reach: a band
+  // of a few rows of cells at each end of its block, not the whole store.
+  for (int u = 0; u < threads && threads > 1; ++u) {
+    const std::size_t band = s.cross_hi[u] - s.cross_lo[u];
+    for (auto* a : {&s.force[u], &s.torque[u]}) {
+      grow_by_little(*a, band);
+      a->resize(band);
+    }
+    if constexpr (Rolling::enabled) {
+      grow_by_little(s.rolling[u], band);
+      s.rolling[u].resize(band);
+    }
+  }
 
 #pragma omp parallel num_threads(threads)
   {
@@ -350,7 +371,8 @@ void force_loop(ForceLoopInput& in, ForceScratch& s) {
                            row_end};
     const Accumulators other =
         threads > 1 ? Accumulators{s.force[t].data(), s.torque[t].data(),
-                                   Rolling::enabled ? s.rolling[t].data() : nullptr, 0, 0}
+                                   Rolling::enabled ? s.rolling[t].data() : nullptr, 0, 0,
+                                   cross_lo}
                     : own;
     // The store is cleared by all threads a slice each; a thread's block only over the range
     // its pairs reach beyond its rows.
@@ -362,9 +384,9 @@ void force_loop(ForceLoopInput& in, ForceScratch& s) {
     }
     if (threads > 1)
       for (std::size_t i = cross_lo; i < cross_hi; ++i) {
-        other.F[i].setZero();
-        other.T[i].setZero();
-        if constexpr (Rolling::enabled) other.R[i] = 0.0;
+        other.f(i).setZero();
+        other.t(i).setZero();
+        if constexpr (Rolling::enabled) other.r(i) = 0.0;
       }
     // The thread's block of rows of equal work, in chunks: the chunk's pairs in contact are
     // gathered into a batch (the distance test for every listed pair, branch-free), the batch
@@ -417,9 +439,10 @@ void force_loop(ForceLoopInput& in, ForceScratch& s) {
       for (std::size_t i = 0; i < n; ++i) {
         for (int u = 0; u < threads && threads > 1; ++u) {
           if (i < s.cross_lo[u] || i >= s.cross_hi[u]) continue;
-          p.force[i] += s.force[u][i];
-          p.torque[i] += s.torque[u][i];
-          if constexpr (Rolling::enabled) p.rolling_torque[i] += s.rolling[u][i];
+          const std::size_t k = i - s.cross_lo[u];
+          p.force[i] += s.force[u][k];
+          p.torque[i] += s.torque[u][k];
+          if constexpr (Rolling::enabled) p.rolling_torque[i] += s.rolling[u][k];
         }
         if (kick) half_kick_one(p, i, *kick);
       }

@@ -250,8 +250,13 @@ std::size_t Simulation::particles_bytes() const {
   return total;
 }
 
+Simulation::MemoryParts Simulation::memory_parts() const {
+  return {neighbors_.bytes(), walls_.bytes(), kernel_->scratch.bytes()};
+}
+
 std::size_t Simulation::bytes() const {
-  return neighbors_.bytes() + walls_.bytes() + kernel_->scratch.bytes();
+  const MemoryParts m = memory_parts();
+  return m.neighbor_list + m.walls + m.contact_scratch;
 }
 
 }  // namespace burden::dem

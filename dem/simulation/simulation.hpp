@@ -103,6 +103,12 @@ class Simulation {
   std::size_t bytes() const;
   /// Bytes held by the particle store's arrays (capacity).
   std::size_t particles_bytes() const;
+  /// The bytes of bytes() by part: neighbor list (pairs, histories, cells), wall candidates
+  /// (and meshes), contact-loop scratch (per-thread blocks, batches, the split).
+  struct MemoryParts {
+    std::size_t neighbor_list = 0, walls = 0, contact_scratch = 0;
+  };
+  MemoryParts memory_parts() const;
 
  private:
   /// Rebuilds when a listed pair or wall element could be missed; `max_speed` is the largest

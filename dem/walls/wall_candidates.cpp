@@ -6,6 +6,7 @@
 #include <cmath>
 #include <utility>
 
+#include "dem/core/capacity.hpp"
 #include "dem/core/work_split.hpp"
 #include "dem/walls/wall_geometry.hpp"
 #include "dem/walls/wall_set_impl.hpp"
@@ -170,6 +171,7 @@ void collect_candidates(Impl& s, const ParticleStore& p, std::size_t first, doub
   }
   if (short_team) std::fill(block_begin.begin() + 1, block_begin.end(), n);
   for (std::size_t i = first; i < n; ++i) s.offsets[i + 1] += s.offsets[i];
+  grow_by_little(s.candidates, s.offsets[n]);  // appends come every feed batch: no doubling
   s.candidates.resize(s.offsets[n]);
   for (std::size_t t = 0; t < buffers.size(); ++t)
     std::copy(buffers[t].begin(), buffers[t].end(),
@@ -241,8 +243,10 @@ void WallSet::build_candidates(const ParticleStore& p, double skin_m,
     return {old.data() + old_offsets[r], old.data() + old_offsets[r + 1]};
   };
 
+  grow_exactly(s.offsets, n + 1);
   s.offsets.assign(n + 1, 0);
   collect_candidates(s, p, 0, skin_m, old_run);
+  grow_exactly(s.row_id, n);
   s.row_id.assign(p.id.begin(), p.id.end());
   s.built = true;
 }
@@ -252,6 +256,8 @@ void WallSet::append_candidates(const ParticleStore& p, double skin_m) {
   const std::size_t first = candidate_rows(), n = p.size();
   if (!s.built || first >= n) return;
   const double range_extra = skin_m + max_displacement_since_build();
+  grow_by_little(s.offsets, n + 1);
+  grow_by_little(s.row_id, n);
   s.offsets.resize(n + 1, 0);
   collect_candidates(s, p, first, range_extra, [](std::size_t) {
     return std::pair<const WallCandidate*, const WallCandidate*>{nullptr, nullptr};

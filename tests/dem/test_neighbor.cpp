@@ -465,6 +465,37 @@ TEST(Neighbor, AppendedParticlesFindEveryPartnerUntilTheNextRebuild) {
   (void)x_build;
 }
 
+// Memory (issue 7: bytes per particle): a list grown by many small feed batches and rebuilt
+// several times holds little more than one built once on the same particles — neither the
+// previous build's pairs nor the slack of vectors grown by doubling. Before, it held about
+// twice as much (the old list kept for its history, capacities doubled by the appends).
+TEST(Neighbor, MemoryFollowsTheListNotItsPast) {
+  std::mt19937_64 rng(12);
+  ParticleStore p = table1_store(2000, 0.2, rng);
+  NeighborList list(kSkin_m);
+  list.build(p, true);
+  std::uniform_real_distribution<double> u(0.0, 0.2);
+  std::uniform_int_distribution<std::size_t> size(0, kTable1Diameters_m.size() - 1);
+  for (int build = 0; build < 4; ++build) {
+    for (int batch = 0; batch < 40; ++batch) {
+      for (int k = 0; k < 10; ++k)
+        add_particle(p, Vec3(u(rng), u(rng), u(rng)), 0.5 * kTable1Diameters_m[size(rng)]);
+      list.append(p, 0.0);
+    }
+    // Every pair holds a history, the worst case for what a build carries.
+    for (Vec3& h : list.history()) h = Vec3(1e-5, 2e-5, 3e-5);
+    jiggle(p, kSkin_m, rng);
+    list.build(p, true);
+  }
+  ParticleStore copy = p;
+  NeighborList fresh(kSkin_m);
+  fresh.build(copy, true);
+  ASSERT_EQ(fresh.pairs(), list.pairs());
+  const double ratio = double(list.bytes()) / double(fresh.bytes());
+  EXPECT_LT(ratio, 1.4) << list.bytes() << " bytes against " << fresh.bytes() << " for "
+                        << list.pairs() << " pairs of " << p.size() << " particles";
+}
+
 // History written in appended rows (either orientation) survives the next build, turned to
 // the owner's view; a removal mask deletes particles in that build and the list is exact.
 TEST(Neighbor, AppendedHistoryAndRemovalMaskSurviveTheBuild) {
