@@ -25,8 +25,10 @@ constexpr double kEstablishedOutflowFraction = 0.5;
 
 }  // namespace
 
-EtaEstimator::EtaEstimator(double end_time_s, double expected_inserted, double window_s)
-    : end_s_(end_time_s), expected_inserted_(expected_inserted), window_s_(window_s) {}
+EtaEstimator::EtaEstimator(double end_time_s, double expected_inserted, double window_s,
+                           bool has_sinks)
+    : end_s_(end_time_s), expected_inserted_(expected_inserted), window_s_(window_s),
+      has_sinks_(has_sinks) {}
 
 void EtaEstimator::add(const ProgressSample& s) {
   window_.push_back(s);
@@ -107,31 +109,55 @@ double EtaEstimator::inserted_at(double t_s) const {
   return t1 > t0 ? n0 + (t_s - t0) / (t1 - t0) * (n1 - n0) : n1;
 }
 
-double EtaEstimator::projected_particles(double t_s) const {
-  if (window_.empty()) return 0.0;
+double EtaEstimator::filling_for_s() const {
+  // A few strays out of the domain do not count as the outflow (kEstablishedOutflowFraction).
+  if (!has_sinks_ || !inserting_seen_ || window_.empty() || residence_s_ >= 0) return -1;
+  return std::max(0.0, window_.back().sim_s - first_inserting_.sim_s);
+}
+
+double EtaEstimator::projected_with(double t_s, double residence_s) const {
   const ProgressSample& now = window_.back();
   const double in_system = now.inserted - now.deleted;
-  // Outflow not established yet: arrivals at the insertion rate, departures at the recent rate.
-  if (residence_s_ < 0)
+  if (residence_s < 0)  // arrivals at the insertion rate, departures at the recent rate
     return std::max(0.0, in_system + inserted_at(t_s) - now.inserted - rate_out_ * (t_s - now.sim_s));
   // What is in the system at t: inserted during the last residence time.
-  const double gone = std::max(now.deleted, inserted_at(t_s - residence_s_));
+  const double gone = std::max(now.deleted, inserted_at(t_s - residence_s));
   return std::max(0.0, inserted_at(t_s) - gone);
 }
 
-double EtaEstimator::eta_s() const {
+double EtaEstimator::projected_particles(double t_s) const {
+  if (window_.empty()) return 0.0;
+  const double waited = filling_for_s();
+  // No departure yet but there will be some: the residence time is at least `waited`, taken
+  // as twice that (see the header).
+  const double residence = residence_s_ >= 0 ? residence_s_ : waited > 0 ? 2.0 * waited : -1.0;
+  return projected_with(t_s, residence);
+}
+
+double EtaEstimator::eta_with(double residence_s) const {
   if (window_.size() < 2 || !(dt_ > 0)) return kInf;
   const double t0 = window_.back().sim_s, left = end_s_ - t0;
   if (!(left > 0)) return 0.0;
   double integral = 0.0;  // ∫ N dt over the remaining simulated time, trapezoid rule
   const double h = left / kProjectionIntervals;
-  double previous = projected_particles(t0);
+  const auto count = [&](double t) {
+    return std::isnan(residence_s) ? projected_particles(t) : projected_with(t, residence_s);
+  };
+  double previous = count(t0);
   for (int k = 1; k <= kProjectionIntervals; ++k) {
-    const double n = projected_particles(t0 + k * h);
+    const double n = count(t0 + k * h);
     integral += 0.5 * (previous + n) * h;
     previous = n;
   }
   return a_ * left / dt_ + b_ * integral / dt_;
+}
+
+double EtaEstimator::eta_s() const { return eta_with(NAN); }
+
+std::optional<std::pair<double, double>> EtaEstimator::eta_range_s() const {
+  const double waited = filling_for_s();
+  if (!(waited > 0) || residence_s_ >= 0) return std::nullopt;
+  return std::make_pair(eta_with(waited), eta_with(-1.0));
 }
 
 std::string format_duration(double s) {

@@ -5,9 +5,18 @@
 // at the recent insertion rate until the case's total is inserted; once the first particles
 // have left (stock line, domain box), they leave first-in first-out after the residence time
 // the counts imply, so N levels off at (insertion rate x residence time). Until particles
-// leave at half the rate they arrive, N keeps growing at the difference of the two rates. Extrapolating simulated time per wall time
-// instead under-estimates a run that is still filling by a factor of several.
+// leave at half the rate they arrive, N keeps growing at the difference of the two rates —
+// unless the case has sinks: then the particles will leave, only nobody knows when yet. Having
+// waited τ since the first insertion without a departure, the residence time is at least τ,
+// and the estimate takes 2τ (the median of a wait seen to last τ so far, Gott's rule): on a
+// rig-like feed the time left comes within 30 % from a third to two thirds of the filling,
+// within a factor 2 just before the first departure (tests/dem/test_eta.cpp), where growth to
+// // the end over-estimated the full rig run 2.3x for its first minutes. The progress line then
+// also shows the range: departures starting now (residence τ) to none before the end.
+// Extrapolating simulated time per wall time instead under-estimates a run that is still
+// filling by a factor of several.
 #include <deque>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -26,11 +35,16 @@ struct ProgressSample {
 
 class EtaEstimator {
  public:
-  /// expected_inserted: the particles the case inserts in all (0: unknown, no limit).
-  EtaEstimator(double end_time_s, double expected_inserted, double window_s = 20.0);
+  /// expected_inserted: the particles the case inserts in all (0: unknown, no limit);
+  /// has_sinks: the case removes particles (stock line, domain box), so they will leave.
+  EtaEstimator(double end_time_s, double expected_inserted, double window_s = 20.0,
+               bool has_sinks = false);
   void add(const ProgressSample& s);
   /// Wall seconds left (infinity until two samples with progress exist).
   double eta_s() const;
+  /// While a case with sinks is still filling (no outflow yet): the wall seconds left if
+  /// particles began to leave now, and if none left before the end. Null otherwise.
+  std::optional<std::pair<double, double>> eta_range_s() const;
   /// Projected particles in the system at simulated time t >= the last sample's.
   double projected_particles(double t_s) const;
   /// Fitted wall seconds per step (a) and per particle-step (b).
@@ -40,8 +54,16 @@ class EtaEstimator {
  private:
   void fit_cost();
   void fit_flow();
+  /// Projected count with the residence time taken as `residence_s` (< 0: nobody leaves).
+  double projected_with(double t_s, double residence_s) const;
+  /// Wall seconds left for a residence time (see projected_with).
+  double eta_with(double residence_s) const;
+  /// Simulated seconds since the first insertion while the outflow is not established; < 0
+  /// once it is, when the case has no sinks, or when nothing was inserted.
+  double filling_for_s() const;
 
   double end_s_, expected_inserted_, window_s_;
+  bool has_sinks_;
   std::deque<ProgressSample> window_;
   ProgressSample first_inserting_{};  // the first sample with particles inserted
   bool inserting_seen_ = false;

@@ -46,9 +46,9 @@ double seconds_since(Clock::time_point t0) {
 /// particle count projected from the insertion and removal so far).
 class Progress {
  public:
-  Progress(double end_time_s, double expected_particles)
-      : end_(end_time_s), eta_(end_time_s, expected_particles), start_(Clock::now()),
-        last_(start_) {}
+  Progress(double end_time_s, double expected_particles, bool has_sinks)
+      : end_(end_time_s), eta_(end_time_s, expected_particles, 20.0, has_sinks),
+        start_(Clock::now()), last_(start_) {}
   /// Restart: the counts and the wall time go on from the stopped run's.
   void resume(const RunProgressState& r) {
     particle_steps_ = r.particle_steps;
@@ -66,9 +66,15 @@ class Progress {
     const Simulation& sim = *a.sim;
     eta_.add({wall_s(), sim.time(), steps_, particle_steps_,
               static_cast<double>(a.inserted_count()), static_cast<double>(a.deleted_count())});
-    spdlog::info("t = {:.4f} / {:.4f} s | {} particles | {:.3g} particle-steps/s | ETA {}",
+    // While the stream has not reached a sink, the plateau is a guess: show its range too.
+    const auto range = eta_.eta_range_s();
+    const std::string filling =
+        range ? fmt::format(" ({} to {}: still filling)", format_duration(range->first),
+                            format_duration(range->second))
+              : std::string();
+    spdlog::info("t = {:.4f} / {:.4f} s | {} particles | {:.3g} particle-steps/s | ETA {}{}",
                  sim.time(), end_, sim.particles().size(), particle_steps_per_s(),
-                 format_duration(eta_.eta_s()));
+                 format_duration(eta_.eta_s()), filling);
   }
   double wall_s() const { return wall_offset_s_ + seconds_since(start_); }
   double particle_steps() const { return particle_steps_; }
@@ -240,7 +246,7 @@ int run_loop(AssembledCase& a, RunFolder& folder, const RunProgressState* resume
   const double capacity = particle_capacity(memory_bytes);
 
   RunSummary summary((root / "summary.json").string());
-  Progress progress(end_time_s, a.expected_particles());
+  Progress progress(end_time_s, a.expected_particles(), a.sim->has_sinks());
   if (resume) progress.resume(*resume);
   std::size_t snapshot_count = 0;
   const FailureHook hook([&](const std::string& reason, int code) {

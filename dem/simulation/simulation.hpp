@@ -89,6 +89,7 @@ class Simulation {
   /// partner that matters there — and the step it is taken out is recorded with it.
   using Sink = std::function<void(const ParticleStore&, double t_s, std::vector<char>& remove)>;
   void add_sink(Sink s) { sinks_.push_back(std::move(s)); }
+  bool has_sinks() const { return !sinks_.empty(); }
   /// Runs the sinks now and deletes what they flag (end of a run, checkpoints). Returns the
   /// number deleted.
   std::size_t flush_sinks();

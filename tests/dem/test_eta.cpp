@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <functional>
+#include <utility>
 
 #include "dem/app/eta.hpp"
 
@@ -89,6 +90,39 @@ TEST(Eta, AFewEarlyStraysDoNotCapTheGrowth) {
   // yet), never under as a plateau taken from the strays would be.
   EXPECT_GE(estimate, 0.97 * truth);
   EXPECT_LE(estimate, 2.0 * truth);
+}
+
+TEST(Eta, FillingCaseWithSinksGuessesThePlateau) {
+  // The rig: fed at a constant rate, each particle reaches the stock line 1.35 s after it
+  // entered; seen from a third of the way into that to just before the first has left.
+  // Growth to the end (no sink known) over-estimates the run 2-2.5x there; with the sinks
+  // known, twice the wait so far is taken as the residence time, and the range brackets the
+  // truth.
+  Synthetic run;
+  const double rate = 58000.0, residence = 1.35;
+  run.end_s = 4.48;
+  run.b = 2e-7;
+  run.every_s = 0.2;
+  run.inserted = [rate](double t) { return rate * t; };
+  run.deleted = [rate, residence](double t) { return rate * std::max(0.0, t - residence); };
+  // Seen at t, the guess 2t of the residence time is off by the factor 2t / 1.35 s: the time
+  // left within 30 % for t up to ~2/3 of the residence, within a factor 2 just before the
+  // first departure.
+  for (const auto [seen_at, tolerance] : {std::pair{0.5, 0.3}, {0.9, 0.3}, {1.3, 1.0}}) {
+    EtaEstimator eta(run.end_s, rate * run.end_s, 20.0, true);
+    const auto [estimate, truth] = run.eta_at(eta, seen_at);
+    EXPECT_NEAR(estimate, truth, tolerance * truth) << "at t = " << seen_at << " s";
+    const auto range = eta.eta_range_s();
+    ASSERT_TRUE(range.has_value());
+    EXPECT_LT(range->first, truth);
+    EXPECT_GT(range->second, truth);
+    // Without sinks the count grows to the end: no range, and the estimate is that growth.
+    EtaEstimator no_sinks(run.end_s, rate * run.end_s);
+    const auto [growing, truth_again] = run.eta_at(no_sinks, seen_at);
+    EXPECT_GT(growing, 1.5 * truth_again);
+    EXPECT_GT(growing, estimate);
+    EXPECT_FALSE(no_sinks.eta_range_s().has_value());
+  }
 }
 
 TEST(Eta, FeedThatStopsEmptiesTheSystem) {
