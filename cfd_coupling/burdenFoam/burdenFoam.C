@@ -53,8 +53,9 @@ bool restart_dem(const Time& runTime, burden::coupling::DemBridge& dem) {
 }  // namespace
 
 int main(int argc, char* argv[]) {
-  // The DEM's OpenMP threads sleep at barriers unless the user chose (dem/app/wait_policy.hpp):
-  // spinning workers would take the cores the gas solve needs. May execute the program again.
+  // The DEM's OpenMP threads spin only briefly at barriers unless the user chose
+  // (dem/app/wait_policy.hpp): long-spinning workers would take the cores the gas solve needs.
+  // May execute the program again.
   burden::app::choose_omp_wait_policy(argv);
   argList::addNote("Transient incompressible volume-averaged gas solver two-way coupled to the "
                    "burden DEM (constant/couplingProperties).");

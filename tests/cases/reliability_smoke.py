@@ -14,8 +14,8 @@ lock          a second `burden run --force` into a running run's folder is refus
 rerun         a rerun in place leaves no stale VTK files or checkpoints; a run folder inside the case
               folder is not copied into the next run
 cli           bad command lines exit 2, --help 0
-wait_policy   with no OMP_WAIT_POLICY / GOMP_SPINCOUNT the run's threads wait passively (summary
-              "openmp"); a policy the user set is kept
+wait_policy   with no OMP_WAIT_POLICY / GOMP_SPINCOUNT the run's threads spin briefly, then sleep
+              (GOMP_SPINCOUNT=300, summary "openmp"); a policy the user set is kept
 stl           degenerate STL triangles are counted in a warning
 """
 import glob
@@ -241,7 +241,7 @@ def mode_cli(burden, pour, demo, work):
 
 
 def mode_wait_policy(burden, pour, demo, work):
-    cases = [({}, "PASSIVE", "runtime default"), ({"OMP_WAIT_POLICY": "ACTIVE"}, "ACTIVE", "runtime default"),
+    cases = [({}, "runtime default", "300"), ({"OMP_WAIT_POLICY": "ACTIVE"}, "ACTIVE", "runtime default"),
              ({"GOMP_SPINCOUNT": "1000"}, "runtime default", "1000")]
     for extra, policy, spins in cases:
         env = {k: v for k, v in os.environ.items() if k not in ("OMP_WAIT_POLICY", "GOMP_SPINCOUNT")}
