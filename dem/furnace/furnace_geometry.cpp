@@ -48,12 +48,13 @@ FeederPipeGeometry read_feeder(const toml::table& t, const TomlContext& c,
 }
 
 ChuteGeometry read_chute(const toml::table& t, const TomlContext& c) {
-  reject_unknown_keys(t,
-                      {"length_m", "cross_section", "radius_m", "width_m", "side_wall_height_m",
-                       "pivot_height_m", "pivot_radial_offset_m", "bottom_offset_m",
-                       "tilt_min_deg", "tilt_max_deg", "liner_material", "segments_around",
-                       "segments_along"},
-                      c);
+  std::vector<std::string> known{"length_m",        "cross_section",  "radius_m",
+                                 "width_m",         "side_wall_height_m", "pivot_height_m",
+                                 "pivot_radial_offset_m", "bottom_offset_m", "tilt_min_deg",
+                                 "tilt_max_deg",    "liner_material", "segments_around",
+                                 "segments_along"};
+  known.insert(known.end(), chute_head_keys().begin(), chute_head_keys().end());
+  reject_unknown_keys(t, known, c);
   ChuteGeometry g;
   g.length_m = require_positive(t, "length_m", c);
   const std::string section =
@@ -93,6 +94,7 @@ ChuteGeometry read_chute(const toml::table& t, const TomlContext& c) {
   g.segments_around = get_int_at_least(t, "segments_around", g.segments_around,
                                        kMinSegmentsAround, c);
   g.segments_along = get_int_at_least(t, "segments_along", g.segments_along, 1, c);
+  g.head = read_chute_head(t, c, g.depth_m(), g.length_m);
   return g;
 }
 
@@ -160,7 +162,7 @@ void FurnaceGeometry::validate(const TomlContext& c) const {
     for (const Vec3& v : body.vertices) {
       const Vec3 w = body_point_at_tilt(v, tilt);
       r_max = std::max(r_max, std::hypot(w.x(), w.y()));
-      z_top = std::max(z_top, w.z());
+      z_top = std::max(z_top, highest_z_in_tilt_range(v));
     }
     if (!(r_max < throat.radius_m))
       throw_input_error(tc, "radius_m",
@@ -172,9 +174,11 @@ void FurnaceGeometry::validate(const TomlContext& c) const {
     const double z_outlet = chute.pivot_height_m + feeder.outlet_height_above_pivot_m;
     if (!(z_top < z_outlet))
       throw_input_error(fc, "outlet_height_above_pivot_m",
-                        fmt::format("a feeder outlet above the chute's upper end at tilt {}° "
-                                    "({:.4g} m above the pivot)",
-                                    tilt, z_top - chute.pivot_height_m),
+                        fmt::format("a feeder outlet above the chute's upper end and head at "
+                                    "every tilt in [{}, {}]° (they reach {:.4g} m above the "
+                                    "pivot; lower chute.head_* or raise the outlet)",
+                                    chute.tilt_min_deg, chute.tilt_max_deg,
+                                    z_top - chute.pivot_height_m),
                         fmt::format("{}", feeder.outlet_height_above_pivot_m));
   }
 }
@@ -232,6 +236,19 @@ void FurnaceGeometry::check_tilt(double tilt_deg, const TomlContext& c,
                       fmt::format("{}", tilt_deg));
 }
 
+// A body point d = (x, ·, z) from the pivot rises to z_p + x sin θ + z cos θ; over the tilt
+// range that peaks at the ends or, between them, at tan θ = x / z (height |(x, z)|). The head
+// sticks up behind the pivot, so its top is highest at an intermediate tilt.
+double FurnaceGeometry::highest_z_in_tilt_range(const Vec3& body) const {
+  const Vec3 d = body - pivot_position();
+  double z = -1e300;
+  for (double tilt : {chute.tilt_min_deg, chute.tilt_max_deg}) z = std::max(z, body_point_at_tilt(body, tilt).z());
+  const double peak_deg = std::atan2(d.x(), d.z()) / kDegToRad;
+  if (peak_deg > chute.tilt_min_deg && peak_deg < chute.tilt_max_deg)
+    z = std::max(z, pivot_position().z() + std::hypot(d.x(), d.z()));
+  return z;
+}
+
 Vec3 FurnaceGeometry::pivot_position() const {
   return {chute.pivot_radial_offset_m, 0.0, chute.pivot_height_m};
 }
@@ -242,18 +259,21 @@ double FurnaceGeometry::chute_inner_width_m() const {
 }
 
 TriangleMesh FurnaceGeometry::chute_mesh() const {
-  TriangleMesh m;
+  std::vector<Vec3> profile;
   if (chute.cross_section == ChuteCrossSection::Semicircular) {
-    m = semicircular_trough_mesh(chute.radius_m, chute.length_m, chute.bottom_offset_m,
-                                 chute.segments_around, chute.segments_along);
+    profile = semicircular_profile(chute.radius_m, chute.bottom_offset_m, chute.segments_around);
   } else {
     // Share the segments between the walls and the bottom in proportion to their widths.
     const double h = chute.side_wall_height_m, w = chute.width_m;
     const int n_wall = std::max(1, static_cast<int>(std::lround(chute.segments_around * h / (w + 2 * h))));
     const int n_width = std::max(1, chute.segments_around - 2 * n_wall);
-    m = rectangular_trough_mesh(w, h, chute.length_m, chute.bottom_offset_m, n_width, n_wall,
-                                chute.segments_along);
+    profile = rectangular_profile(w, h, chute.bottom_offset_m, n_width, n_wall);
   }
+  TriangleMesh m =
+      chute.head.closed
+          ? chute_mesh_with_head(profile, -chute.bottom_offset_m, chute.length_m,
+                                 chute.segments_along, chute.head)
+          : extrude_profile(profile, false, Vec3(0.0, 0.0, -chute.length_m), chute.segments_along);
   const Vec3 p = pivot_position();
   for (Vec3& v : m.vertices) v += p;
   return m;

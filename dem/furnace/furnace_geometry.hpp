@@ -10,6 +10,7 @@
 #include <string>
 
 #include "dem/core/types.hpp"
+#include "dem/furnace/chute_head.hpp"
 #include "dem/io/toml_access.hpp"
 #include "dem/walls/triangle_mesh.hpp"
 #include "dem/walls/wall_set.hpp"
@@ -40,6 +41,11 @@ struct ChuteGeometry {
   std::string liner_material;       // wall material of the liner (its friction_wall is μ)
   int segments_around = 24;         // mesh resolution across the cross-section
   int segments_along = 24;          // mesh resolution along the chute
+  ChuteHead head;                   // closed upper end around the impact point (chute_head.hpp)
+  /// Depth of the trough from its bottom to the rims (the radius, or the side-wall height).
+  double depth_m() const {
+    return cross_section == ChuteCrossSection::Semicircular ? radius_m : side_wall_height_m;
+  }
 };
 
 /// The throat: a vertical cylinder around the furnace axis between z_min_m and z_max_m.
@@ -75,7 +81,8 @@ struct FurnaceGeometry {
   /// Width of the chute across its cross-section (2 radius or the bottom width) [m].
   double chute_inner_width_m() const;
 
-  /// Chute trough in the chute body frame (tilt 0, azimuth 0, pivot at pivot_position()).
+  /// Chute trough with its head in the chute body frame (tilt 0, azimuth 0, pivot at
+  /// pivot_position()).
   TriangleMesh chute_mesh() const;
   /// Feeder pipe in world coordinates (it does not move).
   TriangleMesh feeder_mesh(int n_around = 24, int m_along = 8) const;
@@ -86,6 +93,8 @@ struct FurnaceGeometry {
 
   /// World position of a chute body point when the chute stands at tilt_deg, azimuth 0.
   Vec3 body_point_at_tilt(const Vec3& body, double tilt_deg) const;
+  /// Highest world z a chute body point reaches at any tilt of the chute's range.
+  double highest_z_in_tilt_range(const Vec3& body) const;
 
  private:
   void validate(const TomlContext& c) const;

@@ -1,5 +1,6 @@
 // Furnace geometry: case-file validation, trough/pipe meshes (closed seams, orientation, area)
 // and the particle-fits check.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -279,8 +280,15 @@ TEST(Furnace, ChuteMeshSitsAtThePivotAndTiltsOutwards) {
     z_min = std::min(z_min, v.z());
     z_max = std::max(z_max, v.z());
   }
-  EXPECT_NEAR(z_max, 2.0, 1e-12);
+  // The trough runs from the tip to the pivot plane, and the default head (0.75 R) above it.
+  EXPECT_NEAR(z_max, 2.0 + 0.75 * 0.135, 1e-12);
   EXPECT_NEAR(z_min, 2.0 - 1.4, 1e-12);
+  double z_max_open = -1e9;
+  for (const Vec3& v : parse(with(rig_toml(), "liner_material", "\"liner\"\nhead = \"open\""))
+                           .chute_mesh()
+                           .vertices)
+    z_max_open = std::max(z_max_open, v.z());
+  EXPECT_NEAR(z_max_open, 2.0, 1e-12);
   // Tip bottom point at 51.1°: x = L sinθ - e cosθ, z = z_p - L cosθ - e sinθ.
   const double th = 51.1 * kPi / 180.0;
   const Vec3 tip = g.body_point_at_tilt(Vec3(-0.15, 0.0, 2.0 - 1.4), 51.1);
@@ -334,6 +342,133 @@ TEST(Furnace, CaseSnippetsInTheDocsAreValid) {
       *matrix["charging"].as_table(), {"docs/cases.md", "charging"}, nagoya);
   EXPECT_EQ(m.phases().size(), 4u);
   EXPECT_NEAR(m.total_duration_s(), 6.0 * 7.5 + (51.1 - 38.8) / 1.0, 1e-9);
+}
+
+// --- the chute head (issue 8, item 4) ------------------------------------------------------
+
+std::string rig_with_head(const std::string& keys) {
+  return with(rig_toml(), "liner_material", "\"liner\"\n" + keys);
+}
+
+// First triangle a vertical ray from `top` downwards meets: its index, or -1.
+int first_hit_below(const TriangleMesh& m, const Vec3& top, double& z_hit) {
+  int best = -1;
+  z_hit = -1e300;
+  for (std::size_t f = 0; f < m.triangles.size(); ++f) {
+    const Vec3 a = m.vertices[m.triangles[f][0]], b = m.vertices[m.triangles[f][1]],
+               c = m.vertices[m.triangles[f][2]];
+    // Barycentric coordinates of (top.x, top.y) in the triangle's projection on z = 0.
+    const double det = (b.x() - a.x()) * (c.y() - a.y()) - (c.x() - a.x()) * (b.y() - a.y());
+    if (std::abs(det) < 1e-15) continue;  // a vertical face: a vertical ray only grazes it
+    const double u = ((top.x() - a.x()) * (c.y() - a.y()) - (c.x() - a.x()) * (top.y() - a.y())) / det;
+    const double w = ((b.x() - a.x()) * (top.y() - a.y()) - (top.x() - a.x()) * (b.y() - a.y())) / det;
+    if (u < 0.0 || w < 0.0 || u + w > 1.0) continue;
+    const double z = a.z() + u * (b.z() - a.z()) + w * (c.z() - a.z());
+    if (z < top.z() && z > z_hit) {
+      z_hit = z;
+      best = static_cast<int>(f);
+    }
+  }
+  return best;
+}
+
+// Every vertical line from the feeder's outlet (the stream falls straight down from it) meets
+// the chute first on its flow side (the side the mesh normals point to), at every tilt the
+// report used; with the open upper end of before, the lines near the feeder's back edge miss
+// the chute (the trough's bottom edge at the pivot plane lies at x = -0.15 cos θ, inside the
+// 0.115 m feeder radius for θ > 40°) and fall past it.
+TEST(Furnace, ClosedHeadCatchesEveryLineOfTheFallingStream) {
+  const FurnaceGeometry closed = parse(rig_toml());
+  const FurnaceGeometry open = parse(rig_with_head("head = \"open\""));
+  const double r_feed = 0.115 - 0.01;  // centres of the rig's largest (20 mm) particles
+  const double z_top = 2.0 + 0.2;
+  for (double tilt : {41.2, 47.4, 49.3, 51.1}) {
+    SCOPED_TRACE(tilt);
+    TriangleMesh c = closed.chute_mesh(), o = open.chute_mesh();
+    for (TriangleMesh* m : {&c, &o})
+      for (Vec3& v : m->vertices) v = closed.body_point_at_tilt(v, tilt);
+    int missed_open = 0, lines = 0;
+    for (double x = -r_feed; x <= r_feed + 1e-12; x += r_feed / 10)
+      for (double y = -r_feed; y <= r_feed + 1e-12; y += r_feed / 10) {
+        if (std::hypot(x, y) > r_feed) continue;
+        ++lines;
+        double z = 0.0;
+        const int f = first_hit_below(c, Vec3(x, y, z_top), z);
+        ASSERT_GE(f, 0) << "missed at x = " << x << ", y = " << y;
+        EXPECT_GT(face_normal(c, f).z(), 0.0) << "lands on the back of a wall at " << x << ", " << y;
+        // The open trough lies at x >= -e cos θ (its bottom edge at the pivot plane): every
+        // line behind that edge misses it.
+        if (x < -0.15 * std::cos(tilt * kPi / 180.0)) {
+          EXPECT_LT(first_hit_below(o, Vec3(x, y, z_top), z), 0);
+          ++missed_open;
+        }
+      }
+    EXPECT_GT(lines, 250);
+    if (tilt > 45.0) EXPECT_GT(missed_open, 0);  // e cos θ < 0.105 m: some of the stream
+  }
+}
+
+// The head's parts and their areas, exactly (polygon areas of the inscribed profile), with
+// every normal pointing into the flow region; a back wall as high as the trough is deep is the
+// half-disc polygon.
+TEST(Furnace, ChuteHeadMeshHasItsPartsAndFacesTheFlow) {
+  const double R = 0.135, L = 1.4, e = 0.15, h = 0.1, H = 0.08, reach = 0.4;
+  const int n = 24;
+  const FurnaceGeometry g = parse(rig_with_head(fmt::format(
+      "head_length_m = {}\nhead_side_wall_height_m = {}\nhead_side_wall_reach_m = {}\n"
+      "head_back_wall_height_m = {}\nsegments_around = {}", h, H, reach, R, n)));
+  const TriangleMesh m = g.chute_mesh();
+  const double profile = 2.0 * n * R * std::sin(kPi / (2 * n));  // arc polygon length
+  const double trough = profile * (L + h), side_walls = 2.0 * H * (h + reach);
+  const double plate = 0.5 * n * R * R * std::sin(kPi / n);
+  double a_trough = 0.0, a_side = 0.0, a_plate = 0.0;
+  const Vec3 p = g.pivot_position();
+  for (std::size_t f = 0; f < m.triangles.size(); ++f) {
+    const Vec3 c = centroid(m, f) - p, nrm = face_normal(m, f);
+    if (std::abs(c.z() - h) < 1e-12 && std::abs(nrm.z()) > 0.5) {
+      EXPECT_NEAR(nrm.z(), -1.0, 1e-12);  // the back wall faces down the chute
+      a_plate += triangle_area(m, f);
+    } else if (c.x() > R - e + 1e-12) {  // above the rims: the side walls
+      EXPECT_NEAR(nrm.y(), c.y() > 0.0 ? -1.0 : 1.0, 1e-12);
+      EXPECT_LE(c.z(), h);
+      EXPECT_GE(c.z(), -reach);
+      a_side += triangle_area(m, f);
+    } else {
+      const Vec3 to_axis(R - e - c.x(), -c.y(), 0.0);
+      EXPECT_GT(nrm.dot(to_axis.normalized()), 0.99);
+      a_trough += triangle_area(m, f);
+    }
+  }
+  EXPECT_NEAR(a_trough, trough, 1e-12);
+  EXPECT_NEAR(a_side, side_walls, 1e-12);
+  EXPECT_NEAR(a_plate, plate, 1e-12);
+  EXPECT_NEAR(area(m), trough + side_walls + plate, 1e-12);
+}
+
+TEST(Furnace, ChuteHeadInputErrorsNameTheKey) {
+  expect_input_error([&] { parse(rig_with_head("head = \"hooded\"")); },
+                     {kFile, "furnace.chute.head", "closed, open"});
+  expect_input_error([&] { parse(rig_with_head("head_length_m = -0.1")); },
+                     {"furnace.chute.head_length_m", "-0.1"});
+  expect_input_error([&] { parse(rig_with_head("head_side_wall_height_m = -0.01")); },
+                     {"furnace.chute.head_side_wall_height_m"});
+  // The back wall spans the trough (0.135 m) and the side walls above it (0.1 m), no more.
+  expect_input_error(
+      [&] { parse(rig_with_head("head_side_wall_height_m = 0.1\nhead_back_wall_height_m = 0.3")); },
+      {"furnace.chute.head_back_wall_height_m", "[0, 0.235]"});
+  expect_input_error([&] { parse(rig_with_head("head_side_wall_reach_m = 1.5")); },
+                     {"furnace.chute.head_side_wall_reach_m", "[0, 1.4]"});
+  expect_input_error([&] { parse(rig_with_head("head = \"open\"\nhead_length_m = 0.1")); },
+                     {"furnace.chute.head_length_m", "head = \"open\""});
+  expect_input_error([&] { parse(rig_with_head("head_lenght_m = 0.1")); },
+                     {"furnace.chute.head_lenght_m", "unknown key"});
+  // A head that would reach into the feeder pipe. Its top edge (0.165 m above the bottom line
+  // at the rims, 0.12 m behind the pivot plane) stays below the outlet (0.2 m above the pivot)
+  // at both ends of the 0-70° range but rises to hypot(0.165, 0.12) = 0.204 m at 54°.
+  const std::string tall = "head_length_m = 0.12\nhead_side_wall_height_m = 0.18";
+  expect_input_error([&] { parse(rig_with_head(tall)); },
+                     {"furnace.feeder.outlet_height_above_pivot_m", "0.204"});
+  EXPECT_NO_THROW(parse(rig_with_head("head_length_m = 0.12\nhead_side_wall_height_m = 0.15")));
 }
 
 TEST(Furnace, StlExportReadsBackAsTheSameMeshes) {
