@@ -6,6 +6,7 @@
 
 #include "dem/instruments/csv_output.hpp"
 #include "dem/instruments/instruments_summary.hpp"
+#include "dem/instruments/outlet_feed_balance.hpp"
 
 namespace burden::dem {
 
@@ -25,6 +26,21 @@ const char* reason_name(RemovalReason r) {
       break;
   }
   return "kept";
+}
+
+// Where a particle that has not passed the outlet still counts as in the chute (the feed
+// balance, outlet_feed_balance.hpp): the trough from its back wall to the outlet, a largest
+// diameter of margin around it, and the feeder's column down to the trough's bottom offset
+// below the pivot (the fall onto the chute).
+ChuteEnvelope chute_envelope(const FurnaceGeometry& g, double d_max) {
+  ChuteEnvelope e;
+  const double head = g.chute.head.closed ? g.chute.head.length_m : 0.0;
+  e.along_min_m = -(g.chute.length_m + head) - d_max;
+  e.lateral_half_width_m = 0.5 * g.chute_inner_width_m() + d_max;
+  e.normal_min_m = -d_max;
+  e.feed_column_radius_m = 0.5 * g.feeder.inner_diameter_m + d_max;
+  e.feed_column_z_min_m = g.chute.pivot_height_m - g.chute.bottom_offset_m;
+  return e;
 }
 
 }  // namespace
@@ -96,6 +112,15 @@ void ChargingRun::sample(const Simulation& sim) {
   ++samples_;
 }
 
+FeedBalance ChargingRun::feed_balance() const {
+  std::vector<RemovedParticle> removed;
+  removed.reserve(sink_.records().size());
+  for (const LandingRecord& r : sink_.records()) removed.push_back({r.id, r.mass_kg});
+  return dem::feed_balance(
+      removed, sim_.particles(), mass_flow_, kinematics_.frame(sim_.time()),
+      chute_envelope(settings_.furnace, settings_.feeder.sizes.max_diameter_m()));
+}
+
 MassLedger ChargingRun::ledger() const { return MassLedger::collect(feeder_, {&sink_}); }
 
 double ChargingRun::imbalance_kg() const { return ledger().imbalance_kg(sim_.particles()); }
@@ -131,6 +156,7 @@ nlohmann::json ChargingRun::summary() const {
                     {"out_of_domain", sink_.out_of_domain_count()},
                     {"in_system", p.size()}};
   j["outlet"] = outlet_summary(&piv_, &flow_width_, &mass_flow_);
+  j["outlet"].update(feed_balance().summary());
   j["rods"] = rods_summary(rods_);
   j["trajectory"] = trajectory_ ? trajectory_->summary() : json(nullptr);
   j["landing"] = landing().summary();

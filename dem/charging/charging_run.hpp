@@ -27,6 +27,7 @@
 #include <vector>
 
 #include "dem/charging/charging_settings.hpp"
+#include "dem/instruments/outlet_feed_balance.hpp"
 
 namespace burden::dem {
 
@@ -49,12 +50,16 @@ class ChargingRun {
   nlohmann::json finish(const std::filesystem::path& case_dir);
   /// The summary pieces without writing files: mass_kg {inserted, in_system, deleted,
   /// out_of_domain, imbalance}, particles {inserted, deleted, out_of_domain, in_system},
-  /// outlet {surface_velocity_m_per_s, mean_velocity_m_per_s, flow_width_m, ...}, rods
+  /// outlet {surface_velocity_m_per_s, mean_velocity_m_per_s, flow_width_m, ...,
+  /// fraction_of_feed, feed_balance_kg, feed_balance_particles}, rods
   /// [{name, band_m: [p2.275, p50, p97.725], ...}], trajectory, landing, feed, charging
   /// {tilt_angle_deg, rotation_speed_rpm, mass_flow_kg_per_s, ...}.
   nlohmann::json summary() const;
 
   MassLedger ledger() const;
+  /// Where the feed is now: through the outlet, left elsewhere, still in the chute
+  /// (outlet_feed_balance.hpp; the sinks' records and the particles in the system).
+  FeedBalance feed_balance() const;
   /// inserted − (in system + deleted + out of domain) [kg]; 0 up to round-off.
   double imbalance_kg() const;
 

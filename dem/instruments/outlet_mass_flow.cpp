@@ -52,6 +52,7 @@ void OutletMassFlow::sample(const ParticleStore& p, double t_s, const ChuteFrame
     const OutletCoords hit{0.0, a.lateral + tau * (c.lateral - a.lateral),
                            a.normal + tau * (c.normal - a.normal)};
     if (!settings_.window.in_section(hit)) continue;
+    if (forward) passed_.insert(p.id[i]);
     add_crossing(span_.last_s + tau * (t_s - span_.last_s), p.mass[i], forward);
   }
   span_.advance(t_s);
@@ -109,12 +110,14 @@ void OutletMassFlow::write_csv(const std::filesystem::path& case_root) const {
 void OutletMassFlow::save_state(StateWriter& w) const {
   previous_.save(w);
   w.map(bins_);
+  w.set(passed_);
   span_.save(w);
 }
 
 void OutletMassFlow::load_state(StateReader& r) {
   previous_.load(r);
   r.map(bins_);
+  r.set(passed_);
   span_.load(r);
 }
 

@@ -9,11 +9,16 @@
 // (the rotating infinite plane must not count the burden pile). A particle seen for the first
 // time cannot have crossed yet. The chute frame moves, so distances are taken from the frame
 // given at each sample.
+//
+// The ids of the particles that crossed forward at least once are kept for the run (the
+// feed balance, outlet_feed_balance.hpp: which of the feed left through the outlet; ids, as
+// the store is re-sorted).
 #include <cstddef>
 #include <filesystem>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <unordered_set>
 #include <vector>
 
 #include "dem/core/state_stream.hpp"
@@ -60,6 +65,8 @@ class OutletMassFlow {
   /// {mass_kg, mean_mass_flow_kg_per_s, forward_count, backward_count}
   nlohmann::json summary() const;
   void write_csv(const std::filesystem::path& case_root) const;  // mass_flow.csv
+  /// True when particle `id` crossed the section forwards at least once so far.
+  bool passed_through(ParticleId id) const { return passed_.count(id) != 0; }
 
   /// Everything sampled so far (checkpoints: a restarted run writes the same CSVs).
   void save_state(StateWriter& w) const;
@@ -73,6 +80,7 @@ class OutletMassFlow {
   OutletMassFlowSettings settings_;
   PreviousSample<Previous> previous_;
   std::map<long long, MassFlowBin> bins_;
+  std::unordered_set<ParticleId> passed_;  // ids with a forward crossing (one entry each)
   SampleSpan span_;
 };
 

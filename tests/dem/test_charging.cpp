@@ -487,6 +487,21 @@ TEST(ChargingRun, ParticlesAreFedSlideDownTheChuteCrossTheInstrumentsAndLand) {
                    piv.surface_velocity_m_per_s);
   ASSERT_TRUE(j["outlet"].contains("flow_width_m"));
   ASSERT_TRUE(j["outlet"].contains("mean_velocity_m_per_s"));
+  // The feed balance (docs/instruments.md) splits exactly what was fed; what left through the
+  // outlet is what the mass-flow instrument counted forwards (nothing went backwards here).
+  const nlohmann::json& fb = j["outlet"]["feed_balance_kg"];
+  EXPECT_NEAR(fb["fed"].get<double>(), inserted, 1e-12);
+  EXPECT_NEAR(fb["through_outlet"].get<double>() + fb["elsewhere"].get<double>() +
+                  fb["in_chute"].get<double>(),
+              inserted, 1e-12);
+  EXPECT_EQ(flow.backward_count, 0u);
+  EXPECT_NEAR(fb["through_outlet"].get<double>(), run->mass_flow().results().forward_mass_kg,
+              1e-12);
+  const nlohmann::json& fn = j["outlet"]["feed_balance_particles"];
+  EXPECT_EQ(fn["fed"].get<std::size_t>(), run->feeder().inserted_count());
+  const double fraction = j["outlet"]["fraction_of_feed"].get<double>();
+  EXPECT_GE(fraction, 0.0);
+  EXPECT_LE(fraction, 1.0);
   // Both definitions of the PIV velocity (docs/instruments.md): along the chute and in the
   // camera's image plane.
   EXPECT_GT(piv.surface_image_speed_m_per_s, 0.5);  // the case's default camera
