@@ -58,8 +58,8 @@ TriangleMesh end_plate(const std::vector<Vec3>& profile, double x_cut, const Vec
   const int n = static_cast<int>(polygon.size());
   for (int k = 1; k <= n; ++k) {
     std::array<int, 3> t{0, k, k % n + 1};  // the last one closes the chord
-    const Vec3 nk = (plate.vertices[t[1]] - plate.vertices[0])
-                        .cross(plate.vertices[t[2]] - plate.vertices[0]);
+    const Vec3 nk =
+        (plate.vertices[t[1]] - plate.vertices[0]).cross(plate.vertices[t[2]] - plate.vertices[0]);
     if (nk.dot(normal) < 0.0) std::swap(t[1], t[2]);
     plate.triangles.push_back(t);
   }
@@ -70,8 +70,7 @@ TriangleMesh end_plate(const std::vector<Vec3>& profile, double x_cut, const Vec
 
 const std::vector<std::string>& chute_head_keys() {
   static const std::vector<std::string> keys{"head", "head_length_m", "head_back_wall_height_m",
-                                             "head_side_wall_height_m",
-                                             "head_side_wall_reach_m"};
+                                             "head_side_wall_height_m", "head_side_wall_reach_m"};
   return keys;
 }
 
@@ -83,8 +82,10 @@ ChuteHead read_chute_head(const toml::table& t, const TomlContext& c, double dep
     // The dimensions of a head that is not there are a mistake, not something to ignore.
     for (const std::string& key : chute_head_keys())
       if (key != "head" && t.contains(key))
-        throw_input_error(c, key, "no head dimensions for head = \"open\" (drop the key or set "
-                          "head = \"closed\")", "the key is set");
+        throw_input_error(c, key,
+                          "no head dimensions for head = \"open\" (drop the key or set "
+                          "head = \"closed\")",
+                          "the key is set");
     return h;
   }
   const double inf = std::numeric_limits<double>::infinity();
@@ -92,18 +93,18 @@ ChuteHead read_chute_head(const toml::table& t, const TomlContext& c, double dep
   h.side_wall_height_m =
       get_double_in(t, "head_side_wall_height_m", kDefaultSideWallDepths * depth_m, 0.0, inf, c);
   // The plate spans the trough and the side walls above it, no more.
-  h.back_wall_height_m = get_double_in(t, "head_back_wall_height_m",
-                                       kDefaultBackWallDepths * depth_m, 0.0,
-                                       depth_m + h.side_wall_height_m, c);
+  h.back_wall_height_m =
+      get_double_in(t, "head_back_wall_height_m", kDefaultBackWallDepths * depth_m, 0.0,
+                    depth_m + h.side_wall_height_m, c);
   // Up to the whole chute (side walls to the tip: a U-shaped chute).
-  h.side_wall_reach_m = get_double_in(
-      t, "head_side_wall_reach_m", std::min(kDefaultReachDepths * depth_m, chute_length_m), 0.0,
-      chute_length_m, c);
+  h.side_wall_reach_m = get_double_in(t, "head_side_wall_reach_m",
+                                      std::min(kDefaultReachDepths * depth_m, chute_length_m), 0.0,
+                                      chute_length_m, c);
   return h;
 }
 
-TriangleMesh chute_mesh_with_head(const std::vector<Vec3>& profile, double bottom_x_m, double length_m, int segments_along,
-                                  const ChuteHead& head) {
+TriangleMesh chute_mesh_with_head(const std::vector<Vec3>& profile, double bottom_x_m,
+                                  double length_m, int segments_along, const ChuteHead& head) {
   assert(profile.size() >= 2 && length_m >= head.side_wall_reach_m && segments_along >= 1);
   const double spacing = length_m / segments_along;
   const double profile_step = (profile[1] - profile[0]).norm();

@@ -27,11 +27,11 @@
 namespace burden::dem {
 
 struct ChuteHead {
-  bool closed = true;                 // false: the open-ended trough of before (head = "open")
-  double length_m = 0.0;              // trough above the pivot's cross-section plane
-  double back_wall_height_m = 0.0;    // end plate, from the bottom up (0: none)
-  double side_wall_height_m = 0.0;    // above the rims (0: none)
-  double side_wall_reach_m = 0.0;     // below the pivot plane, along the chute
+  bool closed = true;               // false: the open-ended trough of before (head = "open")
+  double length_m = 0.0;            // trough above the pivot's cross-section plane
+  double back_wall_height_m = 0.0;  // end plate, from the bottom up (0: none)
+  double side_wall_height_m = 0.0;  // above the rims (0: none)
+  double side_wall_reach_m = 0.0;   // below the pivot plane, along the chute
 };
 
 /// The [furnace.chute] keys of the head (for reject_unknown_keys).

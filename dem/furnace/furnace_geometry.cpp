@@ -154,15 +154,14 @@ void FurnaceGeometry::validate(const TomlContext& c) const {
                       fmt::format("a pipe narrower than the throat (diameter {} m)",
                                   2.0 * throat.radius_m),
                       fmt::format("{}", feeder.inner_diameter_m));
-  // The chute must swing through its whole range inside the throat, and its upper end must
-  // stay below the feeder outlet.
+  // The chute must swing through its whole range inside the throat, and its upper end (the
+  // head included) must stay below the feeder outlet at every tilt of the range.
   const TriangleMesh body = chute_mesh();
   for (double tilt : {chute.tilt_min_deg, chute.tilt_max_deg}) {
-    double r_max = 0.0, z_top = -1e300;
+    double r_max = 0.0;
     for (const Vec3& v : body.vertices) {
       const Vec3 w = body_point_at_tilt(v, tilt);
       r_max = std::max(r_max, std::hypot(w.x(), w.y()));
-      z_top = std::max(z_top, highest_z_in_tilt_range(v));
     }
     if (!(r_max < throat.radius_m))
       throw_input_error(tc, "radius_m",
@@ -171,16 +170,18 @@ void FurnaceGeometry::validate(const TomlContext& c) const {
                                     "chute.tilt_max_deg)",
                                     tilt, r_max),
                         fmt::format("{}", throat.radius_m));
-    const double z_outlet = chute.pivot_height_m + feeder.outlet_height_above_pivot_m;
-    if (!(z_top < z_outlet))
-      throw_input_error(fc, "outlet_height_above_pivot_m",
-                        fmt::format("a feeder outlet above the chute's upper end and head at "
-                                    "every tilt in [{}, {}]° (they reach {:.4g} m above the "
-                                    "pivot; lower chute.head_* or raise the outlet)",
-                                    chute.tilt_min_deg, chute.tilt_max_deg,
-                                    z_top - chute.pivot_height_m),
-                        fmt::format("{}", feeder.outlet_height_above_pivot_m));
   }
+  double z_top = -1e300;
+  for (const Vec3& v : body.vertices) z_top = std::max(z_top, highest_z_in_tilt_range(v));
+  const double z_outlet = chute.pivot_height_m + feeder.outlet_height_above_pivot_m;
+  if (!(z_top < z_outlet))
+    throw_input_error(fc, "outlet_height_above_pivot_m",
+                      fmt::format("a feeder outlet above the chute's upper end and head at every "
+                                  "tilt in [{}, {}]° (they reach {:.4g} m above the pivot; "
+                                  "lower chute.head_* or raise the outlet)",
+                                  chute.tilt_min_deg, chute.tilt_max_deg,
+                                  z_top - chute.pivot_height_m),
+                      fmt::format("{}", feeder.outlet_height_above_pivot_m));
 }
 
 void FurnaceGeometry::check_particle_fits(double max_diameter_m) const {
@@ -242,7 +243,8 @@ void FurnaceGeometry::check_tilt(double tilt_deg, const TomlContext& c,
 double FurnaceGeometry::highest_z_in_tilt_range(const Vec3& body) const {
   const Vec3 d = body - pivot_position();
   double z = -1e300;
-  for (double tilt : {chute.tilt_min_deg, chute.tilt_max_deg}) z = std::max(z, body_point_at_tilt(body, tilt).z());
+  for (double tilt : {chute.tilt_min_deg, chute.tilt_max_deg})
+    z = std::max(z, body_point_at_tilt(body, tilt).z());
   const double peak_deg = std::atan2(d.x(), d.z()) / kDegToRad;
   if (peak_deg > chute.tilt_min_deg && peak_deg < chute.tilt_max_deg)
     z = std::max(z, pivot_position().z() + std::hypot(d.x(), d.z()));

@@ -360,8 +360,9 @@ int first_hit_below(const TriangleMesh& m, const Vec3& top, double& z_hit) {
     // Barycentric coordinates of (top.x, top.y) in the triangle's projection on z = 0.
     const double det = (b.x() - a.x()) * (c.y() - a.y()) - (c.x() - a.x()) * (b.y() - a.y());
     if (std::abs(det) < 1e-15) continue;  // a vertical face: a vertical ray only grazes it
-    const double u = ((top.x() - a.x()) * (c.y() - a.y()) - (c.x() - a.x()) * (top.y() - a.y())) / det;
-    const double w = ((b.x() - a.x()) * (top.y() - a.y()) - (top.x() - a.x()) * (b.y() - a.y())) / det;
+    const double px = top.x() - a.x(), py = top.y() - a.y();
+    const double u = (px * (c.y() - a.y()) - (c.x() - a.x()) * py) / det;
+    const double w = ((b.x() - a.x()) * py - px * (b.y() - a.y())) / det;
     if (u < 0.0 || w < 0.0 || u + w > 1.0) continue;
     const double z = a.z() + u * (b.z() - a.z()) + w * (c.z() - a.z());
     if (z < top.z() && z > z_hit) {
