@@ -42,9 +42,10 @@ double FeedBalance::fraction_of_feed_by_count() const {
 
 nlohmann::json FeedBalance::summary() const {
   nlohmann::json kg = nlohmann::json::object(), n = nlohmann::json::object();
-  const std::pair<const char*, const FeedShare*> parts[] = {
-      {"fed", &fed}, {"through_outlet", &through_outlet}, {"elsewhere", &elsewhere},
-      {"in_chute", &in_chute}};
+  const std::pair<const char*, const FeedShare*> parts[] = {{"fed", &fed},
+                                                            {"through_outlet", &through_outlet},
+                                                            {"elsewhere", &elsewhere},
+                                                            {"in_chute", &in_chute}};
   for (const auto& [name, share] : parts) {
     kg[name] = share->mass_kg;
     n[name] = share->count;
@@ -62,12 +63,12 @@ FeedBalance feed_balance(const std::vector<RemovedParticle>& removed, const Part
   std::vector<Fed> all;
   all.reserve(removed.size() + p.size());
   for (const RemovedParticle& r : removed)
-    all.push_back({r.id, r.mass_kg,
-                   outlet.passed_through(r.id) ? Fate::through_outlet : Fate::elsewhere});
+    all.push_back(
+        {r.id, r.mass_kg, outlet.passed_through(r.id) ? Fate::through_outlet : Fate::elsewhere});
   for (std::size_t i = 0; i < p.size(); ++i) {
-    const Fate fate = outlet.passed_through(p.id[i])       ? Fate::through_outlet
+    const Fate fate = outlet.passed_through(p.id[i])     ? Fate::through_outlet
                       : envelope.contains(frame, p.x[i]) ? Fate::in_chute
-                                                          : Fate::elsewhere;
+                                                         : Fate::elsewhere;
     all.push_back({p.id[i], p.mass[i], fate});
   }
   FeedBalance b;

@@ -10,6 +10,7 @@
 #include "dem/furnace/furnace_geometry.hpp"
 #include "dem/instruments/outlet_feed_balance.hpp"
 #include "dem/simulation/simulation.hpp"
+#include "test_support.hpp"
 
 using namespace burden::dem;
 
@@ -21,7 +22,8 @@ double deg(double a) { return a * kPi / 180.0; }
 
 ChuteFrame frame_at_51() {
   const double tilt = deg(51.1);
-  const Vec3 flow(std::sin(tilt), 0.0, -std::cos(tilt)), normal(std::cos(tilt), 0.0, std::sin(tilt));
+  const Vec3 flow(std::sin(tilt), 0.0, -std::cos(tilt)),
+      normal(std::cos(tilt), 0.0, std::sin(tilt));
   return ChuteFrame::make(Vec3(1.0, 0.0, 1.0), flow, normal, 0.0);
 }
 
@@ -72,13 +74,13 @@ TEST(InstrumentFeedBalance, EveryParticleIsCountedOnceWhereItWent) {
     bool removed;
   };
   const Group groups[] = {
-      {0, 20, 0.010, at(f, -0.01, 0.0, 0.05), at(f, 0.01, 0.0, 0.05), true},   // out, landed
+      {0, 20, 0.010, at(f, -0.01, 0.0, 0.05), at(f, 0.01, 0.0, 0.05), true},      // out, landed
       {20, 20, 0.008, at(f, -0.01, 0.05, 0.05), at(f, 0.01, 0.05, 0.05), false},  // out, flying
-      {40, 10, 0.009, at(f, -0.01, 0.3, 0.05), at(f, 0.01, 0.3, 0.05), true},  // past the side
-      {50, 10, 0.007, at(f, -0.5, 0.0, 0.05), at(f, -0.45, 0.0, 0.05), false},  // in the chute
-      {60, 10, 0.006, at(f, -0.5, 0.4, 0.0), at(f, -0.5, 0.45, -0.05), false},  // over the rim
-      {70, 5, 0.005, Vec3(0.0, 0.05, 2.5), Vec3(0.0, 0.05, 2.4), false},      // in the feeder
-      {75, 5, 0.0055, Vec3(0.6, 0.0, 0.5), Vec3(0.6, 0.0, 0.4), false},       // fell behind
+      {40, 10, 0.009, at(f, -0.01, 0.3, 0.05), at(f, 0.01, 0.3, 0.05), true},     // past the side
+      {50, 10, 0.007, at(f, -0.5, 0.0, 0.05), at(f, -0.45, 0.0, 0.05), false},    // in the chute
+      {60, 10, 0.006, at(f, -0.5, 0.4, 0.0), at(f, -0.5, 0.45, -0.05), false},    // over the rim
+      {70, 5, 0.005, Vec3(0.0, 0.05, 2.5), Vec3(0.0, 0.05, 2.4), false},          // in the feeder
+      {75, 5, 0.0055, Vec3(0.6, 0.0, 0.5), Vec3(0.6, 0.0, 0.4), false},           // fell behind
   };
   ParticleStore s, left;
   for (const Group& g : groups)
@@ -90,8 +92,10 @@ TEST(InstrumentFeedBalance, EveryParticleIsCountedOnceWhereItWent) {
   for (const Group& g : groups)
     for (int k = 0; k < g.n; ++k, ++i) {
       s.x[i] = g.after;
-      if (g.removed) removed.push_back({g.first + k, mass(g.r)});
-      else add(left, g.after, g.r, g.first + k);
+      if (g.removed)
+        removed.push_back({g.first + k, mass(g.r)});
+      else
+        add(left, g.after, g.r, g.first + k);
     }
   outlet.sample(s, 1e-3, f);
   const FeedBalance b = feed_balance(removed, left, outlet, f, env);
@@ -133,9 +137,13 @@ TEST(InstrumentFeedBalance, CohortRunsPastARareStragglerAndStopsAtTheFeedStillIn
   std::vector<RemovedParticle> removed;
   for (ParticleId id = 0; id < 1000; ++id) {
     const bool stays = id == 5 || id >= 900, lost = id >= 100 && id < 150;
-    s.x[id] = stays ? at(f, -0.3, 0.0, 0.05) : lost ? at(f, -0.01, 0.5, 0.05) : at(f, 0.01, 0.0, 0.05);
-    if (stays) add(left, s.x[id], r, id);
-    else removed.push_back({id, mass(r)});
+    s.x[id] = stays  ? at(f, -0.3, 0.0, 0.05)
+              : lost ? at(f, -0.01, 0.5, 0.05)
+                     : at(f, 0.01, 0.0, 0.05);
+    if (stays)
+      add(left, s.x[id], r, id);
+    else
+      removed.push_back({id, mass(r)});
   }
   outlet.sample(s, 1e-3, f);
   const FeedBalance b = feed_balance(removed, left, outlet, f, envelope());
@@ -160,29 +168,17 @@ TEST(InstrumentFeedBalance, NothingLeftYetIsNaN) {
 // --- one particle on the rig's chute ---------------------------------------------------------
 namespace {
 
-FurnaceGeometry rig(const char* head) {
-  const std::string text = std::string(R"(
-[furnace]
-stock_line_height_m = 0.0
-[furnace.feeder]
-inner_diameter_m = 0.23
-outlet_height_above_pivot_m = 0.2
-length_m = 1.0
-[furnace.chute]
-length_m = 1.4
-radius_m = 0.135
-pivot_height_m = 2.0
-bottom_offset_m = 0.15
-liner_material = "liner"
-segments_along = 28
-)") + head + R"(
-[furnace.throat]
-radius_m = 1.6
-z_min_m = -0.5
-z_max_m = 1.8
-)";
-  const toml::table root = toml::parse(text);
-  return FurnaceGeometry::from_toml(*root["furnace"].as_table(), {"case.toml", "furnace"});
+// The [furnace] of the reduced rig case (its chute head), or with the open upper end of before.
+FurnaceGeometry rig(bool closed_head) {
+  const std::string file =
+      std::string(BURDEN_SOURCE_DIR) + "/cases/validation/onethird-scale/case.toml";
+  toml::table root = parse_toml_file(file);
+  toml::table& chute = *root["furnace"]["chute"].as_table();
+  if (!closed_head) {
+    for (const std::string& key : chute_head_keys()) chute.erase(key);
+    chute.insert_or_assign("head", "open");
+  }
+  return FurnaceGeometry::from_toml(*root["furnace"].as_table(), {file, "furnace"});
 }
 
 // Drops a 20 mm sphere from the feeder's outlet, 0.105 m behind the axis (the feeder's back
@@ -195,37 +191,15 @@ bool leaves_through_outlet(const FurnaceGeometry& g) {
   motion.initial_tilt_deg = 51.1;
   motion.matrix = {{51.1, 1.0}};
   const ChuteKinematics k(g, motion);
-  MaterialTable materials;
-  Material sinter;
-  sinter.name = "sinter";
-  sinter.density_kg_per_m3 = kDensity;
-  sinter.youngs_modulus_Pa = 3.5e9;
-  sinter.restitution = 0.3;
-  sinter.friction_wall = 0.5;
-  const int sinter_id = materials.add(sinter);
-  Material liner;
-  liner.name = "liner";
-  liner.is_wall = true;
-  liner.youngs_modulus_Pa = 210e9;
-  liner.poisson_ratio = 0.3;
-  const int liner_id = materials.add(liner);
-  SimulationSettings set;
-  set.min_radius_m = set.max_radius_m = kRadius;
-  set.min_density_kg_per_m3 = kDensity;
-  set.threads = 1;
-  set.contact.normal = "linear";
-  set.contact.tangential = "linear_history";
-  set.contact.rolling = "none";
-  set.contact.normal_stiffness_N_per_m = 1e5;
-  Simulation sim(std::move(materials), set);
-  sim.walls().add_mesh(g.chute_mesh(), liner_id, k.wall_motion(), "chute");
+  burden::dem::testing::TestSetup setup;  // linear contacts, k_n = 1e5 N/m (as the chute ODE test)
+  setup.restitution = 0.3;
+  setup.min_radius_m = setup.max_radius_m = kRadius;
+  Simulation sim = burden::dem::testing::make_simulation(setup);
+  sim.walls().add_mesh(g.chute_mesh(), burden::dem::testing::kSteel, k.wall_motion(), "chute");
   sim.walls().update(0.0);
-  NewParticle np;
-  np.position = Vec3(-0.105, 0.0, 2.2 - kRadius);
-  np.velocity = Vec3(0.0, 0.0, -4.9);
-  np.radius_m = kRadius;
-  np.material = sinter_id;
-  np.density_kg_per_m3 = kDensity;
+  NewParticle np =
+      burden::dem::testing::sphere(Vec3(-0.105, 0.0, 2.2 - kRadius), kRadius, Vec3(0, 0, -4.9));
+  np.material = burden::dem::testing::kSinter;
   const ParticleId id = sim.particles().add(np);
   OutletMassFlowSettings window;
   window.window = {0.0, 0.155, -0.02, 0.175};  // the case's default section (R + d, R + 2d)
@@ -247,6 +221,6 @@ bool leaves_through_outlet(const FurnaceGeometry& g) {
 // x = -0.15 cos 51.1° = -0.094 m): lost. The closed head catches it and it leaves through the
 // outlet like the rest.
 TEST(ChuteHead, ParticleFromTheFeedersBackEdgeLeavesThroughTheOutlet) {
-  EXPECT_TRUE(leaves_through_outlet(rig("")));
-  EXPECT_FALSE(leaves_through_outlet(rig("head = \"open\"")));
+  EXPECT_TRUE(leaves_through_outlet(rig(true)));
+  EXPECT_FALSE(leaves_through_outlet(rig(false)));
 }
