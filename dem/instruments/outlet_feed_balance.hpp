@@ -1,6 +1,6 @@
 #pragma once
 // Where the feed went (issue 8, item 4: "feed that never reaches the outlet"): each particle
-// fed is, at the end of a run, in one of four places, decided by its id:
+// fed is, at the end of a run, in one of three places, decided by its id:
 //   through_outlet  it crossed the outlet section forwards (OutletMassFlow::passed_through);
 //   elsewhere       it left the chute some other way: removed (landed, out of the domain)
 //                   without that crossing, or still in flight outside the chute envelope;
@@ -13,8 +13,8 @@
 // particles are still in the chute (ids grow with the time of feeding). Over all particles
 // that have left, a short run would look lossy: what leaves elsewhere does so within ~0.1 s of
 // being fed, what goes through the outlet spends ~1 s in the chute, so at the end the late feed
-// that has left is mostly the lost part (rig reduced case, open head: 0.85 over all, against
-// the cohort's value). The cohort's few undecided particles are left out of both sums, which
+// that has left is mostly the lost part (rig reduced case, open head: 0.85 over all, 0.92 over
+// the cohort). The cohort's few undecided particles are left out of both sums, which
 // bounds the bias by kUndecidedFraction; a particle resting in the chute for good does not stop
 // the cohort. docs/instruments.md.
 #include <cstddef>
