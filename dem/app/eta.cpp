@@ -22,6 +22,9 @@ constexpr double kLongestShown_s = 100.0 * 86400.0;
 // they arrive: a few early strays (a particle bouncing out of the domain) would otherwise
 // imply a residence time far shorter than the stream's and a plateau already reached.
 constexpr double kEstablishedOutflowFraction = 0.5;
+// Departures, as a fraction of the particles inserted, that are the stream's head arriving at
+// a sink rather than a few strays (the rig loses 1 particle of 290 000 out of the domain).
+constexpr double kStreamDepartures = 2e-3;
 
 }  // namespace
 
@@ -130,7 +133,12 @@ double EtaEstimator::projected_particles(double t_s) const {
   const double waited = filling_for_s();
   // No departure yet but there will be some: the residence time is at least `waited`, taken
   // as twice that (see the header).
-  const double residence = residence_s_ >= 0 ? residence_s_ : waited > 0 ? 2.0 * waited : -1.0;
+  // Once the stream's head has begun to leave (more than strays), the wait is the residence.
+  const ProgressSample& now = window_.back();
+  const bool leaving = now.deleted > kStreamDepartures * now.inserted;
+  const double residence = residence_s_ >= 0 ? residence_s_
+                           : waited > 0      ? (leaving ? 1.0 : 2.0) * waited
+                                             : -1.0;
   return projected_with(t_s, residence);
 }
 

@@ -11,7 +11,9 @@
 // and the estimate takes 2τ (the median of a wait seen to last τ so far, Gott's rule): on a
 // rig-like feed the time left comes within 30 % from a third to two thirds of the filling,
 // within a factor 2 just before the first departure (tests/dem/test_eta.cpp), where growth to
-// // the end over-estimated the full rig run 2.3x for its first minutes. The progress line then
+// // the end over-estimated the full rig run 2.3x for its first minutes. Once the stream's head
+// reaches a sink (departures beyond a few strays, before the outflow is established), the
+// wait itself is taken as the residence time. The progress line then
 // also shows the range: departures starting now (residence τ) to none before the end.
 // Extrapolating simulated time per wall time instead under-estimates a run that is still
 // filling by a factor of several.

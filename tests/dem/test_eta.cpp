@@ -125,6 +125,27 @@ TEST(Eta, FillingCaseWithSinksGuessesThePlateau) {
   }
 }
 
+TEST(Eta, StreamHeadReachingTheSinkEndsTheGuess) {
+  // The stream spreads: its head lands 1.0 s after it was fed, its bulk 1.35 s. Between the
+  // two the outflow is not established yet, but the wait is then the residence time, not half
+  // of it.
+  Synthetic run;
+  const double rate = 58000.0;
+  run.end_s = 4.48;
+  run.b = 2e-7;
+  run.every_s = 0.2;
+  run.inserted = [rate](double t) { return rate * t; };
+  // Departures ramp from the head (1.0 s) to the bulk (1.7 s): the residence spread evenly.
+  run.deleted = [rate](double t) {
+    const double s = std::clamp((t - 1.0) / 0.7, 0.0, 1.0);
+    return rate * 0.7 * 0.5 * s * s + rate * std::max(0.0, t - 1.7);
+  };
+  EtaEstimator eta(run.end_s, rate * run.end_s, 20.0, true);
+  const auto [estimate, truth] = run.eta_at(eta, 1.2);
+  ASSERT_TRUE(eta.eta_range_s().has_value());  // still filling
+  EXPECT_NEAR(estimate, truth, 0.3 * truth);
+}
+
 TEST(Eta, FeedThatStopsEmptiesTheSystem) {
   // The charging matrix ends the feed at 6 s; the last particles leave 1 s later.
   Synthetic run;
