@@ -128,18 +128,21 @@ double EtaEstimator::projected_with(double t_s, double residence_s) const {
   return std::max(0.0, inserted_at(t_s) - gone);
 }
 
-double EtaEstimator::projected_particles(double t_s) const {
-  if (window_.empty()) return 0.0;
+double EtaEstimator::residence_now_s() const {
+  if (residence_s_ >= 0) return residence_s_;
   const double waited = filling_for_s();
-  // No departure yet but there will be some: the residence time is at least `waited`, taken
-  // as twice that (see the header).
-  // Once the stream's head has begun to leave (more than strays), the wait is the residence.
+  if (!(waited > 0)) return -1.0;
+  // No outflow yet but there will be one: the residence time is at least `waited`, taken as
+  // twice that (see the header) — or as `waited` itself once the stream's head has begun to
+  // leave (more than strays).
   const ProgressSample& now = window_.back();
   const bool leaving = now.deleted > kStreamDepartures * now.inserted;
-  const double residence = residence_s_ >= 0 ? residence_s_
-                           : waited > 0      ? (leaving ? 1.0 : 2.0) * waited
-                                             : -1.0;
-  return projected_with(t_s, residence);
+  return (leaving ? 1.0 : 2.0) * waited;
+}
+
+double EtaEstimator::projected_particles(double t_s) const {
+  if (window_.empty()) return 0.0;
+  return projected_with(t_s, residence_now_s());
 }
 
 double EtaEstimator::eta_with(double residence_s) const {
@@ -148,23 +151,20 @@ double EtaEstimator::eta_with(double residence_s) const {
   if (!(left > 0)) return 0.0;
   double integral = 0.0;  // ∫ N dt over the remaining simulated time, trapezoid rule
   const double h = left / kProjectionIntervals;
-  const auto count = [&](double t) {
-    return std::isnan(residence_s) ? projected_particles(t) : projected_with(t, residence_s);
-  };
-  double previous = count(t0);
+  double previous = projected_with(t0, residence_s);
   for (int k = 1; k <= kProjectionIntervals; ++k) {
-    const double n = count(t0 + k * h);
+    const double n = projected_with(t0 + k * h, residence_s);
     integral += 0.5 * (previous + n) * h;
     previous = n;
   }
   return a_ * left / dt_ + b_ * integral / dt_;
 }
 
-double EtaEstimator::eta_s() const { return eta_with(NAN); }
+double EtaEstimator::eta_s() const { return eta_with(residence_now_s()); }
 
 std::optional<std::pair<double, double>> EtaEstimator::eta_range_s() const {
   const double waited = filling_for_s();
-  if (!(waited > 0) || residence_s_ >= 0) return std::nullopt;
+  if (!(waited > 0)) return std::nullopt;
   return std::make_pair(eta_with(waited), eta_with(-1.0));
 }
 

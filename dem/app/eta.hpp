@@ -11,10 +11,10 @@
 // and the estimate takes 2τ (the median of a wait seen to last τ so far, Gott's rule): on a
 // rig-like feed the time left comes within 30 % from a third to two thirds of the filling,
 // within a factor 2 just before the first departure (tests/dem/test_eta.cpp), where growth to
-// // the end over-estimated the full rig run 2.3x for its first minutes. Once the stream's head
+// the end over-estimated the full rig run 2.3x for its first minutes. Once the stream's head
 // reaches a sink (departures beyond a few strays, before the outflow is established), the
-// wait itself is taken as the residence time. The progress line then
-// also shows the range: departures starting now (residence τ) to none before the end.
+// wait itself is taken as the residence time. The progress line then also shows the range:
+// departures starting now (residence τ) to none before the end.
 // Extrapolating simulated time per wall time instead under-estimates a run that is still
 // filling by a factor of several.
 #include <deque>
@@ -60,6 +60,9 @@ class EtaEstimator {
   double projected_with(double t_s, double residence_s) const;
   /// Wall seconds left for a residence time (see projected_with).
   double eta_with(double residence_s) const;
+  /// The residence time the estimate takes now: from the counts once the outflow is
+  /// established, else the guess while a case with sinks fills (see the header), else < 0.
+  double residence_now_s() const;
   /// Simulated seconds since the first insertion while the outflow is not established; < 0
   /// once it is, when the case has no sinks, or when nothing was inserted.
   double filling_for_s() const;

@@ -12,7 +12,7 @@ void choose_omp_wait_policy(char** argv) {
   // The same binary, whatever argv[0] says (a relative path, a symlink, PATH lookup).
   execv("/proc/self/exe", argv);
   // Only reached if the exec failed (no /proc): run on with the runtime's default. The
-  // variable stays set for any child process, which then starts passive.
+  // variable stays set for any child process, which then starts with the short spin.
 }
 
 }  // namespace burden::app

@@ -14,12 +14,30 @@ void grow_by_little(std::vector<T>& v, std::size_t n) {
   if (n > v.capacity()) v.reserve(n + n / 8);
 }
 
+/// v.resize(n) (or with `value` for the new entries) after grow_by_little.
+template <class T>
+void resize_by_little(std::vector<T>& v, std::size_t n) {
+  grow_by_little(v, n);
+  v.resize(n);
+}
+template <class T>
+void resize_by_little(std::vector<T>& v, std::size_t n, const T& value) {
+  grow_by_little(v, n);
+  v.resize(n, value);
+}
+
+/// Gives the memory back (`v = {}` would keep it: that is assignment from an empty list).
+template <class T>
+void release(std::vector<T>& v) {
+  std::vector<T>().swap(v);
+}
+
 /// Room for n in v, re-allocated (at most 1/8 more than n) when it holds more than 1.5 n:
 /// for arrays written anew at each build (the contents are lost when it re-allocates).
 template <class T>
 void grow_exactly(std::vector<T>& v, std::size_t n) {
   if (n > v.capacity() || v.capacity() > n + n / 2) {
-    std::vector<T>().swap(v);
+    release(v);
     v.reserve(n + n / 8);
   }
 }
@@ -33,12 +51,6 @@ void trim_slack(std::vector<T>& v) {
     kept.assign(v.begin(), v.end());
     v.swap(kept);
   }
-}
-
-/// Gives the memory back (`v = {}` would keep it: that is assignment from an empty list).
-template <class T>
-void release(std::vector<T>& v) {
-  std::vector<T>().swap(v);
 }
 
 }  // namespace burden::dem

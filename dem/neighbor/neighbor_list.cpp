@@ -182,8 +182,7 @@ void NeighborList::search(const ParticleStore& p) {
         checks += k1 - k0;
         if (out.size() < m + (k1 - k0)) {
           const std::size_t need = std::max(out.size() + out.size() / 8, m + (k1 - k0));
-          grow_by_little(out, need);
-          out.resize(need);
+          resize_by_little(out, need);
         }
         Index* o = out.data();
         // Without branches (whether a candidate is taken is unpredictable): every candidate
@@ -322,12 +321,8 @@ void NeighborList::append(const ParticleStore& p, double drift_m) {
         partner_.push_back(static_cast<Index>(m));
     offsets_.push_back(offsets_.back() + static_cast<Index>(partner_.size() - before));
   }
-  grow_by_little(history_, partner_.size());
-  history_.resize(partner_.size(), Vec3::Zero());
-  if (!held_stale_) {
-    grow_by_little(held_, partner_.size());
-    held_.resize(partner_.size(), 0);
-  }
+  resize_by_little(history_, partner_.size(), Vec3(Vec3::Zero()));
+  if (!held_stale_) resize_by_little(held_, partner_.size(), std::uint8_t(0));
   x_at_build_.insert(x_at_build_.end(), p.x.begin() + first, p.x.end());
   id_at_build_.insert(id_at_build_.end(), p.id.begin() + first, p.id.end());
   r_max_ = std::max(r_max_, r_max_new);

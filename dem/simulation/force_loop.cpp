@@ -44,8 +44,7 @@ void estimate_row_costs(const NeighborList& list, const WallSet& walls, const Pa
   const bool have_walls = wall_off.size() == last + 1;
   const Vec3* X = list.positions_at_build().data();
   const double* R = p.radius.data();
-  grow_by_little(cost, last);
-  cost.resize(last);
+  resize_by_little(cost, last);
   const auto lo = static_cast<std::int64_t>(first), hi = static_cast<std::int64_t>(last);
 #pragma omp parallel for schedule(static) if (hi - lo >= 4096)
   for (std::int64_t i = lo; i < hi; ++i) {
@@ -64,8 +63,7 @@ void estimate_row_costs(const NeighborList& list, const WallSet& walls, const Pa
 /// The owner row of each listed pair of rows [0, n).
 void list_owners(const NeighborList& list, std::size_t n, std::vector<Index>& owner) {
   const auto& off = list.offsets();
-  grow_by_little(owner, list.pairs());
-  owner.resize(list.pairs());
+  resize_by_little(owner, list.pairs());
   const auto rows = static_cast<std::int64_t>(n);
 #pragma omp parallel for schedule(static) if (rows >= 4096)
   for (std::int64_t i = 0; i < rows; ++i)
@@ -352,14 +350,9 @@ void force_loop(ForceLoopInput& in, ForceScratch& s) {
   // of a few rows of cells at each end of its block, not the whole store.
   for (int u = 0; u < threads && threads > 1; ++u) {
     const std::size_t band = s.cross_hi[u] - s.cross_lo[u];
-    for (auto* a : {&s.force[u], &s.torque[u]}) {
-      grow_by_little(*a, band);
-      a->resize(band);
-    }
-    if constexpr (Rolling::enabled) {
-      grow_by_little(s.rolling[u], band);
-      s.rolling[u].resize(band);
-    }
+    resize_by_little(s.force[u], band);
+    resize_by_little(s.torque[u], band);
+    if constexpr (Rolling::enabled) resize_by_little(s.rolling[u], band);
   }
 
 #pragma omp parallel num_threads(threads)

@@ -171,8 +171,7 @@ void collect_candidates(Impl& s, const ParticleStore& p, std::size_t first, doub
   }
   if (short_team) std::fill(block_begin.begin() + 1, block_begin.end(), n);
   for (std::size_t i = first; i < n; ++i) s.offsets[i + 1] += s.offsets[i];
-  grow_by_little(s.candidates, s.offsets[n]);  // appends come every feed batch: no doubling
-  s.candidates.resize(s.offsets[n]);
+  resize_by_little(s.candidates, s.offsets[n]);  // appends come every feed batch: no doubling
   for (std::size_t t = 0; t < buffers.size(); ++t)
     std::copy(buffers[t].begin(), buffers[t].end(),
               s.candidates.begin() + s.offsets[block_begin[t]]);
@@ -256,9 +255,8 @@ void WallSet::append_candidates(const ParticleStore& p, double skin_m) {
   const std::size_t first = candidate_rows(), n = p.size();
   if (!s.built || first >= n) return;
   const double range_extra = skin_m + max_displacement_since_build();
-  grow_by_little(s.offsets, n + 1);
   grow_by_little(s.row_id, n);
-  s.offsets.resize(n + 1, 0);
+  resize_by_little(s.offsets, n + 1, Index(0));
   collect_candidates(s, p, first, range_extra, [](std::size_t) {
     return std::pair<const WallCandidate*, const WallCandidate*>{nullptr, nullptr};
   });
