@@ -99,6 +99,32 @@ void CellIndex::place_grid(const ParticleStore& p, double cell_x_m, double cell_
   for (int d = 0; d < 3; ++d) dims_[d] = static_cast<std::int64_t>(dims[d]);
 }
 
+void CellIndex::choose_slow_axis(const ParticleStore& p, const std::vector<char>* remove) {
+  // Particles per layer along y and along z; the axis of the smaller Σ count² (the mean
+  // share of the particles that a layer picked by particle holds) varies slowest, so the
+  // boundary between two threads' blocks runs through a thin layer (ForceScratch::cross_lo).
+  // A function of the positions alone: a restart orders the store alike.
+  const auto ny = static_cast<std::size_t>(dims_[1]), nz = static_cast<std::size_t>(dims_[2]);
+  std::vector<std::uint32_t> layers(ny + nz, 0);  // y layers, then z layers
+  const auto n = static_cast<std::int64_t>(p.size());
+#pragma omp parallel if (n >= std::int64_t(kParallelMin))
+  {
+    std::vector<std::uint32_t> mine(ny + nz, 0);
+#pragma omp for schedule(static) nowait
+    for (std::int64_t i = 0; i < n; ++i) {
+      if (remove && (*remove)[i]) continue;
+      ++mine[static_cast<std::size_t>(coord(p.x[i][1], 1))];
+      ++mine[ny + static_cast<std::size_t>(coord(p.x[i][2], 2))];
+    }
+#pragma omp critical(burden_cell_layers)
+    for (std::size_t k = 0; k < ny + nz; ++k) layers[k] += mine[k];
+  }
+  double sq_y = 0.0, sq_z = 0.0;
+  for (std::size_t k = 0; k < ny; ++k) sq_y += double(layers[k]) * double(layers[k]);
+  for (std::size_t k = ny; k < ny + nz; ++k) sq_z += double(layers[k]) * double(layers[k]);
+  slow_ = sq_y < sq_z ? 1 : 2;
+}
+
 void CellIndex::sort_by_key(const ParticleStore& p, const std::vector<char>* remove) {
   // Keys (row, x cell) of the kept particles, in store order.
   order_.clear();
@@ -111,8 +137,7 @@ void CellIndex::sort_by_key(const ParticleStore& p, const std::vector<char>* rem
 #pragma omp parallel for schedule(static) if (n >= kParallelMin)
   for (std::int64_t k = 0; k < n_signed; ++k) {
     const Vec3& x = p.x[order_[k]];
-    const auto row = static_cast<std::uint64_t>(coord(x[1], 1) + dims_[1] * coord(x[2], 2));
-    keys_[k] = row * dx + static_cast<std::uint64_t>(coord(x[0], 0));
+    keys_[k] = row_of(x) * dx + static_cast<std::uint64_t>(coord(x[0], 0));
   }
   // LSD radix sort, stable: equal keys keep store order. Only the passes the largest key
   // needs are made.
@@ -187,6 +212,7 @@ void CellIndex::fill_rows() {
 void CellIndex::build(const ParticleStore& p, double cell_x_m, double cell_yz_m,
                       const std::vector<char>* remove) {
   place_grid(p, cell_x_m, cell_yz_m, remove);
+  choose_slow_axis(p, remove);
   sort_by_key(p, remove);
   fill_rows();
   // The keys are needed only while the table is filled: not kept (memory per particle).
@@ -217,8 +243,11 @@ double local_number_density(const ParticleStore& p, const std::vector<char>* rem
   const auto kept = [&](std::size_t i) { return !remove || !(*remove)[i]; };
   std::size_t n_kept = 0;
   for (std::size_t i = 0; i < n; ++i) n_kept += kept(i);
-  const std::uint64_t stride = std::max<std::uint64_t>(1, n_kept / kSamples);
-  const auto sampled = [&](std::size_t i) { return kept(i) && p.id[i] % stride == 0; };
+  // A power of two, so that the test is a mask (a 64-bit modulo per particle cost more than
+  // the rest of this function).
+  std::uint64_t stride = 1;
+  while (stride * kSamples < n_kept) stride *= 2;  // kSamples / 2 … kSamples samples
+  const auto sampled = [&](std::size_t i) { return kept(i) && (p.id[i] & (stride - 1)) == 0; };
   std::size_t n_sampled = 0;
   for (std::size_t i = 0; i < n; ++i) n_sampled += sampled(i);
   // Open addressing, at most half full: cell key (hashed) -> samples in the cell.

@@ -11,7 +11,11 @@
 // Order: the binned particles sorted by (row, x cell) — an LSD radix sort, stable, so a cell
 // keeps its particles in store order and nothing depends on the thread count. The cells of a
 // row segment are then one contiguous run of that order, and consecutive particles search the
-// same few rows, which stay in cache.
+// same few rows, which stay in cache. The rows are numbered along the cross axis (y or z) that
+// spreads the particles over more layers last (slow_axis()): a thread's contiguous block of
+// the store then meets its neighbour's in one thin layer, not in a thick one (a trough's flow
+// lies in few z-layers and many y-layers). The choice depends on the positions alone, so the
+// order is the same for any thread count.
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -35,13 +39,17 @@ class CellIndex {
 
   /// Edges of the cells along x, y and z [m] (y and z equal).
   const std::array<double, 3>& cell_edges() const { return h_; }
+  /// The cross axis (1: y, 2: z) whose cell index varies slowest along the order; the other
+  /// (fast_axis()) numbers the rows within one of its layers.
+  int slow_axis() const { return slow_; }
+  int fast_axis() const { return 3 - slow_; }
   /// Store indices of the binned particles in cell order.
   const std::vector<Index>& order() const { return order_; }
   /// The store was permuted by order(): from now on position k of the order is index k.
   void order_became_identity();
 
   /// Calls visit(k0, k1) with runs [k0, k1) of order() that together hold the particles of
-  /// every cell with a point within `reach` of x (one run per row segment, rows z then y).
+  /// every cell with a point within `reach` of x (one run per row segment, rows by slow_axis(), then fast_axis()).
   template <class Visit>
   void for_each_cell_near(const Vec3& x, double reach, Visit&& visit) const;
 
@@ -52,6 +60,7 @@ class CellIndex {
   std::array<double, 3> h_{1.0, 1.0, 1.0};
   std::array<double, 3> inv_h_{1.0, 1.0, 1.0};  // 1 / h_: a multiply instead of a division
   std::array<std::int64_t, 3> dims_{1, 1, 1};  // cells per direction
+  int slow_ = 2;                                // see slow_axis()
   std::vector<Index> order_;
   // Per (y, z) row: its first cell in cell_x_/cell_begin_; + end sentinel. A row holds its
   // occupied cells in x order, and where that costs little memory also the empty cells
@@ -67,6 +76,13 @@ class CellIndex {
 
   void place_grid(const ParticleStore& p, double cell_x_m, double cell_yz_m,
                   const std::vector<char>* remove);
+  void choose_slow_axis(const ParticleStore& p, const std::vector<char>* remove);
+  template <int S, class Visit>
+  void visit_rows(const Vec3& x, double reach, Visit& visit) const;
+  std::uint64_t row_of(const Vec3& x) const {
+    const int f = fast_axis();
+    return static_cast<std::uint64_t>(coord(x[f], f) + dims_[f] * coord(x[slow_], slow_));
+  }
   void sort_by_key(const ParticleStore& p, const std::vector<char>* remove);
   void fill_rows();
 
@@ -86,6 +102,16 @@ class CellIndex {
 
 template <class Visit>
 void CellIndex::for_each_cell_near(const Vec3& x, double reach, Visit&& visit) const {
+  // The axes as constants: with a run-time axis the row loop indexed every array by it.
+  if (slow_ == 2)
+    visit_rows<2>(x, reach, visit);
+  else
+    visit_rows<1>(x, reach, visit);
+}
+
+template <int S, class Visit>
+void CellIndex::visit_rows(const Vec3& x, double reach, Visit& visit) const {
+  constexpr int F = 3 - S;
   if (row_start_.empty()) return;
   std::array<std::int64_t, 3> c0{}, c1{};
   for (int d = 0; d < 3; ++d) {
@@ -94,12 +120,12 @@ void CellIndex::for_each_cell_near(const Vec3& x, double reach, Visit&& visit) c
   }
   const double reach2 = reach * reach;
   const std::int32_t* cx = cell_x_.data();
-  for (std::int64_t cz = c0[2]; cz <= c1[2]; ++cz) {
-    const double dz = gap(x[2], cz, 2);
-    for (std::int64_t cy = c0[1]; cy <= c1[1]; ++cy) {
-      const double dy = gap(x[1], cy, 1);
-      if (dy * dy + dz * dz >= reach2) continue;
-      const std::int64_t row = cy + dims_[1] * cz;
+  for (std::int64_t cs = c0[S]; cs <= c1[S]; ++cs) {
+    const double ds = gap(x[S], cs, S);
+    for (std::int64_t cf = c0[F]; cf <= c1[F]; ++cf) {
+      const double df = gap(x[F], cf, F);
+      if (df * df + ds * ds >= reach2) continue;
+      const std::int64_t row = cf + dims_[F] * cs;
       Index u0 = row_start_[row], u1 = row_start_[row + 1];
       if (u0 == u1) continue;
       // The row's cells with c0x <= x index <= c1x: by index where the row is laid out
