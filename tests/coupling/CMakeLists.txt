@@ -20,16 +20,21 @@ find_program(BURDEN_DECOMPOSEPAR decomposePar)
 find_program(BURDEN_RECONSTRUCTPAR reconstructPar)
 find_program(BURDEN_FOAMTOVTK foamToVTK)
 find_program(BURDEN_CHECKMESH checkMesh)
+find_program(BURDEN_FOAMDICTIONARY foamDictionary)
 find_program(BURDEN_MPIRUN mpirun)
 find_program(BURDEN_SYSTEM_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
-if(NOT BURDEN_BLOCKMESH OR NOT BURDEN_FOAMTOVTK OR NOT BURDEN_SYSTEM_PYTHON)
-  message(STATUS "coupled tests: blockMesh, foamToVTK or /usr/bin/python3 missing; not added")
+# foamDictionary: every driver reads the case's solver controls to check the linear solves.
+if(NOT BURDEN_BLOCKMESH OR NOT BURDEN_FOAMTOVTK OR NOT BURDEN_FOAMDICTIONARY
+   OR NOT BURDEN_SYSTEM_PYTHON)
+  message(STATUS "coupled tests: blockMesh, foamToVTK, foamDictionary or /usr/bin/python3 "
+                 "missing; not added")
   return()
 endif()
 set(_coupled_env "WM_PROJECT_DIR=/usr/share/openfoam"
     "PATH=$<TARGET_FILE_DIR:burdenFoam>:$ENV{PATH}" "OMP_NUM_THREADS=1"
     "OMP_WAIT_POLICY=PASSIVE")
-set(_coupled_tests settling ergun balance restart)
+# demo_solves: the shipped cases/demo-gas whole (~40 s on one core), every solve converged.
+set(_coupled_tests settling ergun balance restart demo_solves)
 if(BURDEN_DECOMPOSEPAR AND BURDEN_RECONSTRUCTPAR AND BURDEN_MPIRUN)
   list(APPEND _coupled_tests parallel)
 endif()

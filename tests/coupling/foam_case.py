@@ -201,6 +201,69 @@ def balance_lines(log_text):
     return out
 
 
+# Linear solves: "GAMG:  Solving for p, Initial residual = 1, Final residual = 0.004, No Iterations 3"
+SOLVE_LINE = re.compile(r"^(\w+):\s+Solving for (\w+), Initial residual = (\S+), "
+                        r"Final residual = (\S+), No Iterations (\d+)", re.M)
+DEFAULT_MAX_ITER = 1000    # lduMatrix::solver::defaultMaxIter_
+DEFAULT_TOLERANCE = 1e-6   # lduMatrix::solver::readControls
+
+
+def solver_controls(case_folder):
+    """{key: {name: value}} of fvSolution's solvers, as foamDictionary -expand resolves it
+    ($p references, #include); keys as written (regular expressions unquoted)."""
+    text = subprocess.run(["foamDictionary", "-expand", "system/fvSolution"], cwd=case_folder,
+                          env=env(), check=True, capture_output=True, text=True).stdout
+    lines = [ln.strip() for ln in text[text.index("\nsolvers\n"):].splitlines()[1:]]
+    controls, depth, key = {}, 0, None
+    for i, ln in enumerate(lines):
+        if ln == "{":
+            depth += 1
+            if depth == 2:
+                key = lines[i - 1].strip('"')
+                controls[key] = {}
+        elif ln == "}":
+            depth -= 1
+            if depth == 0:
+                break
+        elif depth == 2 and ln.endswith(";"):
+            name, _, value = ln[:-1].partition(" ")
+            controls[key][name] = value.strip()
+    return controls
+
+
+def solve_limits(controls, field):
+    """(maxIter, tolerance) for a field as the log names it (Uz: the U/UFinal entries). The log
+    does not say whether the Final entry was used: the smaller maxIter, the larger tolerance."""
+    base = field[:-1] if field[-1:] in "xyz" and len(field) > 1 else field
+    names = {field, field + "Final", base, base + "Final"}
+    found = [c for key, c in controls.items() if any(re.fullmatch(key, n) for n in names)]
+    if not found:
+        raise ValueError("no fvSolution solvers entry matches %s" % field)
+    max_iter = min(int(c.get("maxIter", DEFAULT_MAX_ITER)) for c in found)
+    tolerance = max(float(c.get("tolerance", DEFAULT_TOLERANCE)) for c in found)
+    return max_iter, tolerance
+
+
+def check_linear_solves(log_text, case_folder, label, failures):
+    """Fails on a solve that ran to its maxIter, or ended with the final residual at or above
+    the initial one while the initial was above the tolerance (it did not converge)."""
+    controls = solver_controls(case_folder)
+    solves = [(m.group(1), m.group(2), float(m.group(3)), float(m.group(4)), int(m.group(5)))
+              for m in SOLVE_LINE.finditer(log_text)]
+    worst, bad = {}, []
+    for solver, field, initial, final, iterations in solves:
+        max_iter, tolerance = solve_limits(controls, field)
+        worst[field] = max(worst.get(field, 0), iterations)
+        if iterations >= max_iter or (initial > tolerance and final >= initial):
+            bad.append("%s %s: initial %g, final %g, %d iterations (maxIter %d, tolerance %g)"
+                       % (solver, field, initial, final, iterations, max_iter, tolerance))
+    print("%s: %d linear solves, most iterations %s; %d not converged%s"
+          % (label, len(solves), ", ".join("%s %d" % kv for kv in sorted(worst.items())),
+             len(bad), "".join("\n  " + b for b in bad[:5])))
+    check(solves and not bad, "%s: every linear solve converged within its maxIter" % label,
+          failures)
+
+
 def cell_centres_box(lo, hi, cells):
     """Cell centres of a blockMesh box in OpenFOAM's order (x fastest, then y, then z)."""
     dx = [(hi[k] - lo[k]) / cells[k] for k in range(3)]

@@ -10,11 +10,16 @@ foamToVTK). Usage: run_coupled.py TEST WORK_DIR  with TEST one of
   restart   the balance case stopped at its first write time and continued with startFrom
             latestTime (the DEM from that folder's burdenCheckpoint.bin) ends as the run that
             went through, to round-off; a start time without a DEM checkpoint is refused
+  demo_solves  the shipped cases/demo-gas through its Allrun, whole (1.48 s simulated), and
+            through Allrun.parallel (2 processors) cut to 0.3 s: every linear solve converged
+Every test also fails on any linear solve in its burdenFoam logs that ran to its maxIter or
+ended with the final residual at or above an initial one above the tolerance.
 Exit 0 when every check passes, 1 otherwise (each check printed as PASS/FAIL).
 """
 import math
 import re
 import shutil
+import subprocess
 import sys
 from pathlib import Path
 
@@ -263,6 +268,56 @@ def restart(work, failures):
                  "a start time without a DEM checkpoint is refused, naming the file", failures)
 
 
+# ------------------------------------------------------------------------------ demo solves
+
+def demo_copy(work, end=None):
+    """cases/demo-gas next to a copy of cases/demo (its demCase "../demo/case.toml"), as
+    scripts/run-demo lays them out; the DEM on one thread (the case file asks for 2); end: cut
+    both to that time as run-demo's DEMO_END_S does."""
+    cases = fc.HERE.parents[1] / "cases"
+    if work.exists():
+        shutil.rmtree(work)
+    for name in ("demo", "demo-gas"):
+        shutil.copytree(cases / name, work / name)
+    gas = work / "demo-gas"
+    overrides = ['"simulation.threads=1"']
+    if end is not None:
+        overrides.append('"simulation.end_time_s=%r"' % end)
+        set_entry(gas, "system/controlDict", "endTime", repr(end))
+    set_entry(gas, "constant/couplingProperties", "demOverrides", "(%s)" % " ".join(overrides))
+    return gas
+
+
+def set_entry(case, path, entry, value):
+    subprocess.run(["foamDictionary", "-entry", entry, "-set", value, path], cwd=case,
+                   env=fc.env(), check=True, stdout=subprocess.DEVNULL)
+
+
+def demo_solves(work, failures):
+    # Before the first particle enters the gas mesh (step 54) the plug flow solves its own
+    # equation; a plain smoothSolver ran Uz to its 1000 iterations there (docs/coupling.md).
+    gas = demo_copy(work / "serial")
+    fc.run(["bash", "Allrun"], gas, "Allrun")
+    log = (gas / "log.burdenFoam").read_text()
+    fc.check("\nEnd" in log, "demo-gas ran to its endTime", failures)
+    fc.check_linear_solves(log, gas, "demo-gas", failures)
+    if not all(shutil.which(t) for t in ("mpirun", "decomposePar", "reconstructPar")):
+        print("demo-gas on 2 processors skipped: mpirun, decomposePar or reconstructPar missing")
+        return
+    gas = demo_copy(work / "parallel", end=0.3)
+    fc.run(["bash", "Allrun.parallel"], gas, "Allrun.parallel")
+    fc.check_linear_solves((gas / "log.burdenFoam").read_text(), gas,
+                           "demo-gas on 2 processors", failures)
+
+
+def check_all_logs(work, failures):
+    """The linear solves of every burdenFoam log a test left (refused runs have none)."""
+    for log in sorted(Path(work).rglob("log.burdenFoam*")):
+        text = log.read_text(errors="replace")
+        if fc.SOLVE_LINE.search(text):
+            fc.check_linear_solves(text, log.parent, str(log.relative_to(work)), failures)
+
+
 def main():
     if len(sys.argv) != 3:
         print(__doc__)
@@ -270,9 +325,11 @@ def main():
     test, work = sys.argv[1], Path(sys.argv[2])
     work.mkdir(parents=True, exist_ok=True)
     failures = []
-    {"settling": settling, "ergun": ergun, "balance": balance, "parallel": parallel,
-     "restart": restart}[test](
-        work, failures)
+    tests = {"settling": settling, "ergun": ergun, "balance": balance, "parallel": parallel,
+             "restart": restart, "demo_solves": demo_solves}
+    tests[test](work, failures)
+    if test != "demo_solves":
+        check_all_logs(work, failures)
     print("%s: %s" % (test, "all checks passed" if not failures else
                       "%d check(s) failed" % len(failures)))
     return 1 if failures else 0
