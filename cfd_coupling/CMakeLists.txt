@@ -1,7 +1,8 @@
 # The bridge between the DEM and OpenFOAM (DESIGN.md, "Coupled step").
 #   burden_coupling_core   drag laws and the DEM bridge; plain C++, no OpenFOAM header
 #   burden_coupling        the OpenFOAM-side coupling layer (locate, void fraction, exchange)
-#   burdenFoam             the coupled volume-averaged PIMPLE solver
+#   burdenFoam             the coupled volume-averaged PIMPLE solver (+ the roundOffFloored
+#                          linear solver, lib/round_off_floored_solver.H)
 # The last two are built only when OpenFOAM v1912 is found (cmake/OpenFOAMv1912.cmake).
 
 add_library(burden_coupling_core STATIC lib/drag/drag_laws.cpp lib/dem_side/dem_bridge.cpp)
@@ -24,6 +25,8 @@ add_library(burden_coupling STATIC lib/coupling_cloud.C lib/cloud_output.C)
 target_include_directories(burden_coupling PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(burden_coupling PUBLIC burden_coupling_core burden::openfoam)
 
-add_executable(burdenFoam burdenFoam/burdenFoam.C)
+# round_off_floored_solver.C registers a linear solver by static objects: linked into the
+# executable, as an archive member nothing refers to would be dropped.
+add_executable(burdenFoam burdenFoam/burdenFoam.C lib/round_off_floored_solver.C)
 target_include_directories(burdenFoam PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/burdenFoam)
 target_link_libraries(burdenFoam PRIVATE burden_coupling)
