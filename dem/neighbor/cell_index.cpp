@@ -211,6 +211,7 @@ void CellIndex::fill_rows() {
 
 void CellIndex::build(const ParticleStore& p, double cell_x_m, double cell_yz_m,
                       const std::vector<char>* remove) {
+  identity_ = false;
   place_grid(p, cell_x_m, cell_yz_m, remove);
   choose_slow_axis(p, remove);
   sort_by_key(p, remove);
@@ -225,6 +226,7 @@ void CellIndex::build(const ParticleStore& p, double cell_x_m, double cell_yz_m,
 
 void CellIndex::order_became_identity() {
   for (std::size_t k = 0; k < order_.size(); ++k) order_[k] = static_cast<Index>(k);
+  identity_ = true;
 }
 
 std::size_t CellIndex::bytes() const {

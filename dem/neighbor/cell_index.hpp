@@ -47,6 +47,7 @@ class CellIndex {
   const std::vector<Index>& order() const { return order_; }
   /// The store was permuted by order(): from now on position k of the order is index k.
   void order_became_identity();
+  bool order_is_identity() const { return identity_; }
 
   /// Calls visit(k0, k1) with runs [k0, k1) of order() that together hold the particles of
   /// every cell with a point within `reach` of x (one run per row segment, rows by slow_axis(), then fast_axis()).
@@ -61,6 +62,7 @@ class CellIndex {
   std::array<double, 3> inv_h_{1.0, 1.0, 1.0};  // 1 / h_: a multiply instead of a division
   std::array<std::int64_t, 3> dims_{1, 1, 1};  // cells per direction
   int slow_ = 2;                                // see slow_axis()
+  bool identity_ = false;                       // order_[k] == k for every k
   std::vector<Index> order_;
   // Per (y, z) row: its first cell in cell_x_/cell_begin_; + end sentinel. A row holds its
   // occupied cells in x order, and where that costs little memory also the empty cells

@@ -2,6 +2,7 @@
 
 #include "dem/core/capacity.hpp"
 #include "dem/core/work_split.hpp"
+#include "dem/neighbor/partner_filter.hpp"
 
 #include <fmt/format.h>
 #include <omp.h>
@@ -20,19 +21,6 @@ namespace {
 // the exact decision is the distance test, shared with the brute-force reference.
 constexpr double kReachPad = 1e-9;
 
-/// The pair {i, j} belongs to the row of i: larger radius owns, equal radii -> smaller id.
-inline bool owns(double r_i, ParticleId id_i, double r_j, ParticleId id_j) {
-  return (r_i > r_j) | ((r_i == r_j) & (id_i < id_j));  // bitwise: no branch in the search
-}
-
-/// Centre distance < r_owner + r_partner + skin, written once so that the list and the
-/// brute-force reference round identically.
-inline bool within_reach(const Vec3& x_owner, const Vec3& x_partner, double r_owner,
-                         double r_partner, double skin) {
-  const double cut = r_owner + r_partner + skin;
-  return (x_partner - x_owner).squaredNorm() < cut * cut;
-}
-
 }  // namespace
 
 double NeighborList::row_edge(const ParticleStore& p, const std::vector<char>* mask, double h_x,
@@ -41,10 +29,11 @@ double NeighborList::row_edge(const ParticleStore& p, const std::vector<char>* m
   // unpredictable length: a mispredicted branch) and about a ns per candidate it tests. Rows
   // of edge H cost per particle ~ a (2R/H + 1)² + b n (2R + H)² (2R + h_x), R the reach and
   // n the number density, least near H³ ≈ 2a / (b n) whatever R: a few mean spacings.
-  // kRowEdgePerSpacing was timed on bench/cases/trough (n ≈ 7e5 /m³, H ≈ 26 mm) and the rig's
-  // stream at its plateau (n ≈ 1.2e6 /m³, H ≈ 21 mm): each within a few % of its best fixed
-  // edge, the neighbor stage 2.3x (trough) and 1.2x (rig) faster than with cubic cells of h_x.
-  constexpr double kRowEdgePerSpacing = 2.3;
+  // kRowEdgePerSpacing was timed on bench/cases/trough (n ≈ 7e5 /m³) and the rig's stream at
+  // its plateau (n ≈ 1.2e6 /m³): 2.3 while candidates were tested one at a time; since they
+  // are tested eight at a time (take_partners) a candidate costs less against a row, and the
+  // trough's neighbor stage is flat from 3.6 to 5 (11 % below 2.3), the rig's 6 % below.
+  constexpr double kRowEdgePerSpacing = 3.6;
   // The density from how many share cubes of twice the x edge: large enough to hold a few.
   const double density = local_number_density(p, mask, 2.0 * h_x);
   const double upper = std::max(h_x, 2.0 * reach_max);
@@ -171,6 +160,7 @@ void NeighborList::search(const ParticleStore& p) {
     const double* R = p.radius.data();
     const ParticleId* ids = p.id.data();
     const Index* sorted = cells_.order().data();
+    const bool in_store_order = cells_.order_is_identity();
     for (std::size_t i = begin; i < end; ++i) {
       const Vec3 xi = X[i];
       const double ri = R[i];
@@ -180,11 +170,17 @@ void NeighborList::search(const ParticleStore& p) {
       const std::size_t before = m;
       cells_.for_each_cell_near(xi, reach, [&](Index k0, Index k1) {
         checks += k1 - k0;
-        if (out.size() < m + (k1 - k0)) {
-          const std::size_t need = std::max(out.size() + out.size() / 8, m + (k1 - k0));
+        constexpr std::size_t kVectorSlack = 8;  // take_partners stores eight at a time
+        if (out.size() < m + (k1 - k0) + kVectorSlack) {
+          const std::size_t need =
+              std::max(out.size() + out.size() / 8, m + (k1 - k0) + kVectorSlack);
           resize_by_little(out, need);
         }
         Index* o = out.data();
+        if (in_store_order) {  // the cells' runs are runs of the store: vector loads
+          m = take_partners(X->data(), R, ids, k0, k1, xi, ri, idi, skin, o, m);
+          return;
+        }
         // Without branches (whether a candidate is taken is unpredictable): every candidate
         // is written, and the count advances over the taken ones only.
         for (Index k = k0; k < k1; ++k) {
@@ -256,11 +252,11 @@ void NeighborList::build(ParticleStore& p, bool resort, const std::vector<char>*
     bool identity = order.size() == p.size();
     for (std::size_t k = 0; k < order.size() && identity; ++k) identity = order[k] == k;
     if (!identity) {
-      // The store is now in cell order, so the cells' ranges of order() index it directly.
       old_index = order;
       p.permute(old_index);
-      cells_.order_became_identity();
     }
+    // The store is now in cell order, so the cells' ranges of order() index it directly.
+    cells_.order_became_identity();
   }
   if (old_index.empty()) {
     old_index.resize(p.size());

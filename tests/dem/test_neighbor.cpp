@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "dem/neighbor/neighbor_list.hpp"
+#include "dem/neighbor/partner_filter.hpp"
 #include "dem/particles/particle_store.hpp"
 
 namespace burden::dem {
@@ -333,9 +334,9 @@ TEST(Neighbor, RowCellsFollowTheDensityNotTheStoreOrder) {
   EXPECT_EQ(listed_pairs(b, dilute), reference_pairs(dilute, kSkin_m));
   EXPECT_NEAR(a.cell_size(), 2 * 0.0025 + kSkin_m, 1e-15);
   EXPECT_NEAR(b.cell_size(), 2 * 0.0025 + kSkin_m, 1e-15);
-  // 6000 particles in 0.15³ m³: spacing 8.3 mm, so about 19 mm rows (2.3 spacings); the
+  // 6000 particles in 0.15³ m³: spacing 8.3 mm, so about 30 mm rows (3.6 spacings); the
   // count of cellmates misses a little at the box's faces, so the tolerance is 15 %.
-  EXPECT_NEAR(a.row_cell_size(), 2.3 * 0.15 / std::cbrt(6000.0), 0.15 * a.row_cell_size());
+  EXPECT_NEAR(a.row_cell_size(), 3.6 * 0.15 / std::cbrt(6000.0), 0.15 * a.row_cell_size());
   EXPECT_NEAR(b.row_cell_size() / a.row_cell_size(), 0.20 / 0.15, 0.1);
 
   ParticleStore shuffled = dense;
@@ -389,6 +390,30 @@ TEST(Neighbor, StoreOrderVariesSlowestAcrossTheThinLayer) {
         crossing += list.partner()[e] >= p.size() / 2;
     EXPECT_LT(double(crossing), 0.05 * double(list.pairs())) << "thin " << thin;
   }
+}
+
+TEST(Neighbor, PartnerFilterTakesWhatTheScalarTestTakes) {
+  // take_partners (eight candidates at a time where the processor has AVX-512) against the
+  // ownership rule and distance test one candidate at a time, over runs of every length and
+  // offset, with equal radii (the id decides) and pairs near the cut-off.
+  std::mt19937_64 rng(5);
+  ParticleStore p = table1_store(400, 0.06, rng);
+  for (std::size_t i = 0; i < p.size(); i += 7) p.radius[i] = 0.005;
+  const double* X = p.x.front().data();
+  std::vector<Index> out(p.size() + 8);
+  for (std::size_t i = 0; i < p.size(); ++i)
+    for (Index k0 : {Index(0), Index(3), Index(i % 11)}) {
+      const Index k1 = static_cast<Index>(std::min(p.size(), k0 + 1 + i % 97));
+      const std::size_t m = take_partners(X, p.radius.data(), p.id.data(), k0, k1, p.x[i],
+                                          p.radius[i], p.id[i], kSkin_m, out.data(), 0);
+      std::vector<Index> expected;
+      for (Index k = k0; k < k1; ++k)
+        if (owns(p.radius[i], p.id[i], p.radius[k], p.id[k]) &&
+            within_reach(p.x[i], p.x[k], p.radius[i], p.radius[k], kSkin_m))
+          expected.push_back(k);
+      ASSERT_EQ(std::vector<Index>(out.begin(), out.begin() + m), expected)
+          << "particle " << i << ", run " << k0 << " … " << k1;
+    }
 }
 
 TEST(Neighbor, ResultDoesNotDependOnThreadCount) {
