@@ -427,19 +427,23 @@ void force_loop(ForceLoopInput& in, ForceScratch& s) {
     // Reduction of the per-thread blocks in thread order (deterministic for fixed threads),
     // then the second half kick of the particle, once every block is complete.
 #pragma omp barrier
-    if (threads > 1 || kick) {
-#pragma omp for schedule(static)
-      for (std::size_t i = 0; i < n; ++i) {
-        for (int u = 0; u < threads && threads > 1; ++u) {
-          if (i < s.cross_lo[u] || i >= s.cross_hi[u]) continue;
-          const std::size_t k = i - s.cross_lo[u];
-          p.force[i] += s.force[u][k];
-          p.torque[i] += s.torque[u][k];
-          if constexpr (Rolling::enabled) p.rolling_torque[i] += s.rolling[u][k];
-        }
-        if (kick) half_kick_one(p, i, *kick);
+    // Each thread a contiguous slice of the store: the blocks' entries for it added in
+    // thread order, then its half kick, a vector loop where the store has no coupling arrays.
+    const std::size_t lo = n * std::size_t(t) / std::size_t(threads),
+                      hi = n * std::size_t(t + 1) / std::size_t(threads);
+    for (int u = 0; u < threads && threads > 1; ++u) {
+      const std::size_t a = std::max(lo, s.cross_lo[u]), z = std::min(hi, s.cross_hi[u]);
+      for (std::size_t i = a; i < z; ++i) {
+        const std::size_t k = i - s.cross_lo[u];
+        p.force[i] += s.force[u][k];
+        p.torque[i] += s.torque[u][k];
+        if constexpr (Rolling::enabled) p.rolling_torque[i] += s.rolling[u][k];
       }
     }
+    if (kick && !kick->drag)
+      half_kick_range(p, lo, hi, *kick, 0.0);
+    else if (kick)
+      for (std::size_t i = lo; i < hi; ++i) half_kick_one(p, i, *kick);
   }
 }
 
