@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "fvcReconstruct.H"
+#include "interpolation.H"
 #include "zeroGradientFvPatchFields.H"
 
 namespace burden::coupling {
@@ -73,6 +74,8 @@ CouplingSettings CouplingSettings::read(const dictionary& dict) {
                                 : drag::GidaspowBlend::switch_at_limit;
   }
   s.implicit = dict.lookupOrDefault<Switch>("implicit", true);
+  s.interpolation = choice(dict, "interpolation", kDefaultGasInterpolation,
+                           {"cell", "cellPoint", "cellPointFace"});
   s.gas_density_kg_per_m3 = dict.get<scalar>("rhoGas");
   if (!(s.gas_density_kg_per_m3 > 0)) {
     FatalIOErrorInFunction(dict) << "couplingProperties: key 'rhoGas': expected a density > 0 "
@@ -179,6 +182,41 @@ volVectorField make_vector(const fvMesh& mesh, const word& name, const dimension
   return volVectorField(IOobject(name, mesh.time().timeName(), mesh, IOobject::NO_READ,
                                  IOobject::NO_WRITE),
                         mesh, dimensionedVector(dims, Zero), zeroGradientFvPatchVectorField::typeName);
+}
+
+// The field the gas velocity at a particle is interpolated from: the superficial velocity
+// eps U of the conserved flux, reconstruct(phi) in the cells; on a boundary face the normal
+// part is the flux's, phi_b / |S_f|, the tangential part eps_b U_b where U's condition fixes
+// the value (walls, inlets) and otherwise (slip, zeroGradient) the reconstructed value of the
+// face's cell, so that the cell U's wiggle does not come back through the boundary points.
+// Two reasons for this field:
+// - flux, not cell U: next to a bed edge, where eps jumps, the cell U of the PISO correction
+//   wiggles odd-even while phi is exact; with the cell U a packed bed had 5-14 % too little
+//   Ergun drag (tests/coupling/run_coupled.py ergun);
+// - superficial, not interstitial: eps U is continuous across a bed edge (the flux is), the
+//   interstitial U_s / eps jumps with eps. Interpolating U_s / eps would spread the jump over
+//   the cells on both sides, so the particles in a bed's edge cells would see the free gas'
+//   velocity; instead the interpolated eps U is divided by the void fraction of the particle's
+//   cell, the same eps the drag law and the gas equation of that cell use.
+tmp<volVectorField> superficial_velocity(const surfaceScalarField& phi, const volVectorField& U,
+                                         const volScalarField& eps) {
+  const fvMesh& mesh = U.mesh();
+  tmp<volVectorField> tUs(new volVectorField(
+      IOobject("couplingSuperficialU", mesh.time().timeName(), mesh, IOobject::NO_READ,
+               IOobject::NO_WRITE),
+      mesh, dimVelocity, vectorField(fvc::reconstruct(phi)().primitiveField())));
+  volVectorField::Boundary& bf = tUs.ref().boundaryFieldRef();
+  forAll(bf, patchi) {
+    if (bf[patchi].coupled()) continue;  // processor faces: the neighbour's cells (below)
+    const fvPatchVectorField& Ub = U.boundaryField()[patchi];
+    const vectorField epsU(Ub.fixesValue() ? vectorField(eps.boundaryField()[patchi] * Ub)
+                                           : vectorField(bf[patchi].patchInternalField()));
+    const vectorField nf(mesh.boundary()[patchi].nf());
+    const scalarField& magSf = mesh.boundary()[patchi].magSf();
+    bf[patchi] = epsU + nf * (phi.boundaryField()[patchi] / magSf - (nf & epsU));
+  }
+  tUs.ref().correctBoundaryConditions();
+  return tUs;
 }
 
 }  // namespace
@@ -332,17 +370,21 @@ void CouplingCloud::hand_back(const volVectorField& U, const volScalarField& p, 
   tmp<volVectorField> tgradp;
   if (settings_.model == ModelType::A) tgradp = fvc::grad(p);
   const volScalarField* eps_field = mesh_.findObject<volScalarField>("voidfraction");
-  // Gas velocity at the particle: the interstitial velocity of the conserved flux,
-  // reconstruct(phi) / eps, not the cell U. Next to a bed edge (eps jumps) the cell U of the
-  // PISO correction wiggles odd-even while the flux is exact; with the cell U a packed bed
-  // got 5-14 % too little Ergun drag (tests/coupling/run_coupled.py ergun).
+  // Gas velocity at the particle: the superficial velocity of the conserved flux interpolated
+  // to the particle's position, divided by the void fraction of its cell (why this field:
+  // superficial_velocity). Without a flux (no burdenFoam fields) the cell-centred U itself.
   const surfaceScalarField* phi = mesh_.findObject<surfaceScalarField>("phi");
-  tmp<volVectorField> tu_gas;
-  if (phi && eps_field) tu_gas = fvc::reconstruct(*phi) / *eps_field;
+  const bool from_flux = phi && eps_field;
+  tmp<volVectorField> tgas = from_flux ? superficial_velocity(*phi, U, *eps_field)
+                                       : tmp<volVectorField>(U);
+  // Collective (point values are summed over processors): every processor builds it.
+  autoPtr<interpolation<vector>> gas_at;
+  if (settings_.coupling_on) gas_at = interpolation<vector>::New(settings_.interpolation, tgas());
   for (std::size_t i = 0; i < n; ++i) {
     const label c = cell_[i];
     if (c < 0 || !settings_.coupling_on) continue;
-    const vector u = tu_gas.valid() ? tu_gas()[c] : U[c];
+    const vector u = gas_at->interpolate(to_point(dem_.position(i)), c) /
+                     (from_flux ? (*eps_field)[c] : 1.0);
     const vector v = to_point(dem_.velocity(i));
     const double d = 2.0 * dem_.radius(i);
     drag::DragInput in;
@@ -367,6 +409,7 @@ void CouplingCloud::hand_back(const volVectorField& U, const volScalarField& p, 
   Pstream::listCombineGather(buf, plusEqOp<double>());
   Pstream::listCombineScatter(buf);
   drag_force_.assign(n, Zero);
+  gas_velocity_.assign(n, Zero);
   k_used_.clear();
   for (std::size_t i = 0; i < n; ++i) {
     const scalar* b = &buf[label(kWidth * i)];
@@ -377,7 +420,8 @@ void CouplingCloud::hand_back(const volVectorField& U, const volScalarField& p, 
     const Vector3 extra{b[4] * share, b[5] * share, b[6] * share};
     dem_.set_coupling(i, K, u, extra);
     k_used_[dem_.id(i)] = K;
-    drag_force_[i] = K * (to_point(u) - to_point(dem_.velocity(i)));
+    gas_velocity_[i] = to_point(u);
+    drag_force_[i] = K * (gas_velocity_[i] - to_point(dem_.velocity(i)));
   }
 }
 

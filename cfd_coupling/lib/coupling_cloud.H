@@ -7,8 +7,9 @@
 //      its cell: exactly what the particles gained is what the gas loses;
 //   3. the gas solve uses momentum_source(U) (implicit part -A U in the matrix, A = sum K /
 //      (rho V), plus the explicit remainder A U* - S; at convergence only -S remains);
-//   4. hand_back(U, p): fluid velocity at each particle, drag coefficient K from the law,
-//      and (model A) the pressure-gradient force, back to the DEM for the next sub-steps.
+//   4. hand_back(U, p): fluid velocity at each particle (interpolated to its position with
+//      the `interpolation` scheme), drag coefficient K from the law, and (model A) the
+//      pressure-gradient force, back to the DEM for the next sub-steps.
 // Every processor runs the same DEM; each computes the particles in its own cells and the
 // per-particle results are summed over processors.
 #include <unordered_map>
@@ -51,9 +52,11 @@ class CouplingCloud {
   double balance_error() const { return balance_error_; }
   Foam::label particles_outside() const { return outside_; }
 
-  /// Per-particle cell (this processor; -1 if not here) and last drag force [N].
+  /// Per-particle cell (this processor; -1 if not here), last drag force [N] and the gas
+  /// velocity handed to the DEM with it [m/s] (zero for particles outside the mesh).
   const std::vector<Foam::label>& cells() const { return cell_; }
   const std::vector<Foam::vector>& drag_force() const { return drag_force_; }
+  const std::vector<Foam::vector>& gas_velocity() const { return gas_velocity_; }
   const Foam::volScalarField& implicit_coefficient() const { return A_; }
 
  private:
@@ -64,6 +67,7 @@ class CouplingCloud {
   ParticleLocator locator_;
   std::vector<Foam::label> cell_;
   std::vector<Foam::vector> drag_force_;
+  std::vector<Foam::vector> gas_velocity_;
   std::unordered_map<std::uint64_t, double> k_used_;  // K handed to the DEM, by particle id
   Foam::volScalarField A_;         // sum K / (rho V) of the finished sub-steps [1/s]
   Foam::volVectorField S_;         // sum impulse / (rho V dt) [m/s2]

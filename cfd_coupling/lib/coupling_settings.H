@@ -10,6 +10,8 @@
 //   DiFeliceCoeffs { singleParticleCd Dallavalle; }     // or SchillerNaumann
 //   GidaspowCoeffs { blending smooth; }                 // or switch
 //   implicit            yes;         // drag partly in the matrix (-K/V U) + explicit remainder
+//   interpolation       cellPoint;   // gas velocity at the particle: cell | cellPoint |
+//                                    // cellPointFace (OpenFOAM's interpolation schemes)
 //   rhoGas              1.2;         // gas density [kg/m3]; transportProperties holds nu
 //   demCase             "case.toml"; // the DEM case file `burden run` reads (relative to the
 //                                    // case folder): materials, contact, walls, pour, end time
@@ -31,6 +33,11 @@ enum class VoidFractionModel { centre, divided };
 /// bound keeps the drag laws inside their fitted range; a case may lower it.
 constexpr double kDefaultMinVoidFraction = 0.3;
 
+/// Interpolation of the gas velocity to the particle's position in its cell (OpenFOAM's
+/// interpolation<vector>::New names). cellPoint (tetrahedra of the cell centre and its face
+/// triangles, linear in each) is second order; cell is the cell value (first order).
+constexpr const char* kDefaultGasInterpolation = "cellPoint";
+
 struct CouplingSettings {
   bool coupling_on = true;
   Foam::label interval = 1;
@@ -39,6 +46,7 @@ struct CouplingSettings {
   double min_void_fraction = kDefaultMinVoidFraction;
   drag::DragSelection drag;
   bool implicit = true;
+  Foam::word interpolation = kDefaultGasInterpolation;
   double gas_density_kg_per_m3 = 0.0;
   Foam::fileName dem_case;
   std::vector<std::string> dem_overrides;
