@@ -15,6 +15,10 @@ endforeach()
 if(NOT TARGET burdenFoam)
   return()
 endif()
+# The gas velocity at particles against a linear field (run_coupled.py interpolation makes the
+# meshes and runs it).
+add_executable(test_gas_interpolation test_gas_interpolation.C)
+target_link_libraries(test_gas_interpolation PRIVATE burden_coupling)
 find_program(BURDEN_BLOCKMESH blockMesh)
 find_program(BURDEN_DECOMPOSEPAR decomposePar)
 find_program(BURDEN_RECONSTRUCTPAR reconstructPar)
@@ -34,7 +38,7 @@ set(_coupled_env "WM_PROJECT_DIR=/usr/share/openfoam"
     "PATH=$<TARGET_FILE_DIR:burdenFoam>:$ENV{PATH}" "OMP_NUM_THREADS=1"
     "OMP_WAIT_POLICY=PASSIVE")
 # demo_solves: the shipped cases/demo-gas whole (~40 s on one core), every solve converged.
-set(_coupled_tests settling ergun balance restart demo_solves)
+set(_coupled_tests settling ergun balance restart interpolation demo_solves)
 if(BURDEN_DECOMPOSEPAR AND BURDEN_RECONSTRUCTPAR AND BURDEN_MPIRUN)
   list(APPEND _coupled_tests parallel)
 endif()

@@ -58,6 +58,25 @@ class BoxCase:
             ");\n")
         write(self.folder / "system" / "blockMeshDict", text)
 
+    def mesh_parallelepiped(self, edges, grading=(1, 1, 1)):
+        """One block spanned by the three edge vectors from lo (a sheared box when they are
+        not orthogonal), simpleGrading as given; patches as mesh(), all walls."""
+        a, b, c = edges
+        add = lambda *vs: tuple(sum(v[k] for v in vs) for k in range(3))
+        o = self.lo
+        v = [o, add(o, a), add(o, a, b), add(o, b), add(o, c), add(o, a, c), add(o, a, b, c),
+             add(o, b, c)]
+        text = header("dictionary", "blockMeshDict") + (
+            "convertToMeters 1;\nvertices (%s);\n" % " ".join(vec(p) for p in v) +
+            "blocks (hex (0 1 2 3 4 5 6 7) (%d %d %d) " % self.cells +
+            "simpleGrading (%r %r %r));\n" % tuple(map(float, grading)) +
+            "boundary\n(\n"
+            "    bottom { type wall; faces ((0 3 2 1)); }\n"
+            "    top { type wall; faces ((4 5 6 7)); }\n"
+            "    sides { type wall; faces ((0 1 5 4) (1 2 6 5) (2 3 7 6) (3 0 4 7)); }\n"
+            ");\n")
+        write(self.folder / "system" / "blockMeshDict", text)
+
     def control(self, end_time, write_interval_steps, n_outer=2):
         text = header("dictionary", "controlDict") + (
             "application burdenFoam;\nstartFrom startTime; startTime 0; stopAt endTime;\n"

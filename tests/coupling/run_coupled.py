@@ -10,6 +10,9 @@ foamToVTK). Usage: run_coupled.py TEST WORK_DIR  with TEST one of
   restart   the balance case stopped at its first write time and continued with startFrom
             latestTime (the DEM from that folder's burdenCheckpoint.bin) ends as the run that
             went through, to round-off; a start time without a DEM checkpoint is refused
+  interpolation  the gas velocity handed to the drag at particles off the cell centres against
+            an analytic linear field U0 + G x (test_gas_interpolation) on a uniform, a sheared
+            and a graded mesh: cellPoint exact, cell the cell-centre value
   demo_solves  the shipped cases/demo-gas through its Allrun, whole (1.48 s simulated), and
             through Allrun.parallel (2 processors) cut to 0.3 s: every linear solve converged
 Every test also fails on any linear solve in its burdenFoam logs that ran to its maxIter or
@@ -268,6 +271,41 @@ def restart(work, failures):
                  "a start time without a DEM checkpoint is refused, naming the file", failures)
 
 
+# ------------------------------------------------------------------------------ interpolation
+
+# (name, edge vectors of the block, grading, cellPoint's relative tolerance off the boundary
+# edges). Uniform and sheared: every cell a translate of one parallelepiped, so the inverse-
+# distance point values of OpenFOAM's volPointInterpolation are exact for a linear field and so
+# is cellPoint. Graded: they are not (the cells around a point are not symmetric about it);
+# cellPoint's error there was 3.1e-3 (cell value: 3.8e-2), tolerance 5e-3.
+INTERP_MESHES = [
+    ("uniform", ((0.2, 0, 0), (0, 0.15, 0), (0, 0, 0.1)), (1, 1, 1), 1e-10),
+    ("sheared", ((0.2, 0, 0), (0.06, 0.15, 0), (0.04, -0.03, 0.1)), (1, 1, 1), 1e-10),
+    ("graded", ((0.2, 0, 0), (0, 0.15, 0), (0, 0, 0.1)), (4, 0.5, 2), 5e-3),
+]
+
+
+def interpolation(work, failures):
+    for name, edges, grading, tolerance in INTERP_MESHES:
+        case = fc.BoxCase(Path(work) / name, (0.0, 0.0, 0.0), None, (6, 5, 4))
+        case.mesh_parallelepiped(edges, grading)
+        case.control(1.0, 1)
+        case.coupling(10, "DiFelice", implicit=True)
+        case.dem(1e-4, 0.0, 2500.0)
+        fc.run(["blockMesh"], case.folder, "blockMesh")
+        cmd = ["test_gas_interpolation", "-cellPointTolerance", repr(tolerance)]
+        log = case.folder / "log.test_gas_interpolation"
+        with open(log, "w") as out:
+            rc = subprocess.call(cmd, cwd=case.folder, stdout=out, stderr=subprocess.STDOUT,
+                                 env=fc.env())
+        text = log.read_text()
+        print("%s mesh (grading %s):" % (name, grading))
+        print("\n".join("  " + ln for ln in text.splitlines()
+                        if ln.startswith(("PASS", "FAIL", "cell", "all checks", "--> FOAM"))))
+        fc.check(rc == 0, "%s mesh: test_gas_interpolation passed (exit %d)" % (name, rc),
+                 failures)
+
+
 # ------------------------------------------------------------------------------ demo solves
 
 def demo_copy(work, end=None):
@@ -326,7 +364,7 @@ def main():
     work.mkdir(parents=True, exist_ok=True)
     failures = []
     tests = {"settling": settling, "ergun": ergun, "balance": balance, "parallel": parallel,
-             "restart": restart, "demo_solves": demo_solves}
+             "restart": restart, "interpolation": interpolation, "demo_solves": demo_solves}
     tests[test](work, failures)
     if test != "demo_solves":
         check_all_logs(work, failures)
