@@ -65,11 +65,13 @@ struct HalfKick {
   }
 }
 
-/// half_kick_one over the particles [begin, end) of a store without coupling arrays (k.drag
-/// false), then with `dt` > 0 the drift x += dt v; returns the largest |v|² after the kick.
-/// The same arithmetic as half_kick_one, written on plain arrays and with the rolling limit as
-/// a select, so that the loop runs several particles per vector instruction (half_kick_one's
-/// branches and Vec3 references kept it scalar: one particle at a time, two divisions each).
+/// half_kick_one over the particles [begin, end) of a store without coupling arrays and
+/// without rolling torques (k.drag and k.rolling false), then with `dt` > 0 the drift
+/// x += dt v; returns the largest |v|² after the kick. The same arithmetic as half_kick_one on
+/// plain arrays, so that the loop runs several particles per vector instruction (trough case,
+/// 1 thread: the kick + drift pass 0.56 -> 0.38 s). With eq. (6) the vector loop, which must
+/// compute the rolling limit for every particle, was slower than half_kick_one's branch on the
+/// rig (integrate 0.92 -> 1.12 s): those stores keep half_kick_one.
 inline double half_kick_range(ParticleStore& p, std::size_t begin, std::size_t end,
                               const HalfKick& k, double dt) {
   static_assert(sizeof(Vec3) == 3 * sizeof(double));
@@ -81,9 +83,8 @@ inline double half_kick_range(ParticleStore& p, std::size_t begin, std::size_t e
   const double* T = p.torque.front().data();
   const double* mass = p.mass.data();
   const double* inertia = p.inertia.data();
-  const double* rolling = p.rolling_torque.data();
   const double h = k.h, g0 = k.g[0], g1 = k.g[1], g2 = k.g[2];
-  const bool with_rolling = k.rolling, drift = dt > 0.0;
+  const bool drift = dt > 0.0;
   double max_v2 = 0.0;
 #pragma omp simd reduction(max : max_v2)
   for (std::size_t i = begin; i < end; ++i) {
@@ -93,24 +94,12 @@ inline double half_kick_range(ParticleStore& p, std::size_t begin, std::size_t e
     const double v1 = V[i3 + 1] + h * (F[i3 + 1] * inv_m + g1);
     const double v2 = V[i3 + 2] + h * (F[i3 + 2] * inv_m + g2);
     const double h_over_I = h / inertia[i];
-    double w0 = W[i3] + h_over_I * T[i3];
-    double w1 = W[i3 + 1] + h_over_I * T[i3 + 1];
-    double w2 = W[i3 + 2] + h_over_I * T[i3 + 2];
-    // Eq. (6)'s limit: the factor is exactly 1 where half_kick_one leaves ω alone.
-    const double M = with_rolling ? rolling[i] : 0.0;
-    const double wn = std::sqrt(w0 * w0 + w1 * w1 + w2 * w2);
-    const bool limited = (M > 0.0) & (wn > 0.0);
-    const double f_limited = std::max(0.0, wn - h_over_I * M) / (limited ? wn : 1.0);
-    const double f = limited ? f_limited : 1.0;
-    w0 *= f;
-    w1 *= f;
-    w2 *= f;
     V[i3] = v0;
     V[i3 + 1] = v1;
     V[i3 + 2] = v2;
-    W[i3] = w0;
-    W[i3 + 1] = w1;
-    W[i3 + 2] = w2;
+    W[i3] += h_over_I * T[i3];
+    W[i3 + 1] += h_over_I * T[i3 + 1];
+    W[i3 + 2] += h_over_I * T[i3 + 2];
     if (drift) {
       X[i3] += dt * v0;
       X[i3 + 1] += dt * v1;

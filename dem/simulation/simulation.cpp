@@ -161,7 +161,7 @@ double Simulation::kick_and_drift() {
   // The largest speed, not the displacement since the build: that would stream the positions
   // at the build through the cache every step (see rebuild_if_needed).
   double max_v2 = 0.0;
-  if (!kick.drag) {
+  if (!kick.drag && !kick.rolling) {
     // Contiguous blocks, one per thread, each a vector loop (half_kick_range).
     const int threads = n >= kMinParticlesPerThreadedLoop ? omp_get_max_threads() : 1;
 #pragma omp parallel num_threads(threads) reduction(max : max_v2)
