@@ -367,10 +367,10 @@ void force_loop(ForceLoopInput& in, ForceScratch& s) {
                                    Rolling::enabled ? s.rolling[t].data() : nullptr, 0, 0,
                                    cross_lo}
                     : own;
-    // The store is cleared by all threads a slice each; a thread's block only over the range
-    // its pairs reach beyond its rows.
-#pragma omp for schedule(static)
-    for (std::size_t i = 0; i < n; ++i) {
+    // Each thread clears the store over its own rows, the only entries of the store it writes
+    // before the barrier below (so no barrier is needed here), and its block only over the
+    // range its pairs reach beyond its rows.
+    for (std::size_t i = row_begin; i < row_end; ++i) {
       p.force[i].setZero();
       p.torque[i].setZero();
       p.rolling_torque[i] = 0.0;

@@ -74,7 +74,8 @@ struct ForceLoopInput {
 
 /// Computes all contact forces/torques into p.force/p.torque (zeroed first) and the
 /// rolling-torque magnitudes into p.rolling_torque, then applies `kick` when given. One
-/// parallel region: zero, contacts (pairs and walls of a row together), reduction + kick.
+/// parallel region: zero (each thread its own rows), contacts (pairs and walls of a row
+/// together), one barrier, reduction + kick.
 /// Dispatch by name happens in make_force_loop.
 using ForceLoopFn = void (*)(ForceLoopInput&, ForceScratch&);
 
