@@ -50,7 +50,8 @@ class CellIndex {
   bool order_is_identity() const { return identity_; }
 
   /// Calls visit(k0, k1) with runs [k0, k1) of order() that together hold the particles of
-  /// every cell with a point within `reach` of x (one run per row segment, rows by slow_axis(), then fast_axis()).
+  /// every cell with a point within `reach` of x (one run per row segment; rows by
+  /// slow_axis(), then fast_axis()).
   template <class Visit>
   void for_each_cell_near(const Vec3& x, double reach, Visit&& visit) const;
 

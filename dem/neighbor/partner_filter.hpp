@@ -2,8 +2,10 @@
 // The search's inner loop: of a run of candidate partners, the ones a particle owns and
 // reaches (NeighborList::search). With AVX-512 eight candidates at a time, the taken ones
 // packed by a compress in a register (on Zen 4 a compress straight to memory is microcoded
-// and slow); otherwise one at a time, branch-free. Both take the same pairs: the same
-// ownership rule and the same distance test (the cut-off summed in the same order).
+// and slow); otherwise one at a time, branch-free. Both apply the same ownership rule and
+// sum the cut-off in the same order; the vector path's squared distance is formed with fused
+// multiply-adds, so a pair within a rounding of the cut-off may be taken by one and not the
+// other (the test is exact only up to that last bit either way).
 #include <cstddef>
 #include <cstdint>
 

@@ -428,8 +428,7 @@ void force_loop(ForceLoopInput& in, ForceScratch& s) {
     // then the second half kick of the particle, once every block is complete.
 #pragma omp barrier
     // Each thread a contiguous slice of the store: the blocks' entries for it added in
-    // thread order, then its half kick (a vector loop without drag and rolling: see
-    // half_kick_range).
+    // thread order, then its half kick (half_kick_range).
     const std::size_t lo = n * std::size_t(t) / std::size_t(threads),
                       hi = n * std::size_t(t + 1) / std::size_t(threads);
     for (int u = 0; u < threads && threads > 1; ++u) {
@@ -441,10 +440,7 @@ void force_loop(ForceLoopInput& in, ForceScratch& s) {
         if constexpr (Rolling::enabled) p.rolling_torque[i] += s.rolling[u][k];
       }
     }
-    if (kick && !kick->drag && !kick->rolling)
-      half_kick_range(p, lo, hi, *kick, 0.0);
-    else if (kick)
-      for (std::size_t i = lo; i < hi; ++i) half_kick_one(p, i, *kick);
+    if (kick) half_kick_range(p, lo, hi, *kick, 0.0);
   }
 }
 

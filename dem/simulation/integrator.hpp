@@ -65,17 +65,33 @@ struct HalfKick {
   }
 }
 
-/// half_kick_one over the particles [begin, end) of a store without coupling arrays and
-/// without rolling torques (k.drag and k.rolling false), then with `dt` > 0 the drift
-/// x += dt v; returns the largest |v|² after the kick. The same arithmetic as half_kick_one on
-/// plain arrays, so that the loop runs several particles per vector instruction (trough case,
-/// 1 thread: the kick + drift pass 0.56 -> 0.38 s). With eq. (6) the vector loop, which must
-/// compute the rolling limit for every particle, was slower than half_kick_one's branch on the
-/// rig (integrate 0.92 -> 1.12 s): those stores keep half_kick_one.
+/// The half kick of the particles [begin, end), then with `dt` > 0 the drift x += dt v;
+/// returns the largest |v|² after the kick. Without coupling arrays and rolling torques
+/// (k.drag and k.rolling false) the arithmetic of half_kick_one runs on plain arrays, so that
+/// the loop takes several particles per vector instruction (trough case, 1 thread: the kick +
+/// drift pass 0.56 -> 0.38 s); otherwise half_kick_one particle by particle: with eq. (6) a
+/// vector loop, which must compute the rolling limit for every particle, was slower than
+/// half_kick_one's branch on the rig (integrate 0.92 -> 1.12 s).
 inline double half_kick_range(ParticleStore& p, std::size_t begin, std::size_t end,
                               const HalfKick& k, double dt) {
   static_assert(sizeof(Vec3) == 3 * sizeof(double));
   if (begin >= end) return 0.0;
+  double max_v2 = 0.0;
+  const bool drift = dt > 0.0;
+  if (k.drag || k.rolling) {
+    for (std::size_t i = begin; i < end; ++i) {
+      half_kick_one(p, i, k);
+      Vec3& x = p.x[i];
+      const Vec3& v = p.v[i];
+      if (drift) {
+        x[0] += dt * v[0];
+        x[1] += dt * v[1];
+        x[2] += dt * v[2];
+      }
+      max_v2 = std::max(max_v2, v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+    }
+    return max_v2;
+  }
   double* V = p.v.front().data();
   double* W = p.omega.front().data();
   double* X = p.x.front().data();
@@ -84,8 +100,6 @@ inline double half_kick_range(ParticleStore& p, std::size_t begin, std::size_t e
   const double* mass = p.mass.data();
   const double* inertia = p.inertia.data();
   const double h = k.h, g0 = k.g[0], g1 = k.g[1], g2 = k.g[2];
-  const bool drift = dt > 0.0;
-  double max_v2 = 0.0;
 #pragma omp simd reduction(max : max_v2)
   for (std::size_t i = begin; i < end; ++i) {
     const std::size_t i3 = 3 * i;

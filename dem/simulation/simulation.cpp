@@ -161,26 +161,13 @@ double Simulation::kick_and_drift() {
   // The largest speed, not the displacement since the build: that would stream the positions
   // at the build through the cache every step (see rebuild_if_needed).
   double max_v2 = 0.0;
-  if (!kick.drag && !kick.rolling) {
-    // Contiguous blocks, one per thread, each a vector loop (half_kick_range).
-    const int threads = n >= kMinParticlesPerThreadedLoop ? omp_get_max_threads() : 1;
+  // Contiguous blocks, one per thread (half_kick_range: a vector loop where it can be).
+  const int threads = n >= kMinParticlesPerThreadedLoop ? omp_get_max_threads() : 1;
 #pragma omp parallel num_threads(threads) reduction(max : max_v2)
-    {
-      const auto t = static_cast<std::size_t>(omp_get_thread_num());
-      const auto team = static_cast<std::size_t>(omp_get_num_threads());
-      max_v2 = half_kick_range(p, n * t / team, n * (t + 1) / team, kick, dt);
-    }
-    return std::sqrt(max_v2);
-  }
-#pragma omp parallel for schedule(static) reduction(max : max_v2) if (n >= kMinParticlesPerThreadedLoop)
-  for (std::size_t i = 0; i < n; ++i) {
-    half_kick_one(p, i, kick);
-    Vec3& x = p.x[i];
-    const Vec3& v = p.v[i];
-    x[0] += dt * v[0];
-    x[1] += dt * v[1];
-    x[2] += dt * v[2];
-    max_v2 = std::max(max_v2, v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+  {
+    const auto t = static_cast<std::size_t>(omp_get_thread_num());
+    const auto team = static_cast<std::size_t>(omp_get_num_threads());
+    max_v2 = half_kick_range(p, n * t / team, n * (t + 1) / team, kick, dt);
   }
   return std::sqrt(max_v2);
 }

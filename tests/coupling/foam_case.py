@@ -46,17 +46,9 @@ class BoxCase:
 
     def mesh(self, bottom="wall", top="wall", sides="wall"):
         (x0, y0, z0), (x1, y1, z1) = self.lo, self.hi
-        v = [(x0, y0, z0), (x1, y0, z0), (x1, y1, z0), (x0, y1, z0),
-             (x0, y0, z1), (x1, y0, z1), (x1, y1, z1), (x0, y1, z1)]
-        text = header("dictionary", "blockMeshDict") + (
-            "convertToMeters 1;\nvertices (%s);\n" % " ".join(vec(p) for p in v) +
-            "blocks (hex (0 1 2 3 4 5 6 7) (%d %d %d) simpleGrading (1 1 1));\n" % self.cells +
-            "boundary\n(\n"
-            "    bottom { type %s; faces ((0 3 2 1)); }\n" % bottom +
-            "    top { type %s; faces ((4 5 6 7)); }\n" % top +
-            "    sides { type %s; faces ((0 1 5 4) (1 2 6 5) (2 3 7 6) (3 0 4 7)); }\n" % sides +
-            ");\n")
-        write(self.folder / "system" / "blockMeshDict", text)
+        self._write_block([(x0, y0, z0), (x1, y0, z0), (x1, y1, z0), (x0, y1, z0),
+                           (x0, y0, z1), (x1, y0, z1), (x1, y1, z1), (x0, y1, z1)],
+                          (1, 1, 1), bottom, top, sides)
 
     def mesh_parallelepiped(self, edges, grading=(1, 1, 1)):
         """One block spanned by the three edge vectors from lo (a sheared box when they are
@@ -64,16 +56,19 @@ class BoxCase:
         a, b, c = edges
         add = lambda *vs: tuple(sum(v[k] for v in vs) for k in range(3))
         o = self.lo
-        v = [o, add(o, a), add(o, a, b), add(o, b), add(o, c), add(o, a, c), add(o, a, b, c),
-             add(o, b, c)]
+        self._write_block([o, add(o, a), add(o, a, b), add(o, b), add(o, c), add(o, a, c),
+                           add(o, a, b, c), add(o, b, c)], grading, "wall", "wall", "wall")
+
+    def _write_block(self, vertices, grading, bottom, top, sides):
+        """blockMeshDict of one hex block on these 8 vertices, patches bottom, top, sides."""
         text = header("dictionary", "blockMeshDict") + (
-            "convertToMeters 1;\nvertices (%s);\n" % " ".join(vec(p) for p in v) +
+            "convertToMeters 1;\nvertices (%s);\n" % " ".join(vec(p) for p in vertices) +
             "blocks (hex (0 1 2 3 4 5 6 7) (%d %d %d) " % self.cells +
             "simpleGrading (%r %r %r));\n" % tuple(map(float, grading)) +
             "boundary\n(\n"
-            "    bottom { type wall; faces ((0 3 2 1)); }\n"
-            "    top { type wall; faces ((4 5 6 7)); }\n"
-            "    sides { type wall; faces ((0 1 5 4) (1 2 6 5) (2 3 7 6) (3 0 4 7)); }\n"
+            "    bottom { type %s; faces ((0 3 2 1)); }\n" % bottom +
+            "    top { type %s; faces ((4 5 6 7)); }\n" % top +
+            "    sides { type %s; faces ((0 1 5 4) (1 2 6 5) (2 3 7 6) (3 0 4 7)); }\n" % sides +
             ");\n")
         write(self.folder / "system" / "blockMeshDict", text)
 
