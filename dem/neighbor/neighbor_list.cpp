@@ -279,6 +279,7 @@ void NeighborList::build(ParticleStore& p, bool resort, const std::vector<char>*
   id_at_build_.assign(p.id.begin(), p.id.end());
   generation_at_build_ = p.generation();
   layout_at_build_ = p.layout();
+  built_rows_ = p.size();
   r_max_ = p.empty() ? 0.0 : *std::max_element(p.radius.begin(), p.radius.end());
   built_ = true;
   ++builds_;
@@ -301,9 +302,9 @@ void NeighborList::append(const ParticleStore& p, double drift_m) {
     const double rn = p.radius[n];
     const std::size_t before = partner_.size();
     grow_by_little(partner_, before + 64);
-    // A listed particle j has moved up to `drift` since the build and may move skin/2 more
-    // (from its build position) before the next rebuild check fires; n may move skin/2 from
-    // here. So any j closer than r_n + r_j + skin + drift now may touch n before then.
+    // A listed particle j has moved up to `drift` since the build (or its own insertion): a
+    // pair farther than r_n + r_j + skin + drift now was farther than r_n + r_j + skin apart
+    // from where the list knows them, as a pair left out at a build (see Drift).
     const double reach = (rn + r_max_ + skin + drift) * (1.0 + kReachPad) + drift;
     cells_.for_each_cell_near(xn, reach, [&](Index k0, Index k1) {
       for (Index k = k0; k < k1; ++k) {
@@ -311,10 +312,14 @@ void NeighborList::append(const ParticleStore& p, double drift_m) {
         if (within_reach(xn, p.x[j], rn, p.radius[j], skin + drift)) partner_.push_back(j);
       }
     });
-    // The other particles of this batch: few, so directly.
-    for (std::size_t m = n + 1; m < last; ++m)
+    // The particles appended since the build (not in its cells) and the rest of this batch:
+    // few, so directly.
+    const auto direct = [&](std::size_t m) {
       if (within_reach(xn, p.x[m], rn, p.radius[m], skin + drift))
         partner_.push_back(static_cast<Index>(m));
+    };
+    for (std::size_t m = built_rows_; m < first; ++m) direct(m);
+    for (std::size_t m = n + 1; m < last; ++m) direct(m);
     offsets_.push_back(offsets_.back() + static_cast<Index>(partner_.size() - before));
   }
   resize_by_little(history_, partner_.size(), Vec3(Vec3::Zero()));
@@ -339,7 +344,7 @@ NeighborList::ContactHistory NeighborList::contact_history() {
 
 bool NeighborList::needs_rebuild(const ParticleStore& p) const {
   if (p.generation() != generation_at_build_ || p.size() != x_at_build_.size()) return true;
-  return max_displacement(p) > 0.5 * skin_;
+  return drift(p).could_miss(skin_, 0.0);
 }
 
 double NeighborList::max_displacement(const ParticleStore& p) const {
@@ -351,6 +356,32 @@ double NeighborList::max_displacement(const ParticleStore& p) const {
   for (std::int64_t i = 0; i < n; ++i)
     max_sq = std::max(max_sq, (p.x[i] - x_at_build_[i]).squaredNorm());
   return std::sqrt(max_sq);
+}
+
+NeighborList::Drift NeighborList::drift(const ParticleStore& p) const {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  if (p.generation() != generation_at_build_ || p.size() != x_at_build_.size())
+    return {kInf, kInf};
+  const auto n = static_cast<std::int64_t>(p.size());
+  if (n == 0) return {};
+  // Min and max are exact in any order: the result does not depend on the thread count.
+  double largest_sq = 0.0, lo0 = kInf, lo1 = kInf, lo2 = kInf, hi0 = -kInf, hi1 = -kInf,
+         hi2 = -kInf;
+#pragma omp parallel for schedule(static) reduction(max : largest_sq, hi0, hi1, hi2) \
+    reduction(min : lo0, lo1, lo2)
+  for (std::int64_t i = 0; i < n; ++i) {
+    const Vec3 d = p.x[i] - x_at_build_[i];
+    largest_sq = std::max(largest_sq, d.squaredNorm());
+    lo0 = std::min(lo0, d[0]), hi0 = std::max(hi0, d[0]);
+    lo1 = std::min(lo1, d[1]), hi1 = std::max(hi1, d[1]);
+    lo2 = std::min(lo2, d[2]), hi2 = std::max(hi2, d[2]);
+  }
+  const Vec3 centre(0.5 * (lo0 + hi0), 0.5 * (lo1 + hi1), 0.5 * (lo2 + hi2));
+  double spread_sq = 0.0;
+#pragma omp parallel for schedule(static) reduction(max : spread_sq)
+  for (std::int64_t i = 0; i < n; ++i)
+    spread_sq = std::max(spread_sq, (p.x[i] - x_at_build_[i] - centre).squaredNorm());
+  return {std::sqrt(largest_sq), std::sqrt(spread_sq)};
 }
 
 std::size_t NeighborList::bytes() const {

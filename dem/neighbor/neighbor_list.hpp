@@ -17,9 +17,10 @@
 //
 // Insertion and deletion never force a rebuild by themselves (DESIGN.md, performance):
 //  - particles appended to the store since the last build get rows of their own
-//    (append(): their partners among the listed particles found on the last build's grid with
+//    (append(): their partners among the built particles found on the last build's grid with
 //    the current positions and a cut-off widened by how far those have moved since the
-//    build), so a feeder batch costs a search of the batch only. Such a row may hold a pair
+//    build, among the particles appended since directly), so a feeder batch costs a search
+//    of the batch only. Such a row may hold a pair
 //    the ownership rule would give to the partner; the history is kept with its orientation
 //    and turned round at the next build.
 //  - deletions are folded into the next build (build() with a removal mask): the store is
@@ -71,8 +72,8 @@ class NeighborList {
   static constexpr Index kNoRow = ~Index(0);
   const std::vector<Index>& previous_row() const { return previous_row_; }
 
-  /// True when the store changed generation since the last build, or any particle moved more
-  /// than skin/2 since then.
+  /// True when the store changed generation since the last build, or a pair left out of the
+  /// list could touch (Drift::could_miss with walls at rest).
   bool needs_rebuild(const ParticleStore& p) const;
 
   /// True while the list was built for the store's current generation (no insertion, deletion
@@ -87,7 +88,31 @@ class NeighborList {
   /// changed generation since then (indices no longer match) or was never built for.
   double max_displacement(const ParticleStore& p) const;
 
+  /// How far the particles moved since the last build, as the rebuild test needs it.
+  ///
+  /// A pair left out was at least r_i + r_j + skin apart at the build; it has come nearer by at
+  /// most |D_i - D_j| (D: displacement since the build), and |D_i - D_j| <= |D_i - u| +
+  /// |D_j - u| for any common vector u. So it cannot touch while every |D_i - u| < skin/2:
+  /// what counts is how far the displacements *spread*, not how far they go. A stream that
+  /// moves as one (a chute's, a trough's) spreads far less than its fastest particle goes:
+  /// about 1.7 times fewer rebuilds than the test max |D_i| < skin/2 on the trough and the rig.
+  /// A wall candidate list is kept for r + skin, so against walls the absolute displacement
+  /// counts, with the whole skin: max |D_i| + the walls' own displacement < skin. That also
+  /// keeps the appended particles' search (the last build's cells, widened by max |D_i|) short.
+  struct Drift {
+    double largest = 0.0;  // max |D_i| [m]
+    double spread = 0.0;   // max |D_i - u|, u the centre of the D_i's bounding box [m]
+    /// A left-out pair or wall element could touch by now (walls moved `wall_moved_m`).
+    bool could_miss(double skin_m, double wall_moved_m) const {
+      return spread > 0.5 * skin_m || largest + wall_moved_m > skin_m;
+    }
+  };
+  /// Both measures, exact (two passes over the positions); +infinity as max_displacement().
+  Drift drift(const ParticleStore& p) const;
+
   std::size_t rows() const { return offsets_.empty() ? 0 : offsets_.size() - 1; }
+  /// Rows of the last build; the rows after them were appended since.
+  std::size_t built_rows() const { return built_rows_; }
   std::size_t pairs() const { return partner_.size(); }
   std::size_t builds() const { return builds_; }
   /// Batches of inserted particles added in place (append) since construction.
@@ -143,6 +168,7 @@ class NeighborList {
   std::vector<Vec3> x_at_build_;
   std::uint64_t generation_at_build_ = ~std::uint64_t(0);
   std::size_t builds_ = 0;
+  std::size_t built_rows_ = 0;  // rows of the last build; those after were appended
   std::size_t appends_ = 0;
   std::uint64_t last_build_checks_ = 0;
   // Global ids of the rows: the old list's rows refer to these particles.

@@ -84,24 +84,23 @@ double Simulation::shortest_contact_duration() const {
 double Simulation::time_step() const { return dt_; }
 
 void Simulation::rebuild_if_needed(double max_speed) {
-  // A pair listed at distance >= r_i + r_j + skin cannot touch while each particle has moved
-  // less than skin/2; a wall element a particle lists within r + skin cannot be missed while
-  // the particle's and the wall's displacements add to less than the skin.
+  // Rebuilt when a left-out pair or wall element could touch (NeighborList::Drift).
   const double skin = neighbors_.skin();
   const double wall_moved = walls_.max_displacement_since_build();
-  drift_bound_m_ += dt_ * max_speed;
-  // The exact largest displacement (a pass over the positions and those at the build) only
-  // where the bound might cross a threshold; below, it cannot, so the rebuilds fall on the
-  // same steps as with the exact test every step. The margin covers the rounding of the
-  // drift and of the bound.
+  const double step = dt_ * max_speed;
+  drift_bound_.largest += step;
+  drift_bound_.spread += step;  // about the last exact pass's centre, itself a valid centre
+  // The exact measures (two passes over the positions and those at the build) only where a
+  // bound might cross its threshold. The margin covers the rounding of the drift and of the
+  // bounds. Which steps take the exact passes depends on the run since the build alone, so a
+  // restart (at a build) rebuilds on the same steps.
   constexpr double kBelow = 1.0 - 1e-6;
-  const bool maybe = !neighbors_.built_for(particles_) || drift_bound_m_ > kBelow * 0.5 * skin ||
-                     drift_bound_m_ + wall_moved > kBelow * skin;
-  const double moved_m = maybe ? neighbors_.max_displacement(particles_) : drift_bound_m_;
-  if (moved_m > 0.5 * skin || moved_m + wall_moved > skin) {
+  if (!neighbors_.built_for(particles_) || drift_bound_.could_miss(kBelow * skin, wall_moved))
+    drift_bound_ = neighbors_.drift(particles_);
+  if (drift_bound_.could_miss(skin, wall_moved)) {
     rebuild();
   } else {
-    drift_m_ = moved_m;
+    drift_m_ = drift_bound_.largest;
   }
 }
 
@@ -116,7 +115,7 @@ void Simulation::build_lists(const std::vector<char>* remove) {
   neighbors_.build(particles_, true, remove);
   walls_.build_candidates(particles_, neighbors_.skin(), &neighbors_.previous_row());
   drift_m_ = 0.0;
-  drift_bound_m_ = 0.0;
+  drift_bound_ = {};
 }
 
 void Simulation::rebuild() { build_lists(mark_for_sinks()); }
@@ -133,13 +132,12 @@ std::size_t Simulation::flush_sinks() {
 }
 
 void Simulation::absorb_insertions() {
-  // A batch larger than this fraction of the listed particles is cheaper in a full rebuild
-  // (the batch's own pairs are searched directly, quadratic in its size).
-  constexpr std::size_t kMaxAppendBatch = 4096;
+  // More particles inserted since the build than this are cheaper in a full rebuild (a batch
+  // is searched against the earlier batches and itself directly: quadratic in their number).
+  constexpr std::size_t kMaxAppended = 4096;
   ParticleStore& p = particles_;
   if (!neighbors_.can_append(p) || p.size() == neighbors_.rows()) return;
-  const std::size_t batch = p.size() - neighbors_.rows();
-  if (batch > kMaxAppendBatch) return;  // the stale list makes this step rebuild
+  if (p.size() - neighbors_.built_rows() > kMaxAppended) return;  // the stale list rebuilds
   neighbors_.append(p, drift_m_);
   walls_.append_candidates(p, neighbors_.skin());
 }

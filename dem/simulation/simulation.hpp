@@ -1,9 +1,10 @@
 #pragma once
 // The DEM time loop. One step (DESIGN.md, data flow 2):
 //   pre-step hooks (feed) -> inserted particles added to the neighbor and wall lists in place
-//   -> half kick + drift (with the displacement check) -> move walls -> when any particle or
-//   wall moved more than skin/2: sinks mark their particles, which the rebuild deletes while
-//   it re-sorts the store -> contact forces (particle-particle, particle-wall), their
+//   -> half kick + drift (with the displacement check) -> move walls -> when a pair or wall
+//   element left out of the lists could touch (NeighborList::Drift: the displacements spread
+//   more than skin/2, or one went a skin with the walls' own motion): sinks mark their
+//   particles, which the rebuild deletes while it re-sorts the store -> contact forces (particle-particle, particle-wall), their
 //   reduction and the second half kick (gravity, coupling drag) in one parallel region ->
 //   post-step hooks (instruments).
 // An insertion or a deletion never forces a rebuild by itself.
@@ -45,8 +46,9 @@ class Simulation {
   Simulation& operator=(Simulation&&) = delete;
 
   /// The particles. Between steps their velocities and forces may be changed freely; a
-  /// position moved by hand (not by the drift) must stay within the same skin/2 budget or be
-  /// followed by a rebuild: the step's rebuild test bounds displacements by the drift speeds.
+  /// position moved by hand (not by the drift) must stay within the same budget
+  /// (NeighborList::Drift) or be followed by a rebuild: the step's rebuild test bounds
+  /// displacements by the drift speeds.
   ParticleStore& particles() { return particles_; }
   const ParticleStore& particles() const { return particles_; }
   WallSet& walls() { return walls_; }
@@ -140,10 +142,12 @@ class Simulation {
   std::vector<Hook> pre_step_, post_step_;
   std::vector<Sink> sinks_;
   std::vector<char> remove_;  // the sinks' flags, scratch
-  double drift_m_ = 0.0;      // largest displacement since the last build, after this step
-  // Σ over the steps since the last build of dt × the largest speed: no particle has moved
-  // farther (the exact displacement is only taken when this could cross a threshold).
-  double drift_bound_m_ = 0.0;
+  double drift_m_ = 0.0;  // bound on the largest displacement since the last build, this step
+  // Bounds on NeighborList::Drift since the last build: its value at the last exact pass plus
+  // Σ dt × the largest speed since (no particle moved farther, and none spread farther from
+  // that pass's centre), so the exact passes are only taken where a bound could cross a
+  // threshold.
+  NeighborList::Drift drift_bound_;
   StageTimes stage_times_;
   struct ForceKernel;
   std::unique_ptr<ForceKernel> kernel_;

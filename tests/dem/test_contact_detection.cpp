@@ -1,10 +1,10 @@
 // Contacts are never missed between rebuilds. The list holds the pairs within r_i + r_j + skin
-// and is rebuilt when a bound on the particles' displacements (Σ dt × the largest speed, with
-// the exact displacement taken near the threshold: Simulation::rebuild_if_needed) says a pair
-// left out could touch; inserted particles get rows in place. Whatever the contact loop skips
+// and is rebuilt when bounds on the particles' displacements (Σ dt × the largest speed, with
+// the exact measures taken near the thresholds: Simulation::rebuild_if_needed) say a pair
+// left out could touch (NeighborList::Drift); inserted particles get rows in place. Whatever the contact loop skips
 // must be apart: on every step, every particle that touches another (by brute force over all
 // pairs) feels a contact force, and one that touches nothing feels none — in a cloud of fast,
-// randomly moving particles with the rig's 4 mm skin.
+// randomly moving particles with the rig's 4 mm skin, at rest on the whole or streaming.
 #include <gtest/gtest.h>
 
 #include <omp.h>
@@ -18,7 +18,8 @@ using namespace burden::dem::testing;
 
 namespace {
 
-Simulation cloud(int threads) {
+Simulation cloud(int threads, const Vec3& stream_m_per_s = Vec3::Zero(),
+                 double spread_m_per_s = 4.0) {
   TestSetup s;
   s.threads = threads;
   s.gravity = Vec3::Zero();
@@ -35,7 +36,8 @@ Simulation cloud(int threads) {
       for (int c = 0; c < 10; ++c) {
         const double r = 0.0025 + 0.0075 * u(rng);
         const Vec3 x = 0.022 * Vec3(a, b, c) + 0.0005 * Vec3(u(rng), u(rng), u(rng));
-        const Vec3 v(8 * u(rng) - 4, 8 * u(rng) - 4, 8 * u(rng) - 4);
+        const Vec3 v = stream_m_per_s + spread_m_per_s * Vec3(2 * u(rng) - 1, 2 * u(rng) - 1,
+                                                             2 * u(rng) - 1);
         sim.particles().add(sphere(x, r, v));
       }
   return sim;
@@ -52,8 +54,8 @@ std::vector<char> touching_any(const ParticleStore& p) {
   return out;
 }
 
-void every_contact_is_felt(int threads) {
-  Simulation sim = cloud(threads);
+/// Runs 600 steps checking every particle's force against brute force; `builds`: the list's.
+void every_contact_is_felt(Simulation&& sim, std::size_t* builds = nullptr) {
   std::size_t felt = 0;
   for (int step = 0; step < 600; ++step) {
     sim.step();
@@ -68,13 +70,28 @@ void every_contact_is_felt(int threads) {
   }
   EXPECT_GT(felt, 1000u);  // contacts did happen
   EXPECT_GE(sim.neighbors().builds(), 5u);  // and the list was rebuilt along the way
+  if (builds) *builds = sim.neighbors().builds();
 }
 
-TEST(ContactDetection, EveryContactIsFeltOnTheStepItBegins) { every_contact_is_felt(1); }
+TEST(ContactDetection, EveryContactIsFeltOnTheStepItBegins) { every_contact_is_felt(cloud(1)); }
 
 TEST(ContactDetection, EveryContactIsFeltWithTwoThreads) {
-  every_contact_is_felt(2);
+  every_contact_is_felt(cloud(2));
   omp_set_num_threads(1);
+}
+
+// A cloud that streams at 6 m/s with ±2 m/s each way about it: the list is rebuilt on how far
+// the displacements spread (about 3.5 m/s worth), not on how far the fastest particle went
+// (about 9.5 m/s): rebuilt far less often, and still no contact is missed.
+TEST(ContactDetection, EveryContactIsFeltInAStream) {
+  Simulation sim = cloud(1, Vec3(6.0, 0.0, 0.0), 2.0);
+  const double dt = sim.time_step(), skin = sim.neighbors().skin();
+  std::size_t builds = 0;
+  every_contact_is_felt(std::move(sim), &builds);
+  // The stream's momentum keeps its mean at 6 m/s, so its fastest particle goes at least that:
+  // rebuilding at half a skin of that particle's travel takes 1 + 7.6 builds; 6 are taken.
+  const double half_skin_rule = 1.0 + 600 * dt * 6.0 / (0.5 * skin);
+  EXPECT_LT(double(builds), 0.8 * half_skin_rule) << builds << " builds";
 }
 
 }  // namespace

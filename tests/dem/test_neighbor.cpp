@@ -100,29 +100,61 @@ TEST(Neighbor, PolydisperseListEqualsBruteForce) {
   EXPECT_GT(list.bytes(), list.pairs() * (sizeof(Index) + sizeof(Vec3)));
 }
 
-TEST(Neighbor, NeedsRebuildFollowsHalfSkin) {
+/// Every touching pair of `p` is in the list (the Verlet property).
+void expect_touching_listed(const NeighborList& list, const ParticleStore& p) {
+  const PairSet listed = listed_pairs(list, p);
+  const PairSet touching = reference_pairs(p, 0.0);
+  ASSERT_FALSE(touching.empty());
+  EXPECT_TRUE(std::includes(listed.begin(), listed.end(), touching.begin(), touching.end()));
+}
+
+// The rebuild test (NeighborList::Drift): a pair left out can only close in by the relative
+// displacement of its particles, so the list holds while the displacements spread less than
+// skin/2 about a common centre, however far they go together, up to a whole skin.
+TEST(Neighbor, NeedsRebuildFollowsTheSpreadOfTheDisplacements) {
   std::mt19937_64 rng(2);
   ParticleStore p = table1_store(3000, 0.25, rng);
   NeighborList list(kSkin_m);
   list.build(p, true);
   const std::vector<Vec3> x0 = p.x;
 
-  // Less than skin/2: no rebuild, and every touching pair is already listed (Verlet property).
+  // Random steps of less than skin/2: no rebuild, and every touching pair is already listed.
   const double step = jiggle(p, 0.45 * kSkin_m, rng);
   double expected_max = 0.0;
   for (std::size_t i = 0; i < p.size(); ++i)
     expected_max = std::max(expected_max, (p.x[i] - x0[i]).norm());
   EXPECT_NEAR(list.max_displacement(p), expected_max, 1e-15);
+  EXPECT_EQ(list.drift(p).largest, list.max_displacement(p));
   EXPECT_LE(list.max_displacement(p), step * (1 + 1e-12));
   EXPECT_FALSE(list.needs_rebuild(p));
-  const PairSet listed = listed_pairs(list, p);
-  const PairSet touching = reference_pairs(p, 0.0);
-  ASSERT_FALSE(touching.empty());
-  EXPECT_TRUE(std::includes(listed.begin(), listed.end(), touching.begin(), touching.end()));
+  expect_touching_listed(list, p);
 
-  // One particle past skin/2: rebuild needed.
-  p.x[17] = x0[17] + Vec3(0.0, 0.0, 0.51 * kSkin_m);
-  EXPECT_NEAR(list.max_displacement(p), 0.51 * kSkin_m, 1e-15);
+  // Together 0.7 skin along x, each up to 0.24 skin on its own: pairs close in by up to
+  // 0.48 skin, and no pair is missed though most particles went farther than skin/2.
+  p.x = x0;
+  jiggle(p, 0.24 * kSkin_m, rng);
+  for (Vec3& x : p.x) x += Vec3(0.7 * kSkin_m, 0.0, 0.0);
+  const NeighborList::Drift d = list.drift(p);
+  EXPECT_GT(d.largest, 0.5 * kSkin_m);
+  EXPECT_LT(d.spread, 0.25 * kSkin_m);
+  EXPECT_FALSE(list.needs_rebuild(p));
+  expect_touching_listed(list, p);
+
+  // All together by just over a skin: rebuilt (the wall candidates and the appended
+  // particles' search are kept for the whole skin of absolute motion).
+  p.x = x0;
+  for (Vec3& x : p.x) x += Vec3(0.0, 1.01 * kSkin_m, 0.0);
+  EXPECT_NEAR(list.drift(p).spread, 0.0, 1e-15);
+  EXPECT_TRUE(list.needs_rebuild(p));
+
+  // One particle alone by 0.51 skin: its pairs close in by 0.51 skin, still held; two
+  // apart by 0.51 skin each: a pair of them could have closed in by more than the skin.
+  p.x = x0;
+  p.x[17] += Vec3(0.0, 0.0, 0.51 * kSkin_m);
+  EXPECT_NEAR(list.drift(p).spread, 0.255 * kSkin_m, 1e-15);
+  EXPECT_FALSE(list.needs_rebuild(p));
+  p.x[18] -= Vec3(0.0, 0.0, 0.51 * kSkin_m);
+  EXPECT_NEAR(list.drift(p).spread, 0.51 * kSkin_m, 1e-15);
   EXPECT_TRUE(list.needs_rebuild(p));
 
   // Everyone moves by more than the skin: the rebuilt, re-sorted list is exact again.
@@ -522,6 +554,31 @@ TEST(Neighbor, AppendedParticlesFindEveryPartnerUntilTheNextRebuild) {
   ASSERT_GT(touching.size(), 100u);
   EXPECT_TRUE(std::includes(listed.begin(), listed.end(), touching.begin(), touching.end()));
   (void)x_build;
+}
+
+// Two feed batches between builds: the second batch's particles find the first's too (they
+// are not in the last build's cells), so a pair across batches is listed like any other.
+TEST(Neighbor, SecondBatchFindsTheFirstBatchBetweenBuilds) {
+  std::mt19937_64 rng(31);
+  ParticleStore p = table1_store(1500, 0.2, rng);
+  NeighborList list(kSkin_m);
+  list.build(p, true);
+  std::uniform_real_distribution<double> u(0.0, 0.2);
+  std::uniform_int_distribution<std::size_t> size(0, kTable1Diameters_m.size() - 1);
+  for (int batch = 0; batch < 3; ++batch) {
+    for (int k = 0; k < 200; ++k)
+      add_particle(p, Vec3(u(rng), u(rng), u(rng)), 0.5 * kTable1Diameters_m[size(rng)]);
+    ASSERT_TRUE(list.can_append(p));
+    list.append(p, 0.0);
+  }
+  PairSet near_new = unordered(reference_pairs(p, kSkin_m));
+  const auto both_listed_before = [](const auto& q) { return q.second < 1500; };
+  near_new.erase(std::remove_if(near_new.begin(), near_new.end(), both_listed_before),
+                 near_new.end());
+  ASSERT_GT(near_new.size(), 100u);
+  const PairSet listed = unordered_pairs(list, p);
+  EXPECT_TRUE(std::includes(listed.begin(), listed.end(), near_new.begin(), near_new.end()));
+  EXPECT_FALSE(list.needs_rebuild(p));
 }
 
 // Memory (issue 7: bytes per particle): a list grown by many small feed batches and rebuilt
