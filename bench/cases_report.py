@@ -57,7 +57,7 @@ def liggghts(folder, repeats):
         rss.append(peak_rss_bytes(run / "liggghts.time"))
         atoms.append(n_end)
     return {"cpu": median(cpu), "wall": median(wall),
-            "rss": max(rss), "n": statistics.median(atoms)}
+            "rss": max(rss), "n": statistics.median(atoms), "each_cpu": cpu, "each_wall": wall}
 
 
 def performance_at(rows, t):
@@ -84,7 +84,7 @@ def burden(folder, threads, repeats, fill, end):
         rss.append(peak_rss_bytes(f"{run}.time"))
         atoms.append(json.loads((run / "summary.json").read_text())["particles"]["in_system"])
     return {"cpu": median(cpu), "wall": median(wall),
-            "rss": max(rss), "n": statistics.median(atoms)}
+            "rss": max(rss), "n": statistics.median(atoms), "each_cpu": cpu, "each_wall": wall}
 
 
 def main():
@@ -104,6 +104,11 @@ def main():
         for label, d in rows:
             print(f"  {label:26s}{d['cpu'] / 1e6:19.3f}{d['wall'] / 1e6:12.3f}{d['rss'] / 1e6:13.1f}")
         print(f"  burden 2-thread efficiency (wall clock): {b[2]['wall'] / (2 * b[1]['wall']):.2f}")
+        # A repeat's three runs follow each other (bench/cases_vs_liggghts.sh): their ratios
+        # show how much of the spread is the host's.
+        each = [f"{c / l:.2f}" for c, l in zip(b[1]["each_cpu"], lig["each_cpu"])]
+        eff = [f"{w2 / (2 * w1):.2f}" for w1, w2 in zip(b[1]["each_wall"], b[2]["each_wall"])]
+        print(f"  per repeat: ratio {', '.join(each)}; 2-thread efficiency {', '.join(eff)}")
         ratio = b[1]["cpu"] / lig["cpu"]
         ratios.append(ratio)
         print(f"case {name}: burden {b[1]['cpu'] / 1e6:.3f}, liggghts {lig['cpu'] / 1e6:.3f}, "

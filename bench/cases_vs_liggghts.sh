@@ -63,6 +63,9 @@ for name in $CASES; do
   total=$(sed -n 's/^variable fill_steps index //p' "$dir/deck/in.burden")
   fill_steps=$(python3 -c "print(round($fill / $dt))")
   window_steps=$((total - fill_steps > 0 ? total - fill_steps : 1))
+  # Each repeat runs LIGGGHTS, then burden at 1 and at 2 threads (one run to END, the window
+  # from its performance.csv), so the three of a repeat see the same state of the host: its
+  # speed drifts by up to 30 % over minutes (docs/performance.md), more than the codes differ.
   for r in $(seq 1 "$REPEATS"); do
     run=$dir/liggghts_$r
     cp -r "$dir/deck" "$run"
@@ -72,11 +75,7 @@ for name in $CASES; do
     (cd "$run" && /usr/bin/time -v -o liggghts.time bash -c \
       'exec "$0" -var lpid $$ -var stamps 1 -var fill_steps "$1" -var windows 1 -var window_steps "$2" -in in.burden -echo none -log log.liggghts' \
       "$LIGGGHTS" "$fill_steps" "$window_steps" > screen.liggghts 2>&1)
-  done
-
-  # --- burden, 1 and 2 threads: one run to END, the window from its performance.csv ------
-  for t in 1 2; do
-    for r in $(seq 1 "$REPEATS"); do
+    for t in 1 2; do
       out=$dir/burden_${t}t_$r
       echo "  burden, $t thread(s), run $r to $end s ..."
       OMP_NUM_THREADS=$t /usr/bin/time -v -o "$out.time" "$BURDEN" run "$case_dir" --out "$out" \

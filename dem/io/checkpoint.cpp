@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cstring>
 #include <filesystem>
+#include <type_traits>
 #include <unordered_map>
 
 #include "dem/core/state_stream.hpp"
@@ -15,14 +16,16 @@ namespace burden::dem {
 namespace {
 
 constexpr char kMagic[8] = {'B', 'U', 'R', 'D', 'E', 'N', 'C', 'K'};
-// 2: rolling torque array, coupling flag; 3: time step, neighbor counters, wall history
-constexpr std::uint32_t kFormatVersion = 3;
+// 2: rolling torque array, coupling flag; 3: time step, neighbor counters, wall history;
+// 4: skin levels (version 3 is still read: its particles restart with the base skin)
+constexpr std::uint32_t kFormatVersion = 4;
+constexpr std::uint32_t kOldestReadable = 3;
 static_assert(sizeof(Vec3) == 3 * sizeof(double), "Vec3 must be three packed doubles");
 
 // Every array of the store is written in ParticleStore::for_each_array's order. Fails when
 // ParticleStore gains (or loses) a member: check for_each_array and bump kFormatVersion, or
 // restarts would silently lose it.
-constexpr std::size_t kStoreArrays = 16;
+constexpr std::size_t kStoreArrays = 17;
 static_assert(sizeof(ParticleStore) ==
                   kStoreArrays * sizeof(std::vector<double>) + 4 * sizeof(std::uint64_t),
               "ParticleStore changed: update the checkpoint's list of arrays");
@@ -135,9 +138,9 @@ Checkpoint decode_checkpoint(const std::string& bytes, const std::string& source
   StateReader r(bytes, source, body);
   for (std::size_t k = 0; k < sizeof(kMagic); ++k) r.pod<char>();
   const auto version = r.pod<std::uint32_t>();
-  if (version != kFormatVersion)
-    throw InputError(fmt::format("{}: checkpoint format version {}, this program reads {}",
-                                 source, version, kFormatVersion));
+  if (version < kOldestReadable || version > kFormatVersion)
+    throw InputError(fmt::format("{}: checkpoint format version {}, this program reads {} to {}",
+                                 source, version, kOldestReadable, kFormatVersion));
   Checkpoint c;
   c.time_s = r.pod<double>();
   c.step_count = r.pod<std::uint64_t>();
@@ -149,7 +152,14 @@ Checkpoint decode_checkpoint(const std::string& bytes, const std::string& source
   const bool coupled = r.pod<std::uint8_t>() != 0;
   if (coupled) c.particles.enable_coupling();
   // Only the coupling arrays of an uncoupled store are empty; consistent() checks which.
-  c.particles.for_each_array([&](auto& a) { r.array(a, n, !coupled); });
+  c.particles.for_each_array([&](auto& a) {
+    if constexpr (std::is_same_v<std::decay_t<decltype(a)>, std::vector<std::uint8_t>>)
+      if (version < 4 && &a == &c.particles.skin_level) {
+        a.assign(n, 0);  // written before skins followed the speed: the base skin
+        return;
+      }
+    r.array(a, n, !coupled);
+  });
   if (!c.particles.consistent())
     throw InputError(fmt::format("{}: corrupt checkpoint (particle arrays of different sizes)",
                                  source));

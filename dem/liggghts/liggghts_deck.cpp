@@ -198,8 +198,11 @@ Deck build_deck(const ExportInput& in) {
                   "elements whose centre is outside the box, so every mesh written lies in it.");
   notes.push_back("sinks: burden deletes particles leaving the box (its domain sink); LIGGGHTS "
                   "loses them at re-neighboring (boundary f f f, thermo_modify lost ignore).");
-  notes.push_back("integration: velocity Verlet in both (LIGGGHTS nve/sphere); neighbor lists "
-                  "rebuilt when a particle moved half the skin in both.");
+  notes.push_back("integration: velocity Verlet in both (LIGGGHTS nve/sphere). Neighbor lists: "
+                  "LIGGGHTS rebuilds when a particle moved half the skin; burden widens the "
+                  "skin of its fastest particles (up to 4x) and rebuilds when the particles' "
+                  "displacements spread half their skins about a common centre, or one moved "
+                  "its skin against the walls: the same pairs can touch, fewer rebuilds.");
   deck.steps = std::max(1LL, static_cast<long long>(std::ceil(in.end_time_s / in.time_step_s - 0.5)));
 
   std::string o;

@@ -3,6 +3,7 @@
 #include "dem/core/capacity.hpp"
 #include "dem/core/work_split.hpp"
 #include "dem/neighbor/partner_filter.hpp"
+#include "dem/particles/particle_skin.hpp"
 
 #include <fmt/format.h>
 #include <omp.h>
@@ -126,7 +127,12 @@ void NeighborList::carry_history() {
 
 void NeighborList::search(const ParticleStore& p) {
   const std::size_t n = p.size();
-  const double skin = skin_;
+  // Each particle's reach, r + s/2 (particle_skin.hpp): a build's scratch, as plain doubles
+  // for the vector loads of take_partners.
+  std::vector<double> reach_of(n);
+  for (std::size_t i = 0; i < n; ++i)
+    reach_of[i] = p.radius[i] + 0.5 * particle_skin(skin_, p.skin_level[i]);
+  const double half_widest = 0.5 * widest_skin(p, skin_);
   grow_exactly(offsets_, n + 1);
   offsets_.assign(n + 1, 0);
   partner_.clear();
@@ -158,15 +164,16 @@ void NeighborList::search(const ParticleStore& p) {
     // arrays' data pointers for every candidate.
     const Vec3* X = p.x.data();
     const double* R = p.radius.data();
+    const double* Rho = reach_of.data();
     const ParticleId* ids = p.id.data();
     const Index* sorted = cells_.order().data();
     const bool in_store_order = cells_.order_is_identity();
     for (std::size_t i = begin; i < end; ++i) {
       const Vec3 xi = X[i];
-      const double ri = R[i];
+      const double ri = R[i], rho_i = Rho[i];
       const ParticleId idi = ids[i];
-      // Partners are no larger than i, so none lies beyond 2 r_i + skin.
-      const double reach = (2.0 * ri + skin) * (1.0 + kReachPad);
+      // Partners are no larger than i, so none lies beyond rho_i + r_i + the widest skin / 2.
+      const double reach = (rho_i + ri + half_widest) * (1.0 + kReachPad);
       const std::size_t before = m;
       cells_.for_each_cell_near(xi, reach, [&](Index k0, Index k1) {
         checks += k1 - k0;
@@ -178,7 +185,7 @@ void NeighborList::search(const ParticleStore& p) {
         }
         Index* o = out.data();
         if (in_store_order) {  // the cells' runs are runs of the store: vector loads
-          m = take_partners(X->data(), R, ids, k0, k1, xi, ri, idi, skin, o, m);
+          m = take_partners(X->data(), R, Rho, ids, k0, k1, xi, ri, rho_i, idi, o, m);
           return;
         }
         // Without branches (whether a candidate is taken is unpredictable): every candidate
@@ -187,7 +194,7 @@ void NeighborList::search(const ParticleStore& p) {
           const Index j = sorted[k];
           const double rj = R[j];
           o[m] = j;
-          m += owns(ri, idi, rj, ids[j]) & within_reach(xi, X[j], ri, rj, skin);
+          m += owns(ri, idi, rj, ids[j]) & within_reach(xi, X[j], rho_i, Rho[j]);
         }
       });
       offsets_[i + 1] = static_cast<Index>(m - before);
@@ -281,6 +288,9 @@ void NeighborList::build(ParticleStore& p, bool resort, const std::vector<char>*
   layout_at_build_ = p.layout();
   built_rows_ = p.size();
   r_max_ = p.empty() ? 0.0 : *std::max_element(p.radius.begin(), p.radius.end());
+  reach_max_ = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    reach_max_ = std::max(reach_max_, p.radius[i] + 0.5 * particle_skin(skin_, p.skin_level[i]));
   built_ = true;
   ++builds_;
 }
@@ -289,33 +299,38 @@ void NeighborList::append(const ParticleStore& p, double drift_m) {
   if (!can_append(p)) throw std::logic_error("NeighborList::append: the list is stale");
   const std::size_t first = rows(), last = p.size();
   if (first == last) return;
-  const double skin = skin_;
   const double drift = std::isfinite(drift_m) ? std::max(0.0, drift_m) : 0.0;
-  double r_max_new = 0.0;
-  for (std::size_t n = first; n < last; ++n) r_max_new = std::max(r_max_new, p.radius[n]);
+  const auto reach_of = [&](std::size_t j) {
+    return p.radius[j] + 0.5 * particle_skin(skin_, p.skin_level[j]);
+  };
+  double r_max_new = 0.0, reach_max_new = 0.0;
+  for (std::size_t n = first; n < last; ++n) {
+    r_max_new = std::max(r_max_new, p.radius[n]);
+    reach_max_new = std::max(reach_max_new, reach_of(n));
+  }
   grow_by_little(offsets_, offsets_.size() + (last - first));
   grow_by_little(x_at_build_, last);
   grow_by_little(id_at_build_, last);
   const Index* sorted = cells_.order().data();
   for (std::size_t n = first; n < last; ++n) {
     const Vec3& xn = p.x[n];
-    const double rn = p.radius[n];
+    const double rho_n = reach_of(n);
     const std::size_t before = partner_.size();
     grow_by_little(partner_, before + 64);
     // A listed particle j has moved up to `drift` since the build (or its own insertion): a
     // pair farther than r_n + r_j + skin + drift now was farther than r_n + r_j + skin apart
     // from where the list knows them, as a pair left out at a build (see Drift).
-    const double reach = (rn + r_max_ + skin + drift) * (1.0 + kReachPad) + drift;
+    const double reach = (rho_n + reach_max_ + drift) * (1.0 + kReachPad) + drift;
     cells_.for_each_cell_near(xn, reach, [&](Index k0, Index k1) {
       for (Index k = k0; k < k1; ++k) {
         const Index j = sorted[k];
-        if (within_reach(xn, p.x[j], rn, p.radius[j], skin + drift)) partner_.push_back(j);
+        if (within_reach(xn, p.x[j], rho_n, reach_of(j), drift)) partner_.push_back(j);
       }
     });
     // The particles appended since the build (not in its cells) and the rest of this batch:
     // few, so directly.
     const auto direct = [&](std::size_t m) {
-      if (within_reach(xn, p.x[m], rn, p.radius[m], skin + drift))
+      if (within_reach(xn, p.x[m], rho_n, reach_of(m), drift))
         partner_.push_back(static_cast<Index>(m));
     };
     for (std::size_t m = built_rows_; m < first; ++m) direct(m);
@@ -327,6 +342,7 @@ void NeighborList::append(const ParticleStore& p, double drift_m) {
   x_at_build_.insert(x_at_build_.end(), p.x.begin() + first, p.x.end());
   id_at_build_.insert(id_at_build_.end(), p.id.begin() + first, p.id.end());
   r_max_ = std::max(r_max_, r_max_new);
+  reach_max_ = std::max(reach_max_, reach_max_new);
   generation_at_build_ = p.generation();
   ++appends_;
 }
@@ -360,28 +376,47 @@ double NeighborList::max_displacement(const ParticleStore& p) const {
 
 NeighborList::Drift NeighborList::drift(const ParticleStore& p) const {
   constexpr double kInf = std::numeric_limits<double>::infinity();
-  if (p.generation() != generation_at_build_ || p.size() != x_at_build_.size())
-    return {kInf, kInf};
+  Drift d;
+  if (p.generation() != generation_at_build_ || p.size() != x_at_build_.size()) {
+    d.largest = kInf;
+    d.spread.fill(kInf);
+    d.absolute.fill(kInf);
+    return d;
+  }
   const auto n = static_cast<std::int64_t>(p.size());
-  if (n == 0) return {};
   // Min and max are exact in any order: the result does not depend on the thread count.
   double largest_sq = 0.0, lo0 = kInf, lo1 = kInf, lo2 = kInf, hi0 = -kInf, hi1 = -kInf,
          hi2 = -kInf;
 #pragma omp parallel for schedule(static) reduction(max : largest_sq, hi0, hi1, hi2) \
     reduction(min : lo0, lo1, lo2)
   for (std::int64_t i = 0; i < n; ++i) {
-    const Vec3 d = p.x[i] - x_at_build_[i];
-    largest_sq = std::max(largest_sq, d.squaredNorm());
-    lo0 = std::min(lo0, d[0]), hi0 = std::max(hi0, d[0]);
-    lo1 = std::min(lo1, d[1]), hi1 = std::max(hi1, d[1]);
-    lo2 = std::min(lo2, d[2]), hi2 = std::max(hi2, d[2]);
+    const Vec3 D = p.x[i] - x_at_build_[i];
+    largest_sq = std::max(largest_sq, D.squaredNorm());
+    lo0 = std::min(lo0, D[0]), hi0 = std::max(hi0, D[0]);
+    lo1 = std::min(lo1, D[1]), hi1 = std::max(hi1, D[1]);
+    lo2 = std::min(lo2, D[2]), hi2 = std::max(hi2, D[2]);
   }
-  const Vec3 centre(0.5 * (lo0 + hi0), 0.5 * (lo1 + hi1), 0.5 * (lo2 + hi2));
-  double spread_sq = 0.0;
-#pragma omp parallel for schedule(static) reduction(max : spread_sq)
-  for (std::int64_t i = 0; i < n; ++i)
-    spread_sq = std::max(spread_sq, (p.x[i] - x_at_build_[i] - centre).squaredNorm());
-  return {std::sqrt(largest_sq), std::sqrt(spread_sq)};
+  d.largest = std::sqrt(largest_sq);
+  if (n == 0) return d;
+  d.centre = Vec3(0.5 * (lo0 + hi0), 0.5 * (lo1 + hi1), 0.5 * (lo2 + hi2));
+  constexpr int kLevels = Drift::kLevels;
+  // 0 for a level no particle has: it then never decides (every level's threshold and bound
+  // grow in proportion to its skin), and no infinity meets the walls' displacement.
+  double spread_sq[kLevels] = {}, absolute_sq[kLevels] = {};
+  const std::uint8_t* level = p.skin_level.data();
+  const Vec3 centre = d.centre;
+#pragma omp parallel for schedule(static) reduction(max : spread_sq[:kLevels], absolute_sq[:kLevels])
+  for (std::int64_t i = 0; i < n; ++i) {
+    const Vec3 D = p.x[i] - x_at_build_[i];
+    const int L = level[i];
+    spread_sq[L] = std::max(spread_sq[L], (D - centre).squaredNorm());
+    absolute_sq[L] = std::max(absolute_sq[L], D.squaredNorm());
+  }
+  for (int L = 0; L < kLevels; ++L) {
+    d.spread[L] = std::sqrt(spread_sq[L]);
+    d.absolute[L] = std::sqrt(absolute_sq[L]);
+  }
+  return d;
 }
 
 std::size_t NeighborList::bytes() const {
@@ -400,7 +435,8 @@ std::vector<std::pair<ParticleId, ParticleId>> brute_force_pairs(const ParticleS
   for (std::size_t i = 0; i < p.size(); ++i)
     for (std::size_t j = 0; j < p.size(); ++j)
       if (i != j && owns(p.radius[i], p.id[i], p.radius[j], p.id[j]) &&
-          within_reach(p.x[i], p.x[j], p.radius[i], p.radius[j], skin_m))
+          within_reach(p.x[i], p.x[j], p.radius[i] + 0.5 * particle_skin(skin_m, p.skin_level[i]),
+                       p.radius[j] + 0.5 * particle_skin(skin_m, p.skin_level[j])))
         out.emplace_back(p.id[i], p.id[j]);
   return out;
 }

@@ -29,6 +29,7 @@
 // History is carried over a build by the index map of that build (new index -> the row the
 // particle had), without sorting or searching by id; only a store changed behind the list's
 // back (re-sorted or compacted by someone else) falls back to matching global ids.
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <utility>
@@ -36,6 +37,7 @@
 
 #include "dem/core/types.hpp"
 #include "dem/neighbor/cell_index.hpp"
+#include "dem/particles/particle_skin.hpp"
 #include "dem/particles/particle_store.hpp"
 
 namespace burden::dem {
@@ -47,11 +49,13 @@ class NeighborList {
   NeighborList(NeighborList&&) noexcept;
   NeighborList& operator=(NeighborList&&) noexcept;
 
+  /// The base skin s_0 [m]; a particle's own is particle_skin(s_0, its skin_level).
   double skin() const { return skin_; }
   void set_skin(double skin_m) { skin_ = skin_m; }
 
   /// Re-sorts the particles in cell order (ParticleStore::permute) when `resort` is set, then
-  /// builds the list of all owned pairs with centre distance < r_i + r_j + skin, and moves the
+  /// builds the list of all owned pairs with centre distance < r_i + r_j + (s_i + s_j)/2 (the
+  /// particles' skins, from p.skin_level: particle_skin.hpp), and moves the
   /// history of every pair that was in the old list to its new entry (new pairs start at 0).
   /// With `remove` (one flag per particle), the flagged particles are deleted from the store
   /// in the same permutation.
@@ -90,24 +94,34 @@ class NeighborList {
 
   /// How far the particles moved since the last build, as the rebuild test needs it.
   ///
-  /// A pair left out was at least r_i + r_j + skin apart at the build; it has come nearer by at
-  /// most |D_i - D_j| (D: displacement since the build), and |D_i - D_j| <= |D_i - u| +
-  /// |D_j - u| for any common vector u. So it cannot touch while every |D_i - u| < skin/2:
-  /// what counts is how far the displacements *spread*, not how far they go. A stream that
-  /// moves as one (a chute's, a trough's) spreads far less than its fastest particle goes:
-  /// about 1.7 times fewer rebuilds than the test max |D_i| < skin/2 on the trough and the rig.
-  /// A wall candidate list is kept for r + skin, so against walls the absolute displacement
-  /// counts, with the whole skin: max |D_i| + the walls' own displacement < skin. That also
-  /// keeps the appended particles' search (the last build's cells, widened by max |D_i|) short.
+  /// A pair left out was at least r_i + r_j + (s_i + s_j)/2 apart at the build (s: the
+  /// particles' skins, particle_skin.hpp); it has come nearer by at most |D_i - D_j| (D:
+  /// displacement since the build), and |D_i - D_j| <= |D_i - u| + |D_j - u| for any common
+  /// vector u. So it cannot touch while every |D_i - u| < s_i/2: what counts is how far the
+  /// displacements *spread*, not how far they go. A stream that moves as one (a chute's, a
+  /// trough's) spreads far less than its fastest particle goes: about 1.7 times fewer
+  /// rebuilds than the test max |D_i| < s/2 on the trough and the rig. A wall candidate list
+  /// is kept for r_i + s_i, so against walls the absolute displacement counts, with the
+  /// whole skin: |D_i| + the walls' own displacement < s_i. That also keeps the appended
+  /// particles' search (the last build's cells, widened by max |D_i|) short.
   struct Drift {
+    static constexpr int kLevels = kMaxSkinLevel + 1;
     double largest = 0.0;  // max |D_i| [m]
-    double spread = 0.0;   // max |D_i - u|, u the centre of the D_i's bounding box [m]
-    /// A left-out pair or wall element could touch by now (walls moved `wall_moved_m`).
+    // Per skin level L [m], 0 where no particle has it: max |D_i - u| (u the centre of the
+    // D_i's box) and max |D_i| over the particles of that level.
+    std::array<double, kLevels> spread{}, absolute{};
+    Vec3 centre = Vec3::Zero();  // u [m]
+    /// A left-out pair or wall element could touch by now (base skin `skin_m`, the walls
+    /// moved `wall_moved_m` since the build).
     bool could_miss(double skin_m, double wall_moved_m) const {
-      return spread > 0.5 * skin_m || largest + wall_moved_m > skin_m;
+      for (int L = 0; L < kLevels; ++L) {
+        const double s = particle_skin(skin_m, static_cast<std::uint8_t>(L));
+        if (spread[L] > 0.5 * s || absolute[L] + wall_moved_m > s) return true;
+      }
+      return false;
     }
   };
-  /// Both measures, exact (two passes over the positions); +infinity as max_displacement().
+  /// The measures, exact (two passes over the positions); +infinity as max_displacement().
   Drift drift(const ParticleStore& p) const;
 
   std::size_t rows() const { return offsets_.empty() ? 0 : offsets_.size() - 1; }
@@ -159,7 +173,8 @@ class NeighborList {
   double skin_;
   bool built_ = false;
   std::uint64_t layout_at_build_ = 0;
-  double r_max_ = 0.0;  // largest radius listed (the reach of an appended particle's search)
+  double r_max_ = 0.0;  // largest radius listed
+  double reach_max_ = 0.0;  // largest r + s/2 listed (the reach of an appended particle's search)
   std::vector<Index> offsets_;
   std::vector<Index> partner_;
   std::vector<Vec3> history_;
@@ -197,7 +212,8 @@ class NeighborList {
                          double reach_max);
 };
 
-/// All owned pairs with centre distance < r_i + r_j + skin by brute force (tests only).
+/// All owned pairs with centre distance < r_i + r_j + (s_i + s_j)/2 by brute force, the skins
+/// from the base `skin_m` and p.skin_level (tests only).
 std::vector<std::pair<ParticleId, ParticleId>> brute_force_pairs(const ParticleStore& p,
                                                                  double skin_m);
 

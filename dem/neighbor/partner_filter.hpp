@@ -22,26 +22,29 @@ inline bool owns(double r_i, ParticleId id_i, double r_j, ParticleId id_j) {
   return (r_i > r_j) | ((r_i == r_j) & (id_i < id_j));  // bitwise: no branch in the search
 }
 
-/// Centre distance < r_owner + r_partner + skin, written once so that the list and the
-/// brute-force reference round identically.
-inline bool within_reach(const Vec3& x_owner, const Vec3& x_partner, double r_owner,
-                         double r_partner, double skin) {
-  const double cut = r_owner + r_partner + skin;
+/// Centre distance < reach_owner + reach_partner + extra, written once so that the list and
+/// the brute-force reference round identically. A particle's reach is its radius plus half
+/// its skin (particle_skin.hpp); `extra` widens the cut-off further (an insertion's drift).
+inline bool within_reach(const Vec3& x_owner, const Vec3& x_partner, double reach_owner,
+                         double reach_partner, double extra = 0.0) {
+  const double cut = reach_owner + reach_partner + extra;
   return (x_partner - x_owner).squaredNorm() < cut * cut;
 }
 
-/// Writes to out[m…] the store indices j in [k0, k1) that particle (xi, ri, idi) owns and
-/// reaches within `skin`, and returns the new count. `X` holds the positions, three doubles
-/// per particle. `out` must have room for (k1 − k0) + 8 entries past m (the vector path
-/// stores eight at a time and advances over the taken ones only).
-inline std::size_t take_partners(const double* X, const double* R, const ParticleId* ids,
-                                 Index k0, Index k1, const Vec3& xi, double ri,
-                                 ParticleId idi, double skin, Index* out, std::size_t m) {
+/// Writes to out[m…] the store indices j in [k0, k1) that particle (xi, ri, idi) owns (by
+/// the radii R) and reaches (within its reach rho_i plus theirs, Rho), and returns the new
+/// count. `X` holds the positions, three doubles per particle. `out` must have room for
+/// (k1 − k0) + 8 entries past m (the vector path stores eight at a time and advances over
+/// the taken ones only).
+inline std::size_t take_partners(const double* X, const double* R, const double* Rho,
+                                 const ParticleId* ids, Index k0, Index k1, const Vec3& xi,
+                                 double ri, double rho_i, ParticleId idi, Index* out,
+                                 std::size_t m) {
   Index k = k0;
 #if defined(__AVX512F__) && defined(__AVX512VL__)
   const __m512d x0 = _mm512_set1_pd(xi[0]), y0 = _mm512_set1_pd(xi[1]),
                 z0 = _mm512_set1_pd(xi[2]);
-  const __m512d r_i = _mm512_set1_pd(ri), skin_v = _mm512_set1_pd(skin);
+  const __m512d r_i = _mm512_set1_pd(ri), reach_i = _mm512_set1_pd(rho_i);
   const __m512i id_i = _mm512_set1_epi64(static_cast<long long>(idi));
   // Eight positions are 24 doubles in three registers a, b, c: x at 0, 3, … 21 of a|b|c.
   const __m512i ab_x = _mm512_setr_epi64(0, 3, 6, 9, 12, 15, 0, 0);
@@ -62,7 +65,7 @@ inline std::size_t take_partners(const double* X, const double* R, const Particl
                   dz = _mm512_sub_pd(zj, z0);
     const __m512d d2 = _mm512_fmadd_pd(dz, dz, _mm512_fmadd_pd(dy, dy, _mm512_mul_pd(dx, dx)));
     const __m512d r_j = _mm512_loadu_pd(R + k);
-    const __m512d cut = _mm512_add_pd(_mm512_add_pd(r_i, r_j), skin_v);
+    const __m512d cut = _mm512_add_pd(reach_i, _mm512_loadu_pd(Rho + k));  // + 0: exact
     const __mmask8 reached = _mm512_cmp_pd_mask(d2, _mm512_mul_pd(cut, cut), _CMP_LT_OQ);
     const __m512i id_j = _mm512_loadu_si512(ids + k);
     const __mmask8 owned =
@@ -78,7 +81,7 @@ inline std::size_t take_partners(const double* X, const double* R, const Particl
   for (; k < k1; ++k) {
     const Vec3 xj(X[3 * std::size_t(k)], X[3 * std::size_t(k) + 1], X[3 * std::size_t(k) + 2]);
     out[m] = k;
-    m += owns(ri, idi, R[k], ids[k]) & within_reach(xi, xj, ri, R[k], skin);
+    m += owns(ri, idi, R[k], ids[k]) & within_reach(xi, xj, rho_i, Rho[k]);
   }
   return m;
 }

@@ -30,6 +30,7 @@ ParticleId ParticleStore::add(const NewParticle& p) {
   alpha.push_back(p.rolling_friction);
   material.push_back(p.material);
   id.push_back(next_id_);
+  skin_level.push_back(0);
   if (coupled_) {
     drag_K.push_back(0.0);
     drag_u.push_back(Vec3::Zero());

@@ -1,6 +1,7 @@
 #pragma once
 // Structure-of-arrays particle storage. Indices change on insertion, deletion and re-sort;
 // the global id never does, and contact history is keyed by it.
+#include <cstdint>
 #include <functional>
 #include <vector>
 
@@ -37,6 +38,10 @@ class ParticleStore {
   std::vector<double> alpha;    // rolling-friction coefficient α_i of eq. (6) [-]
   std::vector<int> material;
   std::vector<ParticleId> id;
+  /// The particle's neighbor-list skin, in steps of a quarter of the base skin above it
+  /// (particle_skin(): dem/particles/particle_skin.hpp), chosen from its speed at each rebuild;
+  /// 0 for a particle inserted since. Kept in checkpoints, so a restart lists the same pairs.
+  std::vector<std::uint8_t> skin_level;
   // Coupling hook (implicit drag): F_drag = drag_K (drag_u - v), evaluated with the current v
   // every step. drag_K [kg/s], drag_u [m/s]; extra_force is an explicit extra force [N].
   // These four arrays are empty (no memory, no work in the integrator) until
@@ -95,7 +100,7 @@ class ParticleStore {
 template <class F>
 void ParticleStore::for_each_array(F&& f) {
   f(x); f(v); f(omega); f(force); f(torque); f(rolling_torque);
-  f(radius); f(mass); f(inertia); f(alpha); f(material); f(id);
+  f(radius); f(mass); f(inertia); f(alpha); f(material); f(id); f(skin_level);
   f(drag_K); f(drag_u); f(extra_force); f(drag_impulse);
 }
 

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "dem/particles/particle_skin.hpp"
 #include "dem/particles/particle_store.hpp"
 
 namespace burden::dem {
@@ -66,7 +67,8 @@ struct HalfKick {
 }
 
 /// The half kick of the particles [begin, end), then with `dt` > 0 the drift x += dt v;
-/// returns the largest |v|² after the kick. Without coupling arrays and rolling torques
+/// returns the largest (|v| / m)² after the kick, m = s / s_0 the particle's skin in base
+/// skins (particle_skin.hpp): how fast a particle uses up its skin, for the rebuild test. Without coupling arrays and rolling torques
 /// (k.drag and k.rolling false) the arithmetic of half_kick_one runs on plain arrays, so that
 /// the loop takes several particles per vector instruction (trough case, 1 thread: the kick +
 /// drift pass 0.56 -> 0.38 s); otherwise half_kick_one particle by particle: with eq. (6) a
@@ -88,7 +90,8 @@ inline double half_kick_range(ParticleStore& p, std::size_t begin, std::size_t e
         x[1] += dt * v[1];
         x[2] += dt * v[2];
       }
-      max_v2 = std::max(max_v2, v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+      max_v2 = std::max(max_v2, (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]) *
+                                    kInverseSquaredSkinMultiple[p.skin_level[i]]);
     }
     return max_v2;
   }
@@ -99,6 +102,8 @@ inline double half_kick_range(ParticleStore& p, std::size_t begin, std::size_t e
   const double* T = p.torque.front().data();
   const double* mass = p.mass.data();
   const double* inertia = p.inertia.data();
+  const std::uint8_t* level = p.skin_level.data();
+  const double* per_skin = kInverseSquaredSkinMultiple.data();
   const double h = k.h, g0 = k.g[0], g1 = k.g[1], g2 = k.g[2];
 #pragma omp simd reduction(max : max_v2)
   for (std::size_t i = begin; i < end; ++i) {
@@ -119,7 +124,7 @@ inline double half_kick_range(ParticleStore& p, std::size_t begin, std::size_t e
       X[i3 + 1] += dt * v1;
       X[i3 + 2] += dt * v2;
     }
-    max_v2 = std::max(max_v2, v0 * v0 + v1 * v1 + v2 * v2);
+    max_v2 = std::max(max_v2, (v0 * v0 + v1 * v1 + v2 * v2) * per_skin[level[i]]);
   }
   return max_v2;
 }

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 
+#include "dem/particles/particle_skin.hpp"
 #include "dem/simulation/force_loop.hpp"
 #include "dem/simulation/pair_table.hpp"
 
@@ -83,19 +84,24 @@ double Simulation::shortest_contact_duration() const {
 
 double Simulation::time_step() const { return dt_; }
 
-void Simulation::rebuild_if_needed(double max_speed) {
+void Simulation::rebuild_if_needed(double max_speed_per_skin) {
   // Rebuilt when a left-out pair or wall element could touch (NeighborList::Drift).
   const double skin = neighbors_.skin();
   const double wall_moved = walls_.max_displacement_since_build();
-  const double step = dt_ * max_speed;
-  drift_bound_.largest += step;
-  drift_bound_.spread += step;  // about the last exact pass's centre, itself a valid centre
+  // No particle of skin level L moved farther than dt × that speed × its skin multiple.
+  const double step = dt_ * max_speed_per_skin;
+  drift_bound_.largest += step * skin_multiple(kMaxSkinLevel);
+  for (int L = 0; L < NeighborList::Drift::kLevels; ++L) {
+    const double moved = step * skin_multiple(static_cast<std::uint8_t>(L));
+    drift_bound_.spread[L] += moved;  // about the last exact pass's centre, a valid centre
+    drift_bound_.absolute[L] += moved;
+  }
   // The exact measures (two passes over the positions and those at the build) only where a
   // bound might cross its threshold. The margin covers the rounding of the drift and of the
   // bounds. Which steps take the exact passes depends on the run since the build alone, so a
   // restart (at a build) rebuilds on the same steps.
-  constexpr double kBelow = 1.0 - 1e-6;
-  if (!neighbors_.built_for(particles_) || drift_bound_.could_miss(kBelow * skin, wall_moved))
+  constexpr double kMargin = 1.0 + 1e-6;
+  if (!neighbors_.built_for(particles_) || drift_bound_.could_miss(skin / kMargin, wall_moved))
     drift_bound_ = neighbors_.drift(particles_);
   if (drift_bound_.could_miss(skin, wall_moved)) {
     rebuild();
@@ -112,10 +118,11 @@ const std::vector<char>* Simulation::mark_for_sinks() {
 }
 
 void Simulation::build_lists(const std::vector<char>* remove) {
+  choose_skin_levels(particles_);
   neighbors_.build(particles_, true, remove);
   walls_.build_candidates(particles_, neighbors_.skin(), &neighbors_.previous_row());
   drift_m_ = 0.0;
-  drift_bound_ = {};
+  drift_bound_ = {};  // nothing moved
 }
 
 void Simulation::rebuild() { build_lists(mark_for_sinks()); }
@@ -140,6 +147,10 @@ void Simulation::absorb_insertions() {
   if (p.size() - neighbors_.built_rows() > kMaxAppended) return;  // the stale list rebuilds
   neighbors_.append(p, drift_m_);
   walls_.append_candidates(p, neighbors_.skin());
+  // The new particles (base skin, not moved yet) join the bounds: about the centre of the
+  // last exact pass they are as far off as that centre itself.
+  drift_bound_.spread[0] = std::max(drift_bound_.spread[0], drift_bound_.centre.norm());
+  drift_bound_.absolute[0] = std::max(drift_bound_.absolute[0], 0.0);
 }
 
 HalfKick Simulation::half_kick() const {
@@ -156,8 +167,8 @@ double Simulation::kick_and_drift() {
   const std::size_t n = p.size();
   const HalfKick kick = half_kick();
   const double dt = dt_;
-  // The largest speed, not the displacement since the build: that would stream the positions
-  // at the build through the cache every step (see rebuild_if_needed).
+  // The largest speed per skin, not the displacement since the build: that would stream the
+  // positions at the build through the cache every step (see rebuild_if_needed).
   double max_v2 = 0.0;
   // Contiguous blocks, one per thread (half_kick_range: a vector loop where it can be).
   const int threads = n >= kMinParticlesPerThreadedLoop ? omp_get_max_threads() : 1;
@@ -185,11 +196,11 @@ void Simulation::step() {
   clock.mark(Stage::feed);
   absorb_insertions();
   clock.mark(Stage::neighbor);
-  const double max_speed = kick_and_drift();
+  const double max_speed_per_skin = kick_and_drift();
   time_s_ += dt_;
   walls_.update(time_s_);
   clock.mark(Stage::integrate);
-  rebuild_if_needed(max_speed);
+  rebuild_if_needed(max_speed_per_skin);
   clock.mark(Stage::neighbor);
   compute_forces(true);  // and the second half kick
   ++steps_;

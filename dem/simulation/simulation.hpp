@@ -114,9 +114,9 @@ class Simulation {
   MemoryParts memory_parts() const;
 
  private:
-  /// Rebuilds when a listed pair or wall element could be missed; `max_speed` is the largest
-  /// particle speed of this step's drift.
-  void rebuild_if_needed(double max_speed);
+  /// Rebuilds when a listed pair or wall element could be missed; `max_speed_per_skin` is the
+  /// largest |v| / m of this step's drift (m: the particle's skin in base skins).
+  void rebuild_if_needed(double max_speed_per_skin);
   /// Rebuilds the neighbor list and wall candidates, deleting what the sinks flag.
   void rebuild();
   /// Runs the sinks: their flags (one per particle), or nullptr without sinks.
@@ -125,7 +125,8 @@ class Simulation {
   void build_lists(const std::vector<char>* remove);
   /// Adds the particles inserted since the last step to the lists in place, when they can be.
   void absorb_insertions();
-  /// First half kick and drift in one pass; returns the largest speed it drifted with.
+  /// First half kick and drift in one pass; returns the largest |v| / m it drifted with (m:
+  /// the particle's skin in base skins).
   double kick_and_drift();
   HalfKick half_kick() const;
   /// Contact forces, their reduction and (with `kick`) the second half kick.
@@ -144,9 +145,9 @@ class Simulation {
   std::vector<char> remove_;  // the sinks' flags, scratch
   double drift_m_ = 0.0;  // bound on the largest displacement since the last build, this step
   // Bounds on NeighborList::Drift since the last build: its value at the last exact pass plus
-  // Σ dt × the largest speed since (no particle moved farther, and none spread farther from
-  // that pass's centre), so the exact passes are only taken where a bound could cross a
-  // threshold.
+  // Σ dt × the largest |v| / m since, times the level's multiple m (no particle of a level
+  // moved farther, and none spread farther from that pass's centre), so the exact passes are
+  // only taken where a bound could cross a threshold.
   NeighborList::Drift drift_bound_;
   StageTimes stage_times_;
   struct ForceKernel;

@@ -8,6 +8,7 @@
 
 #include "dem/core/capacity.hpp"
 #include "dem/core/work_split.hpp"
+#include "dem/particles/particle_skin.hpp"
 #include "dem/walls/wall_geometry.hpp"
 #include "dem/walls/wall_set_impl.hpp"
 
@@ -123,11 +124,12 @@ void visit_candidates(const Impl& s, const Vec3& x, double range, Emit&& emit) {
 
 // Candidates of rows [first, n) in one pass: each thread visits a contiguous block of rows
 // into its own buffer (with the row counts in s.offsets[i + 1]); then the counts become
-// offsets from s.offsets[first] and the blocks are copied in row order. old_run(i) returns the
-// particle's previous candidates [begin, end), whose history carries over.
+// offsets from s.offsets[first] and the blocks are copied in row order. A particle's range is
+// its radius, its skin (from the base skin and its level) and `range_extra`. old_run(i)
+// returns the particle's previous candidates [begin, end), whose history carries over.
 template <class Impl, class OldRun>
-void collect_candidates(Impl& s, const ParticleStore& p, std::size_t first, double range_extra,
-                        OldRun&& old_run) {
+void collect_candidates(Impl& s, const ParticleStore& p, std::size_t first, double base_skin,
+                        double range_extra, OldRun&& old_run) {
   const std::size_t n = p.size();
   const std::size_t rows = n - first;
   const int threads = rows >= kParallelMinParticles ? omp_get_max_threads() : 1;
@@ -156,7 +158,8 @@ void collect_candidates(Impl& s, const ParticleStore& p, std::size_t first, doub
       const WallCandidate* const old_begin = old.first;
       const WallCandidate* const old_end = old.second;
       const std::size_t before = out.size();
-      visit_candidates(s, p.x[i], p.radius[i] + range_extra, [&](std::size_t w, std::size_t e) {
+      const double range = p.radius[i] + particle_skin(base_skin, p.skin_level[i]) + range_extra;
+      visit_candidates(s, p.x[i], range, [&](std::size_t w, std::size_t e) {
         WallCandidate c{static_cast<std::uint32_t>(w), static_cast<std::uint32_t>(e),
                         Vec3::Zero()};
         for (const WallCandidate* o = old_begin; o != old_end; ++o)
@@ -198,10 +201,11 @@ void WallSet::build_candidates(const ParticleStore& p, double skin_m,
     r_max = std::max(r_max, p.radius[i]);
     particle_box.extend(p.x[i]);
   }
-  // Binned for the largest radius plus two skins: the range of a particle appended before the
-  // next build (r + skin + the walls' displacement since the build, which stays below a skin)
-  // is within it.
-  const double reach = r_max + 2.0 * skin_m;
+  // Binned for the largest radius plus two of the widest skins: the range of a particle
+  // appended before the next build (r + its skin + the walls' displacement since the build,
+  // which stays below every particle's skin) is within it.
+  const double widest = widest_skin(p, skin_m);
+  const double reach = r_max + 2.0 * widest;
 
   s.grids.resize(s.walls.size());
   for (std::size_t w = 0; w < s.walls.size(); ++w) {
@@ -212,10 +216,10 @@ void WallSet::build_candidates(const ParticleStore& p, double skin_m,
       if (s.grids[w].reach < reach) s.grids[w] = build_grid(wall.body_mesh, reach);
     } else if (n > 0) {
       // Surface points that can touch a particle before the next rebuild lie within the
-      // particles' box, grown by a radius and twice the skin (half a skin of particle motion
-      // plus the wall's own).
+      // particles' box, grown by a radius and twice the widest skin (a skin of particle
+      // motion, at most, plus the wall's own).
       wall.reach_centre = wall.pose.R.transpose() * (particle_box.center() - wall.pose.T);
-      wall.reach_radius_m = 0.5 * particle_box.diagonal().norm() + r_max + 2.0 * skin_m;
+      wall.reach_radius_m = 0.5 * particle_box.diagonal().norm() + r_max + 2.0 * widest;
     }
   }
 
@@ -244,7 +248,7 @@ void WallSet::build_candidates(const ParticleStore& p, double skin_m,
 
   grow_exactly(s.offsets, n + 1);
   s.offsets.assign(n + 1, 0);
-  collect_candidates(s, p, 0, skin_m, old_run);
+  collect_candidates(s, p, 0, skin_m, 0.0, old_run);
   grow_exactly(s.row_id, n);
   s.row_id.assign(p.id.begin(), p.id.end());
   s.built = true;
@@ -254,10 +258,10 @@ void WallSet::append_candidates(const ParticleStore& p, double skin_m) {
   Impl& s = impl();
   const std::size_t first = candidate_rows(), n = p.size();
   if (!s.built || first >= n) return;
-  const double range_extra = skin_m + max_displacement_since_build();
+  const double range_extra = max_displacement_since_build();
   grow_by_little(s.row_id, n);
   resize_by_little(s.offsets, n + 1, Index(0));
-  collect_candidates(s, p, first, range_extra, [](std::size_t) {
+  collect_candidates(s, p, first, skin_m, range_extra, [](std::size_t) {
     return std::pair<const WallCandidate*, const WallCandidate*>{nullptr, nullptr};
   });
   s.row_id.insert(s.row_id.end(), p.id.begin() + static_cast<std::ptrdiff_t>(first), p.id.end());

@@ -9,6 +9,7 @@
 
 #include <omp.h>
 
+#include <functional>
 #include <random>
 
 #include "test_support.hpp"
@@ -54,10 +55,12 @@ std::vector<char> touching_any(const ParticleStore& p) {
   return out;
 }
 
-/// Runs 600 steps checking every particle's force against brute force; `builds`: the list's.
-void every_contact_is_felt(Simulation&& sim, std::size_t* builds = nullptr) {
+/// Runs 600 steps checking every particle's force against brute force. `feed` (if any) runs
+/// before each step, as a feeder's hook would.
+void every_contact_is_felt(Simulation& sim, const std::function<void(Simulation&)>& feed = {}) {
   std::size_t felt = 0;
   for (int step = 0; step < 600; ++step) {
+    if (feed) feed(sim);
     sim.step();
     const ParticleStore& p = sim.particles();
     const std::vector<char> touching = touching_any(p);
@@ -70,13 +73,16 @@ void every_contact_is_felt(Simulation&& sim, std::size_t* builds = nullptr) {
   }
   EXPECT_GT(felt, 1000u);  // contacts did happen
   EXPECT_GE(sim.neighbors().builds(), 5u);  // and the list was rebuilt along the way
-  if (builds) *builds = sim.neighbors().builds();
 }
 
-TEST(ContactDetection, EveryContactIsFeltOnTheStepItBegins) { every_contact_is_felt(cloud(1)); }
+TEST(ContactDetection, EveryContactIsFeltOnTheStepItBegins) {
+  Simulation sim = cloud(1);
+  every_contact_is_felt(sim);
+}
 
 TEST(ContactDetection, EveryContactIsFeltWithTwoThreads) {
-  every_contact_is_felt(cloud(2));
+  Simulation sim = cloud(2);
+  every_contact_is_felt(sim);
   omp_set_num_threads(1);
 }
 
@@ -86,12 +92,44 @@ TEST(ContactDetection, EveryContactIsFeltWithTwoThreads) {
 TEST(ContactDetection, EveryContactIsFeltInAStream) {
   Simulation sim = cloud(1, Vec3(6.0, 0.0, 0.0), 2.0);
   const double dt = sim.time_step(), skin = sim.neighbors().skin();
-  std::size_t builds = 0;
-  every_contact_is_felt(std::move(sim), &builds);
+  every_contact_is_felt(sim);
+  const std::size_t builds = sim.neighbors().builds();
   // The stream's momentum keeps its mean at 6 m/s, so its fastest particle goes at least that:
   // rebuilding at half a skin of that particle's travel takes 1 + 7.6 builds; 6 are taken.
   const double half_skin_rule = 1.0 + 600 * dt * 6.0 / (0.5 * skin);
   EXPECT_LT(double(builds), 0.8 * half_skin_rule) << builds << " builds";
+}
+
+// The stream fed as it goes: every third step a few particles are inserted among the others
+// (where they overlap none), moving against the stream. They are listed in place
+// (NeighborList::append), and the rebuild test must count them too: they start from where
+// they are put while the stream has moved on since the build, so about the stream's centre
+// they are as far off as that centre, and they go the other way.
+TEST(ContactDetection, EveryContactIsFeltInAFedStream) {
+  Simulation sim = cloud(1, Vec3(6.0, 0.0, 0.0), 2.0);
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int calls = 0;
+  std::size_t inserted = 0;
+  const auto feed = [&](Simulation& s) {
+    if (calls++ % 3 != 0) return;
+    ParticleStore& p = s.particles();
+    Vec3 lo = p.x[0], hi = p.x[0];
+    for (const Vec3& x : p.x) lo = lo.cwiseMin(x), hi = hi.cwiseMax(x);
+    for (int k = 0; k < 3; ++k) {
+      const double r = 0.0025 + 0.0075 * u(rng);
+      const Vec3 x = lo + (hi - lo).cwiseProduct(Vec3(u(rng), u(rng), u(rng)));
+      bool clear = true;
+      for (std::size_t i = 0; i < p.size() && clear; ++i)
+        clear = (p.x[i] - x).norm() > p.radius[i] + r;
+      if (!clear) continue;
+      p.add(sphere(x, r, Vec3(-6.0 + 4 * u(rng) - 2, 4 * u(rng) - 2, 4 * u(rng) - 2)));
+      ++inserted;
+    }
+  };
+  every_contact_is_felt(sim, feed);
+  EXPECT_GT(inserted, 150u);
+  EXPECT_GT(sim.neighbors().appends(), 100u);  // inserted in place, not by rebuilds
 }
 
 }  // namespace

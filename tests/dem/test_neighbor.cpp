@@ -14,6 +14,7 @@
 
 #include "dem/neighbor/neighbor_list.hpp"
 #include "dem/neighbor/partner_filter.hpp"
+#include "dem/particles/particle_skin.hpp"
 #include "dem/particles/particle_store.hpp"
 
 namespace burden::dem {
@@ -136,7 +137,7 @@ TEST(Neighbor, NeedsRebuildFollowsTheSpreadOfTheDisplacements) {
   for (Vec3& x : p.x) x += Vec3(0.7 * kSkin_m, 0.0, 0.0);
   const NeighborList::Drift d = list.drift(p);
   EXPECT_GT(d.largest, 0.5 * kSkin_m);
-  EXPECT_LT(d.spread, 0.25 * kSkin_m);
+  EXPECT_LT(d.spread[0], 0.25 * kSkin_m);  // all at the base skin: level 0
   EXPECT_FALSE(list.needs_rebuild(p));
   expect_touching_listed(list, p);
 
@@ -144,17 +145,17 @@ TEST(Neighbor, NeedsRebuildFollowsTheSpreadOfTheDisplacements) {
   // particles' search are kept for the whole skin of absolute motion).
   p.x = x0;
   for (Vec3& x : p.x) x += Vec3(0.0, 1.01 * kSkin_m, 0.0);
-  EXPECT_NEAR(list.drift(p).spread, 0.0, 1e-15);
+  EXPECT_NEAR(list.drift(p).spread[0], 0.0, 1e-15);
   EXPECT_TRUE(list.needs_rebuild(p));
 
   // One particle alone by 0.51 skin: its pairs close in by 0.51 skin, still held; two
   // apart by 0.51 skin each: a pair of them could have closed in by more than the skin.
   p.x = x0;
   p.x[17] += Vec3(0.0, 0.0, 0.51 * kSkin_m);
-  EXPECT_NEAR(list.drift(p).spread, 0.255 * kSkin_m, 1e-15);
+  EXPECT_NEAR(list.drift(p).spread[0], 0.255 * kSkin_m, 1e-15);
   EXPECT_FALSE(list.needs_rebuild(p));
   p.x[18] -= Vec3(0.0, 0.0, 0.51 * kSkin_m);
-  EXPECT_NEAR(list.drift(p).spread, 0.51 * kSkin_m, 1e-15);
+  EXPECT_NEAR(list.drift(p).spread[0], 0.51 * kSkin_m, 1e-15);
   EXPECT_TRUE(list.needs_rebuild(p));
 
   // Everyone moves by more than the skin: the rebuilt, re-sorted list is exact again.
@@ -164,6 +165,85 @@ TEST(Neighbor, NeedsRebuildFollowsTheSpreadOfTheDisplacements) {
   EXPECT_FALSE(list.needs_rebuild(p));
   EXPECT_EQ(list.max_displacement(p), 0.0);
   EXPECT_EQ(listed_pairs(list, p), reference_pairs(p, kSkin_m));
+}
+
+// Skins per particle (particle_skin.hpp): the list holds the pairs within r_i + r_j +
+// (s_i + s_j)/2, and stays valid while every particle moves less than half its own skin.
+TEST(Neighbor, PerParticleSkinsListWhatBruteForceLists) {
+  std::mt19937_64 rng(41);
+  ParticleStore p = table1_store(2500, 0.22, rng);
+  std::uniform_int_distribution<int> level(0, kMaxSkinLevel);
+  for (auto& l : p.skin_level) l = static_cast<std::uint8_t>(level(rng));
+  NeighborList list(kSkin_m);
+  list.build(p, true);
+  EXPECT_EQ(listed_pairs(list, p), reference_pairs(p, kSkin_m));
+  ASSERT_GT(list.pairs(), reference_pairs(p, 0.0).size() + 1000);  // the skins list more
+
+  // Each particle by up to 0.49 of its own skin, in its own direction: held, nothing missed.
+  const std::vector<Vec3> x0 = p.x;
+  std::normal_distribution<double> g(0.0, 1.0);
+  for (std::size_t i = 0; i < p.size(); ++i)
+    p.x[i] += Vec3(g(rng), g(rng), g(rng)).normalized() * 0.49 *
+              particle_skin(kSkin_m, p.skin_level[i]);
+  EXPECT_GT(list.max_displacement(p), 0.5 * kSkin_m);  // farther than the base half skin
+  EXPECT_FALSE(list.needs_rebuild(p));
+  expect_touching_listed(list, p);
+
+  // Two particles of the base skin apart by 0.51 of it each: a pair could be missed.
+  p.x = x0;
+  std::size_t a = p.size(), b = p.size();
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (p.skin_level[i] == 0) (a == p.size() ? a : b) = i;
+  ASSERT_LT(b, p.size());
+  p.x[a] += Vec3(0.51 * kSkin_m, 0.0, 0.0);
+  p.x[b] -= Vec3(0.51 * kSkin_m, 0.0, 0.0);
+  EXPECT_TRUE(list.needs_rebuild(p));
+}
+
+// The levels follow the speed relative to the stream (or half the speed, near walls): the
+// particle at the chosen percentile and those slower keep the base skin; one twice as fast as
+// it gets twice the skin; none more than four times.
+TEST(Neighbor, SkinLevelsFollowTheSpeed) {
+  const auto store = [](const std::vector<Vec3>& velocities) {
+    ParticleStore p;
+    for (const Vec3& v : velocities) {
+      NewParticle np;
+      np.radius_m = 0.005;
+      np.density_kg_per_m3 = kDensity_kg_per_m3;
+      np.velocity = v;
+      p.add(np);
+    }
+    return p;
+  };
+  // Speeds 0.01 ... 1.00 m/s, to and fro along x (the velocities' box is centred near 0).
+  std::vector<Vec3> v;
+  for (int k = 1; k <= 100; ++k) v.push_back(Vec3(k % 2 ? 0.01 * k : -0.01 * k, 0.0, 0.0));
+  ParticleStore p = store(v);
+  choose_skin_levels(p, 0.5);
+  Vec3 lo = v[0], hi = v[0];
+  for (const Vec3& u : v) lo = lo.cwiseMin(u), hi = hi.cwiseMax(u);
+  const Vec3 centre = 0.5 * (lo + hi);
+  std::vector<double> rate;
+  for (const Vec3& u : v) rate.push_back(std::max((u - centre).norm(), 0.5 * u.norm()));
+  std::vector<double> sorted = rate;
+  std::nth_element(sorted.begin(), sorted.begin() + 50, sorted.end());
+  const double reference = sorted[50];
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    const double skin = particle_skin(1.0, p.skin_level[i]);
+    EXPECT_GE(skin, std::min(rate[i] / reference, 4.0) - 1e-12) << i;  // its budget lasts
+    EXPECT_LT(skin, std::max(1.0, rate[i] / reference) + 0.25) << i;   // no wider than that
+  }
+  EXPECT_EQ(p.skin_level[0], 0);
+  EXPECT_EQ(p.skin_level[99], 4);  // 0.995 against ~0.5 m/s (about the centre -0.005): 2 s_0
+  // Against the slowest particle everyone else is many times faster: capped at 4 s_0.
+  choose_skin_levels(p, 0.0);
+  EXPECT_EQ(p.skin_level[0], 0);
+  EXPECT_EQ(p.skin_level[99], kMaxSkinLevel);
+
+  // A stream that moves as one: no relative speed, half the speed alike for all: base skins.
+  ParticleStore q = store(std::vector<Vec3>(50, Vec3(4.0, 0.0, -2.0)));
+  choose_skin_levels(q);
+  EXPECT_EQ(*std::max_element(q.skin_level.begin(), q.skin_level.end()), 0);
 }
 
 TEST(Neighbor, InsertAndDeleteThenRebuild) {
@@ -427,21 +507,25 @@ TEST(Neighbor, StoreOrderVariesSlowestAcrossTheThinLayer) {
 TEST(Neighbor, PartnerFilterTakesWhatTheScalarTestTakes) {
   // take_partners (eight candidates at a time where the processor has AVX-512) against the
   // ownership rule and distance test one candidate at a time, over runs of every length and
-  // offset, with equal radii (the id decides) and pairs near the cut-off.
+  // offset, with equal radii (the id decides), reaches of several skins, and pairs near the
+  // cut-off.
   std::mt19937_64 rng(5);
   ParticleStore p = table1_store(400, 0.06, rng);
   for (std::size_t i = 0; i < p.size(); i += 7) p.radius[i] = 0.005;
+  std::vector<double> reach(p.size());
+  for (std::size_t i = 0; i < p.size(); ++i) reach[i] = p.radius[i] + 0.5 * kSkin_m * (1 + i % 5);
   const double* X = p.x.front().data();
   std::vector<Index> out(p.size() + 8);
   for (std::size_t i = 0; i < p.size(); ++i)
     for (Index k0 : {Index(0), Index(3), Index(i % 11)}) {
       const Index k1 = static_cast<Index>(std::min(p.size(), k0 + 1 + i % 97));
-      const std::size_t m = take_partners(X, p.radius.data(), p.id.data(), k0, k1, p.x[i],
-                                          p.radius[i], p.id[i], kSkin_m, out.data(), 0);
+      const std::size_t m =
+          take_partners(X, p.radius.data(), reach.data(), p.id.data(), k0, k1, p.x[i],
+                        p.radius[i], reach[i], p.id[i], out.data(), 0);
       std::vector<Index> expected;
       for (Index k = k0; k < k1; ++k)
         if (owns(p.radius[i], p.id[i], p.radius[k], p.id[k]) &&
-            within_reach(p.x[i], p.x[k], p.radius[i], p.radius[k], kSkin_m))
+            within_reach(p.x[i], p.x[k], reach[i], reach[k]))
           expected.push_back(k);
       ASSERT_EQ(std::vector<Index>(out.begin(), out.begin() + m), expected)
           << "particle " << i << ", run " << k0 << " … " << k1;
