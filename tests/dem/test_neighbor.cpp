@@ -179,12 +179,24 @@ TEST(Neighbor, PerParticleSkinsListWhatBruteForceLists) {
   EXPECT_EQ(listed_pairs(list, p), reference_pairs(p, kSkin_m));
   ASSERT_GT(list.pairs(), reference_pairs(p, 0.0).size() + 1000);  // the skins list more
 
-  // Each particle by up to 0.49 of its own skin, in its own direction: held, nothing missed.
+  // Each particle by 0.49 of its own skin, in its own direction: held, nothing missed. Six
+  // particles of the widest skin go that far along ±x, ±y, ±z, so the displacements' box is
+  // centred on 0, the centre the test measures about (a lopsided box would move it).
   const std::vector<Vec3> x0 = p.x;
   std::normal_distribution<double> g(0.0, 1.0);
   for (std::size_t i = 0; i < p.size(); ++i)
     p.x[i] += Vec3(g(rng), g(rng), g(rng)).normalized() * 0.49 *
               particle_skin(kSkin_m, p.skin_level[i]);
+  const double widest = 0.49 * particle_skin(kSkin_m, kMaxSkinLevel);
+  int anchors = 0;
+  for (std::size_t i = 0; i < p.size() && anchors < 6; ++i)
+    if (p.skin_level[i] == kMaxSkinLevel) {
+      Vec3 d = Vec3::Zero();
+      d[anchors / 2] = anchors % 2 ? -widest : widest;
+      p.x[i] = x0[i] + d;
+      ++anchors;
+    }
+  ASSERT_EQ(anchors, 6);
   EXPECT_GT(list.max_displacement(p), 0.5 * kSkin_m);  // farther than the base half skin
   EXPECT_FALSE(list.needs_rebuild(p));
   expect_touching_listed(list, p);
