@@ -155,7 +155,10 @@ Checkpoint decode_checkpoint(const std::string& bytes, const std::string& source
   c.particles.for_each_array([&](auto& a) {
     if constexpr (std::is_same_v<std::decay_t<decltype(a)>, std::vector<std::uint8_t>>)
       if (version < 4 && &a == &c.particles.skin_level) {
-        a.assign(n, 0);  // written before skins followed the speed: the base skin
+        // Written before skins followed the speed: the base skin, one per position read (not
+        // per the header's count, which a damaged file may make huge while the arrays before
+        // were empty).
+        a.assign(c.particles.x.size(), 0);
         return;
       }
     r.array(a, n, !coupled);

@@ -56,6 +56,31 @@ TEST(FuzzFindings, CheckpointParticleCountThatWrapsTheByteCountIsRefused) {
   EXPECT_NE(message_of_decode(bytes).find("corrupt checkpoint"), std::string::npos);
 }
 
+// fuzz_checkpoint: a format-3 checkpoint (before the skin levels) whose particle count is
+// huge while its arrays are empty (an uncoupled store's arrays may be): the base skin levels
+// were assigned for the header's count, a 4 GB allocation (libFuzzer out-of-memory).
+TEST(FuzzFindings, OldFormatCheckpointWithAHugeCountAndNoArraysAllocatesNothing) {
+  constexpr std::uint64_t kNextId = 0x5EED5EED5EED5EEDULL;  // planted just before the count
+  Checkpoint c;
+  c.particles.set_next_id(kNextId);
+  std::string bytes = encode_checkpoint(c);
+  // Format 3 had no skin-level array: the 13th array count after the particle count and the
+  // coupling flag goes, and the version (after the 8-byte magic) becomes 3.
+  const std::size_t count_at = offset_of(bytes, kNextId) + sizeof kNextId;
+  bytes.erase(count_at + sizeof(std::uint64_t) + 1 + 12 * sizeof(std::uint64_t),
+              sizeof(std::uint64_t));
+  const std::uint32_t version = 3;
+  std::memcpy(bytes.data() + 8, &version, sizeof version);
+  overwrite_u64(bytes, count_at, std::uint64_t(1) << 40);
+  try {
+    const Checkpoint r = decode_checkpoint(bytes, "old.bin");
+    EXPECT_TRUE(r.particles.consistent());
+    EXPECT_EQ(r.particles.skin_level.size(), r.particles.size());
+  } catch (const InputError&) {
+    // refused as damaged: as good
+  }
+}
+
 // A contact-history count of 2^60 went straight to reserve() (std::length_error, exit 1).
 TEST(FuzzFindings, CheckpointHistoryCountBeyondTheFileIsRefused) {
   constexpr ParticleId kOwner = 0x0DDBA11C0FFEE000ULL;  // the first entry, after the count
