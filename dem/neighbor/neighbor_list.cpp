@@ -130,8 +130,7 @@ void NeighborList::search(const ParticleStore& p) {
   // Each particle's reach, r + s/2 (particle_skin.hpp): a build's scratch, as plain doubles
   // for the vector loads of take_partners.
   std::vector<double> reach_of(n);
-  for (std::size_t i = 0; i < n; ++i)
-    reach_of[i] = p.radius[i] + 0.5 * particle_skin(skin_, p.skin_level[i]);
+  for (std::size_t i = 0; i < n; ++i) reach_of[i] = particle_reach(p, i, skin_);
   const double half_widest = 0.5 * widest_skin(p, skin_);
   grow_exactly(offsets_, n + 1);
   offsets_.assign(n + 1, 0);
@@ -290,7 +289,7 @@ void NeighborList::build(ParticleStore& p, bool resort, const std::vector<char>*
   r_max_ = p.empty() ? 0.0 : *std::max_element(p.radius.begin(), p.radius.end());
   reach_max_ = 0.0;
   for (std::size_t i = 0; i < p.size(); ++i)
-    reach_max_ = std::max(reach_max_, p.radius[i] + 0.5 * particle_skin(skin_, p.skin_level[i]));
+    reach_max_ = std::max(reach_max_, particle_reach(p, i, skin_));
   built_ = true;
   ++builds_;
 }
@@ -300,9 +299,7 @@ void NeighborList::append(const ParticleStore& p, double drift_m) {
   const std::size_t first = rows(), last = p.size();
   if (first == last) return;
   const double drift = std::isfinite(drift_m) ? std::max(0.0, drift_m) : 0.0;
-  const auto reach_of = [&](std::size_t j) {
-    return p.radius[j] + 0.5 * particle_skin(skin_, p.skin_level[j]);
-  };
+  const auto reach_of = [&](std::size_t j) { return particle_reach(p, j, skin_); };
   double r_max_new = 0.0, reach_max_new = 0.0;
   for (std::size_t n = first; n < last; ++n) {
     r_max_new = std::max(r_max_new, p.radius[n]);
@@ -384,28 +381,15 @@ NeighborList::Drift NeighborList::drift(const ParticleStore& p) const {
     return d;
   }
   const auto n = static_cast<std::int64_t>(p.size());
-  // Min and max are exact in any order: the result does not depend on the thread count.
-  double largest_sq = 0.0, lo0 = kInf, lo1 = kInf, lo2 = kInf, hi0 = -kInf, hi1 = -kInf,
-         hi2 = -kInf;
-#pragma omp parallel for schedule(static) reduction(max : largest_sq, hi0, hi1, hi2) \
-    reduction(min : lo0, lo1, lo2)
-  for (std::int64_t i = 0; i < n; ++i) {
-    const Vec3 D = p.x[i] - x_at_build_[i];
-    largest_sq = std::max(largest_sq, D.squaredNorm());
-    lo0 = std::min(lo0, D[0]), hi0 = std::max(hi0, D[0]);
-    lo1 = std::min(lo1, D[1]), hi1 = std::max(hi1, D[1]);
-    lo2 = std::min(lo2, D[2]), hi2 = std::max(hi2, D[2]);
-  }
-  d.largest = std::sqrt(largest_sq);
-  if (n == 0) return d;
-  d.centre = Vec3(0.5 * (lo0 + hi0), 0.5 * (lo1 + hi1), 0.5 * (lo2 + hi2));
+  d.centre = box_centre(n, [&](std::int64_t i) { return Vec3(p.x[i] - x_at_build_[i]); });
   constexpr int kLevels = Drift::kLevels;
   // 0 for a level no particle has: it then never decides (every level's threshold and bound
   // grow in proportion to its skin), and no infinity meets the walls' displacement.
   double spread_sq[kLevels] = {}, absolute_sq[kLevels] = {};
   const std::uint8_t* level = p.skin_level.data();
   const Vec3 centre = d.centre;
-#pragma omp parallel for schedule(static) reduction(max : spread_sq[:kLevels], absolute_sq[:kLevels])
+#pragma omp parallel for schedule(static) \
+    reduction(max : spread_sq[:kLevels], absolute_sq[:kLevels])
   for (std::int64_t i = 0; i < n; ++i) {
     const Vec3 D = p.x[i] - x_at_build_[i];
     const int L = level[i];
@@ -416,6 +400,7 @@ NeighborList::Drift NeighborList::drift(const ParticleStore& p) const {
     d.spread[L] = std::sqrt(spread_sq[L]);
     d.absolute[L] = std::sqrt(absolute_sq[L]);
   }
+  d.largest = *std::max_element(d.absolute.begin(), d.absolute.end());
   return d;
 }
 
@@ -435,8 +420,7 @@ std::vector<std::pair<ParticleId, ParticleId>> brute_force_pairs(const ParticleS
   for (std::size_t i = 0; i < p.size(); ++i)
     for (std::size_t j = 0; j < p.size(); ++j)
       if (i != j && owns(p.radius[i], p.id[i], p.radius[j], p.id[j]) &&
-          within_reach(p.x[i], p.x[j], p.radius[i] + 0.5 * particle_skin(skin_m, p.skin_level[i]),
-                       p.radius[j] + 0.5 * particle_skin(skin_m, p.skin_level[j])))
+          within_reach(p.x[i], p.x[j], particle_reach(p, i, skin_m), particle_reach(p, j, skin_m)))
         out.emplace_back(p.id[i], p.id[j]);
   return out;
 }

@@ -20,9 +20,8 @@
 //    (append(): their partners among the built particles found on the last build's grid with
 //    the current positions and a cut-off widened by how far those have moved since the
 //    build, among the particles appended since directly), so a feeder batch costs a search
-//    of the batch only. Such a row may hold a pair
-//    the ownership rule would give to the partner; the history is kept with its orientation
-//    and turned round at the next build.
+//    of the batch only. Such a row may hold a pair the ownership rule would give to the
+//    partner; the history is kept with its orientation and turned round at the next build.
 //  - deletions are folded into the next build (build() with a removal mask): the store is
 //    permuted into cell order and compacted in the same pass. Sinks therefore act at the
 //    steps where the list is rebuilt anyway, as LIGGGHTS drops lost atoms when it re-neighbors.
@@ -55,8 +54,8 @@ class NeighborList {
 
   /// Re-sorts the particles in cell order (ParticleStore::permute) when `resort` is set, then
   /// builds the list of all owned pairs with centre distance < r_i + r_j + (s_i + s_j)/2 (the
-  /// particles' skins, from p.skin_level: particle_skin.hpp), and moves the
-  /// history of every pair that was in the old list to its new entry (new pairs start at 0).
+  /// particles' skins, from p.skin_level: particle_skin.hpp), and moves the history of every
+  /// pair that was in the old list to its new entry (new pairs start at 0).
   /// With `remove` (one flag per particle), the flagged particles are deleted from the store
   /// in the same permutation.
   void build(ParticleStore& p, bool resort = true, const std::vector<char>* remove = nullptr);

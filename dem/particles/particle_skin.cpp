@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <limits>
 #include <vector>
 
 namespace burden::dem {
@@ -16,18 +15,7 @@ double widest_skin(const ParticleStore& p, double base_skin_m) {
 void choose_skin_levels(ParticleStore& p, double percentile) {
   const auto n = static_cast<std::int64_t>(p.size());
   if (n == 0) return;
-  constexpr double kInf = std::numeric_limits<double>::infinity();
-  // Min and max are exact in any order: the levels do not depend on the thread count.
-  double lo0 = kInf, lo1 = kInf, lo2 = kInf, hi0 = -kInf, hi1 = -kInf, hi2 = -kInf;
-#pragma omp parallel for schedule(static) if (n >= 4096) reduction(min : lo0, lo1, lo2) \
-    reduction(max : hi0, hi1, hi2)
-  for (std::int64_t i = 0; i < n; ++i) {
-    const Vec3& v = p.v[i];
-    lo0 = std::min(lo0, v[0]), hi0 = std::max(hi0, v[0]);
-    lo1 = std::min(lo1, v[1]), hi1 = std::max(hi1, v[1]);
-    lo2 = std::min(lo2, v[2]), hi2 = std::max(hi2, v[2]);
-  }
-  const Vec3 centre(0.5 * (lo0 + hi0), 0.5 * (lo1 + hi1), 0.5 * (lo2 + hi2));
+  const Vec3 centre = box_centre(n, [&](std::int64_t i) { return p.v[i]; });
   std::vector<double> rate(static_cast<std::size_t>(n));
 #pragma omp parallel for schedule(static) if (n >= 4096)
   for (std::int64_t i = 0; i < n; ++i)

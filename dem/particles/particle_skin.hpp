@@ -9,9 +9,11 @@
 // r_i + r_j + (s_i + s_j) / 2, and stays valid while every particle has moved less than half
 // its own skin about the common centre (the pair closes in by at most (s_i + s_j) / 2). The
 // few fast particles list a few more pairs; the rebuilds come about twice as rarely.
+#include <algorithm>
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 
 #include "dem/particles/particle_store.hpp"
 
@@ -33,6 +35,29 @@ inline constexpr std::array<double, kMaxSkinLevel + 1> kInverseSquaredSkinMultip
 }();
 inline double particle_skin(double base_skin_m, std::uint8_t level) {
   return base_skin_m * skin_multiple(level);
+}
+/// Particle i's reach, r_i + s_i / 2: a pair is listed while its centres are nearer than the
+/// sum of the two reaches.
+inline double particle_reach(const ParticleStore& p, std::size_t i, double base_skin_m) {
+  return p.radius[i] + 0.5 * particle_skin(base_skin_m, p.skin_level[i]);
+}
+
+/// The centre of the box of value(i) over i in [0, n) (zero for n = 0). Min and max are exact
+/// in any order, so the centre does not depend on the thread count.
+template <class Value>
+Vec3 box_centre(std::int64_t n, Value&& value) {
+  if (n <= 0) return Vec3::Zero();
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  double lo0 = kInf, lo1 = kInf, lo2 = kInf, hi0 = -kInf, hi1 = -kInf, hi2 = -kInf;
+#pragma omp parallel for schedule(static) if (n >= 4096) reduction(min : lo0, lo1, lo2) \
+    reduction(max : hi0, hi1, hi2)
+  for (std::int64_t i = 0; i < n; ++i) {
+    const Vec3 w = value(i);
+    lo0 = std::min(lo0, w[0]), hi0 = std::max(hi0, w[0]);
+    lo1 = std::min(lo1, w[1]), hi1 = std::max(hi1, w[1]);
+    lo2 = std::min(lo2, w[2]), hi2 = std::max(hi2, w[2]);
+  }
+  return Vec3(0.5 * (lo0 + hi0), 0.5 * (lo1 + hi1), 0.5 * (lo2 + hi2));
 }
 
 /// The widest skin of the store [m].

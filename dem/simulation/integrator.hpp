@@ -68,12 +68,13 @@ struct HalfKick {
 
 /// The half kick of the particles [begin, end), then with `dt` > 0 the drift x += dt v;
 /// returns the largest (|v| / m)² after the kick, m = s / s_0 the particle's skin in base
-/// skins (particle_skin.hpp): how fast a particle uses up its skin, for the rebuild test. Without coupling arrays and rolling torques
-/// (k.drag and k.rolling false) the arithmetic of half_kick_one runs on plain arrays, so that
-/// the loop takes several particles per vector instruction (trough case, 1 thread: the kick +
-/// drift pass 0.56 -> 0.38 s); otherwise half_kick_one particle by particle: with eq. (6) a
-/// vector loop, which must compute the rolling limit for every particle, was slower than
-/// half_kick_one's branch on the rig (integrate 0.92 -> 1.12 s).
+/// skins (particle_skin.hpp): how fast a particle uses up its skin, for the rebuild test.
+/// Without coupling arrays and rolling torques (k.drag and k.rolling false) the arithmetic of
+/// half_kick_one runs on plain arrays, so that the loop takes several particles per vector
+/// instruction (trough case, 1 thread: the kick + drift pass 0.56 -> 0.38 s); otherwise
+/// half_kick_one particle by particle: with eq. (6) a vector loop, which must compute the
+/// rolling limit for every particle, was slower than half_kick_one's branch on the rig
+/// (integrate 0.92 -> 1.12 s).
 inline double half_kick_range(ParticleStore& p, std::size_t begin, std::size_t end,
                               const HalfKick& k, double dt) {
   static_assert(sizeof(Vec3) == 3 * sizeof(double));

@@ -4,8 +4,9 @@
 //   -> half kick + drift (with the displacement check) -> move walls -> when a pair or wall
 //   element left out of the lists could touch (NeighborList::Drift: the displacements spread
 //   more than skin/2, or one went a skin with the walls' own motion): sinks mark their
-//   particles, which the rebuild deletes while it re-sorts the store -> contact forces (particle-particle, particle-wall), their
-//   reduction and the second half kick (gravity, coupling drag) in one parallel region ->
+//   particles, which the rebuild deletes while it re-sorts the store -> contact forces
+//   (particle-particle, particle-wall), their reduction and the second half kick (gravity,
+//   coupling drag) in one parallel region ->
 //   post-step hooks (instruments).
 // An insertion or a deletion never forces a rebuild by itself.
 #include <functional>

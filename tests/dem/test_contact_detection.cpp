@@ -1,10 +1,11 @@
-// Contacts are never missed between rebuilds. The list holds the pairs within r_i + r_j + skin
-// and is rebuilt when bounds on the particles' displacements (Σ dt × the largest speed, with
-// the exact measures taken near the thresholds: Simulation::rebuild_if_needed) say a pair
-// left out could touch (NeighborList::Drift); inserted particles get rows in place. Whatever the contact loop skips
-// must be apart: on every step, every particle that touches another (by brute force over all
-// pairs) feels a contact force, and one that touches nothing feels none — in a cloud of fast,
-// randomly moving particles with the rig's 4 mm skin, at rest on the whole or streaming.
+// Contacts are never missed between rebuilds. The list holds the pairs within r_i + r_j +
+// (s_i + s_j)/2 and is rebuilt when bounds on the particles' displacements (Σ dt × the largest
+// speed per skin, with the exact measures taken near the thresholds:
+// Simulation::rebuild_if_needed) say a pair left out could touch (NeighborList::Drift);
+// inserted particles get rows in place. Whatever the contact loop skips must be apart: on
+// every step, every particle that touches another (by brute force over all pairs) feels a
+// contact force, and one that touches nothing feels none — in a cloud of fast, randomly
+// moving particles with the rig's 4 mm skin, at rest on the whole or streaming.
 #include <gtest/gtest.h>
 
 #include <omp.h>

@@ -36,13 +36,18 @@ void add_particle(ParticleStore& p, const Vec3& x, double r) {
   p.add(np);
 }
 
-/// n particles with Table 1 radii, uniformly in a cube of edge `box_m` (overlaps allowed).
-ParticleStore table1_store(std::size_t n, double box_m, std::mt19937_64& rng) {
+/// Adds n particles with Table 1 radii, uniformly in a cube of edge `box_m` (overlaps allowed).
+void add_table1_particles(ParticleStore& p, std::size_t n, double box_m, std::mt19937_64& rng) {
   std::uniform_real_distribution<double> u(0.0, box_m);
   std::uniform_int_distribution<std::size_t> size(0, kTable1Diameters_m.size() - 1);
-  ParticleStore p;
   for (std::size_t i = 0; i < n; ++i)
     add_particle(p, Vec3(u(rng), u(rng), u(rng)), 0.5 * kTable1Diameters_m[size(rng)]);
+}
+
+/// A store of n such particles.
+ParticleStore table1_store(std::size_t n, double box_m, std::mt19937_64& rng) {
+  ParticleStore p;
+  add_table1_particles(p, n, box_m, rng);
   return p;
 }
 
@@ -618,10 +623,7 @@ TEST(Neighbor, AppendedParticlesFindEveryPartnerUntilTheNextRebuild) {
   const double drift = jiggle(p, 0.3 * kSkin_m, rng);
   EXPECT_LE(list.max_displacement(p), 0.5 * kSkin_m);
 
-  std::uniform_real_distribution<double> u(0.0, 0.2);
-  std::uniform_int_distribution<std::size_t> size(0, kTable1Diameters_m.size() - 1);
-  for (int k = 0; k < 300; ++k)
-    add_particle(p, Vec3(u(rng), u(rng), u(rng)), 0.5 * kTable1Diameters_m[size(rng)]);
+  add_table1_particles(p, 300, 0.2, rng);
   EXPECT_TRUE(list.needs_rebuild(p));
   ASSERT_TRUE(list.can_append(p));
   list.append(p, list.max_displacement(p) > 0 ? drift : 0.0);
@@ -659,11 +661,8 @@ TEST(Neighbor, SecondBatchFindsTheFirstBatchBetweenBuilds) {
   ParticleStore p = table1_store(1500, 0.2, rng);
   NeighborList list(kSkin_m);
   list.build(p, true);
-  std::uniform_real_distribution<double> u(0.0, 0.2);
-  std::uniform_int_distribution<std::size_t> size(0, kTable1Diameters_m.size() - 1);
   for (int batch = 0; batch < 3; ++batch) {
-    for (int k = 0; k < 200; ++k)
-      add_particle(p, Vec3(u(rng), u(rng), u(rng)), 0.5 * kTable1Diameters_m[size(rng)]);
+    add_table1_particles(p, 200, 0.2, rng);
     ASSERT_TRUE(list.can_append(p));
     list.append(p, 0.0);
   }
@@ -686,12 +685,9 @@ TEST(Neighbor, MemoryFollowsTheListNotItsPast) {
   ParticleStore p = table1_store(2000, 0.2, rng);
   NeighborList list(kSkin_m);
   list.build(p, true);
-  std::uniform_real_distribution<double> u(0.0, 0.2);
-  std::uniform_int_distribution<std::size_t> size(0, kTable1Diameters_m.size() - 1);
   for (int build = 0; build < 4; ++build) {
     for (int batch = 0; batch < 40; ++batch) {
-      for (int k = 0; k < 10; ++k)
-        add_particle(p, Vec3(u(rng), u(rng), u(rng)), 0.5 * kTable1Diameters_m[size(rng)]);
+      add_table1_particles(p, 10, 0.2, rng);
       list.append(p, 0.0);
     }
     // Every pair holds a history, the worst case for what a build carries.
