@@ -367,10 +367,10 @@ void force_loop(ForceLoopInput& in, ForceScratch& s) {
                                    Rolling::enabled ? s.rolling[t].data() : nullptr, 0, 0,
                                    cross_lo}
                     : own;
-    // Each thread clears the store over its own rows, the only entries of the store it writes
-    // before the barrier below (so no barrier is needed here), and its block only over the
-    // range its pairs reach beyond its rows.
-    for (std::size_t i = row_begin; i < row_end; ++i) {
+    // Each thread clears the store over its own rows (unless the first half kick did), the
+    // only entries of the store it writes before the barrier below (so no barrier is needed
+    // here), and its block only over the range its pairs reach beyond its rows.
+    for (std::size_t i = row_begin; i < row_end && !in.forces_cleared; ++i) {
       p.force[i].setZero();
       p.torque[i].setZero();
       p.rolling_torque[i] = 0.0;

@@ -70,6 +70,9 @@ struct ForceLoopInput {
   /// The second half kick of velocity Verlet, applied to each particle as soon as its forces
   /// are summed (same parallel region); nullptr: forces only.
   const HalfKick* kick = nullptr;
+  /// The store's forces, torques and rolling magnitudes are zero already (the step's first
+  /// half kick cleared them): the loop then clears only the threads' blocks.
+  bool forces_cleared = false;
 };
 
 /// Computes all contact forces/torques into p.force/p.torque (zeroed first) and the

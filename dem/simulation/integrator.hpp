@@ -16,6 +16,9 @@ struct HalfKick {
   Vec3 g = Vec3::Zero();
   bool drag = false;
   bool rolling = false;
+  /// Zero the forces, torques and rolling magnitudes once read (the step's first half kick:
+  /// the force loop that follows then needs no pass of its own to clear them).
+  bool clear_forces = false;
 };
 
 // v += h (F/m + g), with the coupling drag K (u − v) taken implicitly (v at the end of the half
@@ -66,46 +69,33 @@ struct HalfKick {
   }
 }
 
-/// The half kick of the particles [begin, end), then with `dt` > 0 the drift x += dt v;
-/// returns the largest (|v| / m)² after the kick, m = s / s_0 the particle's skin in base
-/// skins (particle_skin.hpp): how fast a particle uses up its skin, for the rebuild test.
-/// Without coupling arrays and rolling torques (k.drag and k.rolling false) the arithmetic of
-/// half_kick_one runs on plain arrays, so that the loop takes several particles per vector
-/// instruction (trough case, 1 thread: the kick + drift pass 0.56 -> 0.38 s); otherwise
-/// half_kick_one particle by particle: with eq. (6) a vector loop, which must compute the
-/// rolling limit for every particle, was slower than half_kick_one's branch on the rig
-/// (integrate 0.92 -> 1.12 s).
-inline double half_kick_range(ParticleStore& p, std::size_t begin, std::size_t end,
-                              const HalfKick& k, double dt) {
-  static_assert(sizeof(Vec3) == 3 * sizeof(double));
-  if (begin >= end) return 0.0;
-  double max_v2 = 0.0;
-  const bool drift = dt > 0.0;
-  if (k.drag || k.rolling) {
-    for (std::size_t i = begin; i < end; ++i) {
-      half_kick_one(p, i, k);
-      Vec3& x = p.x[i];
-      const Vec3& v = p.v[i];
-      if (drift) {
-        x[0] += dt * v[0];
-        x[1] += dt * v[1];
-        x[2] += dt * v[2];
-      }
-      max_v2 = std::max(max_v2, (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]) *
-                                    kInverseSquaredSkinMultiple[p.skin_level[i]]);
-    }
-    return max_v2;
-  }
+/// The half kick of the particles [begin, end) on plain arrays, then with `dt` > 0 the drift
+/// x += dt v: half_kick_one's arithmetic without the coupling drag, written so that the loop
+/// takes several particles per vector instruction. Eq. (6)'s limit (Rolling) is computed for
+/// every particle and selected where it applies (M > 0, ω ≠ 0); elsewhere the factor is exactly
+/// 1, so the bits are half_kick_one's. Particle by particle, its square root and division sat
+/// behind a branch that the contacts make unpredictable: on the rig's plateau the two kick
+/// passes were 20 % of the run.
+template <bool Rolling>
+double half_kick_arrays(ParticleStore& p, std::size_t begin, std::size_t end, const HalfKick& k,
+                        double dt) {
   double* V = p.v.front().data();
   double* W = p.omega.front().data();
   double* X = p.x.front().data();
-  const double* F = p.force.front().data();
-  const double* T = p.torque.front().data();
+  // Read through const pointers, cleared through the others (the same arrays).
+  double* Fw = p.force.front().data();
+  double* Tw = p.torque.front().data();
+  double* Rw = p.rolling_torque.data();
+  const double* F = Fw;
+  const double* T = Tw;
+  const double* rolling = Rw;
   const double* mass = p.mass.data();
   const double* inertia = p.inertia.data();
   const std::uint8_t* level = p.skin_level.data();
   const double* per_skin = kInverseSquaredSkinMultiple.data();
   const double h = k.h, g0 = k.g[0], g1 = k.g[1], g2 = k.g[2];
+  const bool drift = dt > 0.0, clear = k.clear_forces;
+  double max_v2 = 0.0;
 #pragma omp simd reduction(max : max_v2)
   for (std::size_t i = begin; i < end; ++i) {
     const std::size_t i3 = 3 * i;
@@ -117,15 +107,67 @@ inline double half_kick_range(ParticleStore& p, std::size_t begin, std::size_t e
     V[i3] = v0;
     V[i3 + 1] = v1;
     V[i3 + 2] = v2;
-    W[i3] += h_over_I * T[i3];
-    W[i3 + 1] += h_over_I * T[i3 + 1];
-    W[i3 + 2] += h_over_I * T[i3 + 2];
+    double w0 = W[i3] + h_over_I * T[i3];
+    double w1 = W[i3 + 1] + h_over_I * T[i3 + 1];
+    double w2 = W[i3 + 2] + h_over_I * T[i3 + 2];
+    if constexpr (Rolling) {
+      const double M = rolling[i];
+      const double wn = std::sqrt(w0 * w0 + w1 * w1 + w2 * w2);
+      const bool limited = M > 0.0 && wn > 0.0;
+      // Both sides of the select run (a division under a condition stays scalar).
+      const double f_limited = std::max(0.0, wn - h_over_I * M) / (limited ? wn : 1.0);
+      const double f = limited ? f_limited : 1.0;
+      w0 *= f;
+      w1 *= f;
+      w2 *= f;
+    }
+    W[i3] = w0;
+    W[i3 + 1] = w1;
+    W[i3 + 2] = w2;
+    if (clear) {
+      Fw[i3] = Fw[i3 + 1] = Fw[i3 + 2] = 0.0;
+      Tw[i3] = Tw[i3 + 1] = Tw[i3 + 2] = 0.0;
+      Rw[i] = 0.0;
+    }
     if (drift) {
       X[i3] += dt * v0;
       X[i3 + 1] += dt * v1;
       X[i3 + 2] += dt * v2;
     }
     max_v2 = std::max(max_v2, (v0 * v0 + v1 * v1 + v2 * v2) * per_skin[level[i]]);
+  }
+  return max_v2;
+}
+
+/// The half kick of the particles [begin, end), then with `dt` > 0 the drift x += dt v;
+/// returns the largest (|v| / m)² after the kick, m = s / s_0 the particle's skin in base
+/// skins (particle_skin.hpp): how fast a particle uses up its skin, for the rebuild test.
+/// With coupling arrays (k.drag) half_kick_one particle by particle, otherwise the vector
+/// loop of half_kick_arrays.
+inline double half_kick_range(ParticleStore& p, std::size_t begin, std::size_t end,
+                              const HalfKick& k, double dt) {
+  static_assert(sizeof(Vec3) == 3 * sizeof(double));
+  if (begin >= end) return 0.0;
+  if (!k.drag)
+    return k.rolling ? half_kick_arrays<true>(p, begin, end, k, dt)
+                     : half_kick_arrays<false>(p, begin, end, k, dt);
+  double max_v2 = 0.0;
+  for (std::size_t i = begin; i < end; ++i) {
+    half_kick_one(p, i, k);
+    if (k.clear_forces) {
+      p.force[i].setZero();
+      p.torque[i].setZero();
+      p.rolling_torque[i] = 0.0;
+    }
+    Vec3& x = p.x[i];
+    const Vec3& v = p.v[i];
+    if (dt > 0.0) {
+      x[0] += dt * v[0];
+      x[1] += dt * v[1];
+      x[2] += dt * v[2];
+    }
+    max_v2 = std::max(max_v2, (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]) *
+                                  kInverseSquaredSkinMultiple[p.skin_level[i]]);
   }
   return max_v2;
 }

@@ -165,7 +165,8 @@ HalfKick Simulation::half_kick() const {
 double Simulation::kick_and_drift() {
   ParticleStore& p = particles_;
   const std::size_t n = p.size();
-  const HalfKick kick = half_kick();
+  HalfKick kick = half_kick();
+  kick.clear_forces = true;  // the force loop that follows starts from zero
   const double dt = dt_;
   // The largest speed per skin, not the displacement since the build: that would stream the
   // positions at the build through the cache every step (see rebuild_if_needed).
@@ -182,9 +183,11 @@ double Simulation::kick_and_drift() {
 }
 
 void Simulation::compute_forces(bool kick) {
-  // The force loop zeroes the accumulators itself (in its own threaded pass).
+  // After the step's first half kick the accumulators are zero (kick_and_drift cleared them);
+  // otherwise the force loop zeroes them itself.
   const HalfKick k = half_kick();
-  ForceLoopInput in{particles_, neighbors_, walls_, kernel_->pairs, dt_, kick ? &k : nullptr};
+  ForceLoopInput in{particles_, neighbors_, walls_, kernel_->pairs, dt_, kick ? &k : nullptr,
+                    kick};
   kernel_->loop(in, kernel_->scratch);
 }
 
