@@ -57,10 +57,10 @@ std::vector<ContactHistoryEntry> capture_history(const ParticleStore& p,
   if (list.rows() != p.size()) return out;  // list not built for this store
   const auto& off = list.offsets();
   const auto& partner = list.partner();
-  const auto& h = list.history();
   for (std::size_t i = 0; i < list.rows(); ++i)
     for (Index k = off[i]; k < off[i + 1]; ++k)
-      if (h[k] != Vec3::Zero()) out.push_back({p.id[i], p.id[partner[k]], h[k]});
+      if (const Vec3 h = list.history_at(k); h != Vec3::Zero())
+        out.push_back({p.id[i], p.id[partner[k]], h});
   return out;
 }
 
@@ -72,17 +72,16 @@ std::size_t restore_history(const ParticleStore& p, NeighborList& list,
   std::size_t restored = 0;
   const auto& off = list.offsets();
   const auto& partner = list.partner();
-  auto& h = list.history();
   for (std::size_t i = 0; i < list.rows(); ++i)
     for (Index k = off[i]; k < off[i + 1]; ++k) {
       auto it = by_pair.find({p.id[i], p.id[partner[k]]});
       if (it != by_pair.end()) {
-        h[k] = it->second;
+        list.set_history(k, it->second);
         ++restored;
       } else if ((it = by_pair.find({p.id[partner[k]], p.id[i]})) != by_pair.end()) {
         // Captured from a row appended since the last build, which may hold a pair the
         // ownership rule gives to the partner: ξ seen by one is −ξ seen by the other.
-        h[k] = -it->second;
+        list.set_history(k, -it->second);
         ++restored;
       }
     }

@@ -72,38 +72,39 @@ void NeighborList::map_previous_rows(const ParticleStore& p,
 }
 
 void NeighborList::keep_held_history() {
-  // Only pairs with a non-zero history have anything to carry: ~10 % of the listed pairs in
-  // the rig's stream. Keeping just those (instead of the whole old list beside the new one)
-  // saves ~28 bytes per listed pair. Flags first where they are current (see
-  // contact_history()), the value decides.
+  // Only pairs in contact hold a slot: ~10 % of the listed pairs in the rig's stream. Keeping
+  // just those (instead of the whole old list beside the new one) is all the build carries.
   const std::size_t n_old = rows();
   kept_offsets_.assign(n_old + 1, 0);
   kept_partner_.clear();
-  kept_history_.clear();
-  const bool flags = !held_stale_ && held_.size() == history_.size();
+  kept_slot_.clear();
   for (std::size_t r = 0; r < n_old; ++r) {
     for (Index e = offsets_[r]; e < offsets_[r + 1]; ++e)
-      if ((!flags || held_[e]) && !all_bits_zero(history_[e])) {
+      if (slot_[e] != 0) {
         kept_partner_.push_back(partner_[e]);
-        kept_history_.push_back(history_[e]);
+        kept_slot_.push_back(slot_[e]);
       }
     kept_offsets_[r + 1] = static_cast<Index>(kept_partner_.size());
   }
 }
 
 void NeighborList::carry_history() {
-  grow_exactly(history_, partner_.size());
-  history_.assign(partner_.size(), Vec3::Zero());
-  grow_exactly(held_, partner_.size());
-  held_.assign(partner_.size(), 0);
-  held_stale_ = false;
+  // Turned round: the slot's history is seen by the other particle (high bit of the entry
+  // while the slots are renumbered below).
+  constexpr Index kTurned = Index(1) << 31;
+  grow_exactly(slot_, partner_.size());
+  slot_.assign(partner_.size(), 0);
+  std::vector<Vec3> old_history;
+  old_history.swap(slot_history_);
+  slot_history_.assign(1, Vec3::Zero());
+  free_slots_.clear();
   if (kept_partner_.empty()) return;
   const auto n = static_cast<std::int64_t>(rows());
-  // The kept history of the old row `row` with partner `partner`, or null.
-  const auto old_entry = [&](Index row, Index partner) -> const Vec3* {
+  // The kept slot of the old row `row` with partner `partner`, or 0.
+  const auto old_slot = [&](Index row, Index partner) -> Index {
     for (Index e = kept_offsets_[row]; e < kept_offsets_[row + 1]; ++e)
-      if (kept_partner_[e] == partner) return &kept_history_[e];
-    return nullptr;
+      if (kept_partner_[e] == partner) return kept_slot_[e];
+    return 0;
   };
 #pragma omp parallel for schedule(static) if (n >= 4096)
   for (std::int64_t i = 0; i < n; ++i) {
@@ -114,13 +115,60 @@ void NeighborList::carry_history() {
       if (oj == kNoRow) continue;
       // The pair was listed in the row of either particle (an appended particle's row may
       // hold a pair the ownership rule gives to its partner): ξ seen by j is −ξ seen by i.
-      if (const Vec3* h = old_entry(oi, oj)) {
-        history_[e] = *h;
-        held_[e] = 1;
-      } else if (const Vec3* h_ji = old_entry(oj, oi)) {
-        history_[e] = -*h_ji;
-        held_[e] = 1;
-      }
+      if (const Index s = old_slot(oi, oj))
+        slot_[e] = s;
+      else if (const Index s_ji = old_slot(oj, oi))
+        slot_[e] = s_ji | kTurned;
+    }
+  }
+  // New slots in list order (compact, and the same whatever the thread count): the pairs
+  // that left the list or lost a particle give theirs back here.
+  const std::size_t entries = slot_.size();
+  for (std::size_t e = 0; e < entries; ++e)
+    if (const Index s = slot_[e]) {
+      const Vec3& h = old_history[s & ~kTurned];
+      slot_history_.push_back(s & kTurned ? Vec3(-h) : h);
+      slot_[e] = static_cast<Index>(slot_history_.size() - 1);
+    }
+}
+
+void NeighborList::set_history(std::size_t e, const Vec3& h) {
+  Index& s = slot_[e];
+  if (all_bits_zero(h)) {
+    if (s != 0) free_slots_.push_back(s);
+    s = 0;
+    return;
+  }
+  if (s == 0) {
+    if (free_slots_.empty()) {
+      slot_history_.push_back(Vec3::Zero());
+      s = static_cast<Index>(slot_history_.size() - 1);
+    } else {
+      s = free_slots_.back();
+      free_slots_.pop_back();
+    }
+  }
+  slot_history_[s] = h;
+}
+
+std::vector<Vec3> NeighborList::history() const {
+  std::vector<Vec3> out(slot_.size());
+  for (std::size_t e = 0; e < slot_.size(); ++e) out[e] = slot_history_[slot_[e]];
+  return out;
+}
+
+void NeighborList::give_slots(const std::vector<NewContact>& begun,
+                              const std::vector<Index>& freed) {
+  free_slots_.insert(free_slots_.end(), freed.begin(), freed.end());
+  for (const NewContact& c : begun) {
+    Index& s = slot_[c.entry];
+    if (free_slots_.empty()) {
+      slot_history_.push_back(c.history);
+      s = static_cast<Index>(slot_history_.size() - 1);
+    } else {
+      s = free_slots_.back();
+      free_slots_.pop_back();
+      slot_history_[s] = c.history;
     }
   }
 }
@@ -277,7 +325,7 @@ void NeighborList::build(ParticleStore& p, bool resort, const std::vector<char>*
   // Scratch of this build only (a few % of the list in a flowing stream): not kept.
   release(kept_offsets_);
   release(kept_partner_);
-  release(kept_history_);
+  release(kept_slot_);
 
   grow_exactly(x_at_build_, p.size());
   x_at_build_.assign(p.x.begin(), p.x.end());
@@ -334,25 +382,13 @@ void NeighborList::append(const ParticleStore& p, double drift_m) {
     for (std::size_t m = n + 1; m < last; ++m) direct(m);
     offsets_.push_back(offsets_.back() + static_cast<Index>(partner_.size() - before));
   }
-  resize_by_little(history_, partner_.size(), Vec3(Vec3::Zero()));
-  if (!held_stale_) resize_by_little(held_, partner_.size(), std::uint8_t(0));
+  resize_by_little(slot_, partner_.size(), Index(0));
   x_at_build_.insert(x_at_build_.end(), p.x.begin() + first, p.x.end());
   id_at_build_.insert(id_at_build_.end(), p.id.begin() + first, p.id.end());
   r_max_ = std::max(r_max_, r_max_new);
   reach_max_ = std::max(reach_max_, reach_max_new);
   generation_at_build_ = p.generation();
   ++appends_;
-}
-
-NeighborList::ContactHistory NeighborList::contact_history() {
-  if (held_stale_ || held_.size() != history_.size()) {
-    const auto n = static_cast<std::int64_t>(history_.size());
-    held_.resize(history_.size());
-#pragma omp parallel for schedule(static) if (n >= 65536)
-    for (std::int64_t e = 0; e < n; ++e) held_[e] = !all_bits_zero(history_[e]);
-    held_stale_ = false;
-  }
-  return {history_.data(), held_.data()};
 }
 
 bool NeighborList::needs_rebuild(const ParticleStore& p) const {
@@ -406,10 +442,11 @@ NeighborList::Drift NeighborList::drift(const ParticleStore& p) const {
 
 std::size_t NeighborList::bytes() const {
   const auto held = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
-  std::size_t total = held(offsets_) + held(partner_) + held(history_) + held(held_) + held(x_at_build_) +
-                      held(id_at_build_) + cells_.bytes() +
-                      held(previous_row_) + held(old_offsets_) + held(kept_offsets_) +
-                      held(kept_partner_) + held(kept_history_) + held(thread_partner_);
+  std::size_t total = held(offsets_) + held(partner_) + held(slot_) + held(slot_history_) +
+                      held(free_slots_) + held(x_at_build_) + held(id_at_build_) +
+                      cells_.bytes() + held(previous_row_) + held(old_offsets_) +
+                      held(kept_offsets_) + held(kept_partner_) + held(kept_slot_) +
+                      held(thread_partner_);
   for (const auto& buffer : thread_partner_) total += held(buffer);
   return total;
 }

@@ -145,25 +145,36 @@ class NeighborList {
   // CSR access: partners of owner i are partner()[offsets()[i] .. offsets()[i+1]).
   const std::vector<Index>& offsets() const { return offsets_; }
   const std::vector<Index>& partner() const { return partner_; }
-  /// Tangential displacement of the contact, oriented as seen by the owner (eq. (5) history).
-  /// Writing through this accessor is always allowed; the flags of contact_history() are
-  /// then taken afresh from the values.
-  std::vector<Vec3>& history() {
-    held_stale_ = true;
-    return history_;
-  }
-  const std::vector<Vec3>& history() const { return history_; }
+  /// Tangential displacement of the contact of list entry e, oriented as seen by the owner
+  /// (eq. (5) history); zero for a pair without one.
+  Vec3 history_at(std::size_t e) const { return slot_history_[slot_[e]]; }
+  /// Sets it (a zero value gives the slot back).
+  void set_history(std::size_t e, const Vec3& h);
+  /// Every entry's history, in list order (a copy: checkpoints and tests).
+  std::vector<Vec3> history() const;
+  /// Slots in use: the listed pairs that hold a history (in the contact loop: those that
+  /// touched at its last distance test).
+  std::size_t histories_held() const { return slot_history_.size() - 1 - free_slots_.size(); }
 
-  /// The contact loop's access: the histories, and per listed pair a flag that is 0 only if
-  /// its history is zero. The loop keeps the flag (set for a pair in contact, cleared with
-  /// the history when it parts), so that a pair apart is recognised from one byte instead of
-  /// its 24-byte history: most listed pairs are apart, and reading all their histories every
-  /// step was the contact loop's largest memory stream.
+  /// The contact loop's access. Only pairs in contact hold a history (on the rig's plateau
+  /// 11 % of the listed pairs): each list entry has a slot, 0 for none, and the histories are
+  /// kept by slot, slot 0 being a zero that is never written. A listed pair costs 4 bytes of
+  /// slot instead of 24 of history and a flag. The loop reads the slot of each pair it tests,
+  /// gives the slot back when the pair parts (take_slot) and, after the loop, has slots given
+  /// to the pairs that came into contact (give_slots).
   struct ContactHistory {
-    Vec3* history;
-    std::uint8_t* held;
+    Vec3* history;  // by slot
+    Index* slot;    // by list entry
   };
-  ContactHistory contact_history();
+  ContactHistory contact_history() { return {slot_history_.data(), slot_.data()}; }
+  /// A contact that began this step: list entry and its history after the step.
+  struct NewContact {
+    Index entry;
+    Vec3 history;
+  };
+  /// Slots for the contacts that began (in the order given), and the slots of the pairs that
+  /// parted back to the free ones.
+  void give_slots(const std::vector<NewContact>& begun, const std::vector<Index>& freed);
 
   /// Bytes held by the list and its history (for the benchmark's bytes/particle).
   std::size_t bytes() const;
@@ -176,9 +187,9 @@ class NeighborList {
   double reach_max_ = 0.0;  // largest r + s/2 listed (the reach of an appended particle's search)
   std::vector<Index> offsets_;
   std::vector<Index> partner_;
-  std::vector<Vec3> history_;
-  std::vector<std::uint8_t> held_;  // see contact_history()
-  bool held_stale_ = false;
+  std::vector<Index> slot_;  // per list entry, see contact_history()
+  std::vector<Vec3> slot_history_{Vec3::Zero()};  // by slot; [0] is the zero of "none"
+  std::vector<Index> free_slots_;
   std::vector<Vec3> x_at_build_;
   std::uint64_t generation_at_build_ = ~std::uint64_t(0);
   std::size_t builds_ = 0;
@@ -192,10 +203,10 @@ class NeighborList {
   std::vector<Index> previous_row_;
   // Pair counts of the rows before the current build (the search's work estimate).
   std::vector<Index> old_offsets_;
-  // The pairs of the list before the current build that hold a history, by old row: all that
-  // the build carries over (keep_held_history); released at the end of the build.
-  std::vector<Index> kept_offsets_, kept_partner_;
-  std::vector<Vec3> kept_history_;
+  // The pairs of the list before the current build that hold a history, by old row, with
+  // their slots: all that the build carries over (keep_held_history); released at the end
+  // of the build.
+  std::vector<Index> kept_offsets_, kept_partner_, kept_slot_;
   // Per-thread partner buffers of the search (thread 0 writes straight into partner_).
   std::vector<std::vector<Index>> thread_partner_;
   std::vector<std::size_t> search_split_;  // the search's blocks of rows (split_by_cost)

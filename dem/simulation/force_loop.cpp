@@ -19,6 +19,8 @@ std::size_t ForceScratch::bytes() const {
   for (const auto& v : torque) b += v.capacity() * sizeof(Vec3);
   for (const auto& v : rolling) b += v.capacity() * sizeof(double);
   for (const auto& c : batch) b += c.bytes();
+  for (const auto& v : begun) b += v.capacity() * sizeof(NeighborList::NewContact);
+  for (const auto& v : parted) b += v.capacity() * sizeof(Index);
   return b + row_cost.capacity() * sizeof(double) + split.capacity() * sizeof(std::size_t) +
          owner.capacity() * sizeof(Index);
 }
@@ -131,7 +133,7 @@ struct ContactInputs {
   const double* alpha;
   const int* material;
   const PairTable* pairs;
-  const double* history;  // tangential displacements, 3 per listed pair
+  const double* history;  // tangential displacements, 3 per history slot
   double dt;
 };
 
@@ -144,7 +146,7 @@ template <class Normal, class Tangential, class Rolling>
 void evaluate_contacts(const ContactInputs& in, ContactBatch& b, std::size_t m) {
   const Index* bi = b.i.data();
   const Index* bj = b.j.data();
-  const Index* be = b.e.data();
+  const Index* bs = b.s.data();
   double* fx = b.fx.data();
   double* fy = b.fy.data();
   double* fz = b.fz.data();
@@ -200,7 +202,7 @@ void evaluate_contacts(const ContactInputs& in, ContactBatch& b, std::size_t m) 
     const contact::NormalResult nr = Normal::eval(pp, overlap, v_n, m_eff, R_eff);
     double ftx = 0.0, fty = 0.0, ftz = 0.0;
     if constexpr (Tangential::has_history) {
-      const std::size_t e3 = 3 * std::size_t(be[c]);
+      const std::size_t e3 = 3 * std::size_t(bs[c]);  // slot 0: a contact just begun
       const contact::TangentialResult t = contact::tangential_force(
           Tangential::law(pp, nr, m_eff), {nx, ny, nz},
           {vx - v_n * nx, vy - v_n * ny, vz - v_n * nz}, {Hist[e3], Hist[e3 + 1], Hist[e3 + 2]},
@@ -232,32 +234,38 @@ void evaluate_contacts(const ContactInputs& in, ContactBatch& b, std::size_t m) 
 }
 
 /// The distance test over the listed pairs [first, last) (at most a batch), run as one flat
-/// loop: the pairs in contact are appended to the batch (m counts them), branch-free; a pair
-/// apart has its history cleared if it may hold one (the flag spares reading the histories
-/// of the pairs apart, most of them: see NeighborList::contact_history).
+/// loop: the pairs in contact are appended to the batch (m counts them) with their history
+/// slots, branch-free; a pair that has parted gives its slot back (into `parted`: see
+/// NeighborList::contact_history).
 template <class Tangential>
 void collect_pairs(const Vec3* X, const double* Rad, const Index* Owner, const Index* Partner,
-                   Vec3* Hist, std::uint8_t* Held, Index first, Index last, ContactBatch& b,
-                   std::size_t& m) {
+                   Index* Slot, Index first, Index last, ContactBatch& b, std::size_t& m,
+                   std::vector<Index>& parted) {
   b.reserve(ContactBatch::kSize);
   Index* bi = b.i.data();
   Index* bj = b.j.data();
   Index* be = b.e.data();
+  Index* bs = b.s.data();
   // The count in a register: through the reference it went to memory and back every pair.
   std::size_t count = m;
   for (Index e = first; e < last; ++e) {
     const Index i = Owner[e], j = Partner[e];
     const double sum_r = Rad[i] + Rad[j];
-    const std::uint8_t touching = (X[i] - X[j]).squaredNorm() < sum_r * sum_r;
+    const bool touching = (X[i] - X[j]).squaredNorm() < sum_r * sum_r;
+    Index slot = 0;
     if constexpr (Tangential::has_history) {
+      slot = Slot[e];
       // One rarely taken branch (a pair that has just come apart), not one on `touching`,
       // which is as unpredictable as the flow.
-      if (Held[e] & ~touching & 1u) Hist[e].setZero();
-      Held[e] = touching;
+      if (slot != 0 && !touching) {
+        parted.push_back(slot);
+        Slot[e] = 0;
+      }
     }
     bi[count] = i;
     bj[count] = j;
     be[count] = e;
+    bs[count] = slot;
     count += touching;
   }
   m = count;
@@ -282,7 +290,8 @@ struct Accumulators {
 /// updated histories.
 template <class Tangential, class Rolling>
 void add_batch(const ContactBatch& b, std::size_t m, const Accumulators& own,
-               const Accumulators& other, Vec3* Hist) {
+               const Accumulators& other, Vec3* Hist,
+               std::vector<NeighborList::NewContact>& begun) {
   for (std::size_t c = 0; c < m; ++c) {
     const Index i = b.i[c], j = b.j[c];  // i is always one of the thread's own rows
     const Accumulators& to_j = own.holds(j) ? own : other;
@@ -295,7 +304,13 @@ void add_batch(const ContactBatch& b, std::size_t m, const Accumulators& own,
       own.r(i) += b.rolling_i[c];
       to_j.r(j) += b.rolling_j[c];
     }
-    if constexpr (Tangential::has_history) Hist[b.e[c]] = Vec3(b.hx[c], b.hy[c], b.hz[c]);
+    if constexpr (Tangential::has_history) {
+      const Vec3 h(b.hx[c], b.hy[c], b.hz[c]);
+      if (b.s[c] != 0)
+        Hist[b.s[c]] = h;
+      else  // begun this step: a slot is given after the loop (NeighborList::give_slots)
+        begun.push_back({b.e[c], h});
+    }
   }
 }
 
@@ -331,6 +346,8 @@ void force_loop(ForceLoopInput& in, ForceScratch& s) {
   s.torque.resize(threads);
   s.rolling.resize(threads);
   s.batch.resize(threads);
+  s.begun.resize(threads);
+  s.parted.resize(threads);
   const auto& off = in.neighbors.offsets();
   const auto& partner = in.neighbors.partner();
   const NeighborList::ContactHistory history = in.neighbors.contact_history();
@@ -397,7 +414,11 @@ void force_loop(ForceLoopInput& in, ForceScratch& s) {
     const Index* WallOff = in.walls.candidate_offsets().data();
     const std::size_t wall_rows = in.walls.candidate_offsets().size();
     Vec3* Hist = history.history;
-    std::uint8_t* Held = history.held;
+    Index* Slot = history.slot;
+    std::vector<NeighborList::NewContact>& begun = s.begun[t];
+    std::vector<Index>& parted = s.parted[t];
+    begun.clear();
+    parted.clear();
     ContactBatch& b = s.batch[t];
     const ContactInputs c_in{as_doubles(p.x), as_doubles(p.v), as_doubles(p.omega), Rad,
                              p.mass.data(), p.alpha.data(), p.material.data(), &in.pairs,
@@ -415,9 +436,9 @@ void force_loop(ForceLoopInput& in, ForceScratch& s) {
     for (Index e = Off[row_begin]; e < e_end;) {
       const Index e_next = std::min<Index>(e_end, e + Index(ContactBatch::kSize));
       std::size_t m = 0;
-      collect_pairs<Tangential>(X, Rad, Owner, Partner, Hist, Held, e, e_next, b, m);
+      collect_pairs<Tangential>(X, Rad, Owner, Partner, Slot, e, e_next, b, m, parted);
       evaluate_contacts<Normal, Tangential, Rolling>(c_in, b, m);
-      add_batch<Tangential, Rolling>(b, m, own, other, Hist);
+      add_batch<Tangential, Rolling>(b, m, own, other, Hist, begun);
       const std::size_t rows_done = e_next < e_end ? Owner[e_next] : row_end;
       walls_of(walls_done, rows_done);
       walls_done = rows_done;
@@ -442,6 +463,9 @@ void force_loop(ForceLoopInput& in, ForceScratch& s) {
     }
     if (kick) half_kick_range(p, lo, hi, *kick, 0.0);
   }
+  // The contacts that began and parted, in thread order (their slots' numbers follow the
+  // thread count; the histories do not).
+  for (int t = 0; t < threads; ++t) in.neighbors.give_slots(s.begun[t], s.parted[t]);
 }
 
 template <class Normal, class Tangential>

@@ -25,19 +25,19 @@ struct ContactBatch {
   /// Contacts per batch (a chunk ends before it would hold more; a row with more listed pairs
   /// than this makes a batch of its own): a few tens of kB, within the first-level cache.
   static constexpr std::size_t kSize = 256;
-  std::vector<Index> i, j, e;  // owner row, partner, list entry (history)
+  std::vector<Index> i, j, e, s;  // owner row, partner, list entry, history slot
   std::vector<double> fx, fy, fz, tix, tiy, tiz, tjx, tjy, tjz, rolling_i, rolling_j;
   std::vector<double> hx, hy, hz;  // the updated tangential history (eq. (5))
   /// Room for n contacts.
   void reserve(std::size_t n) {
     if (i.size() >= n) return;
     const std::size_t size = std::max(n, kSize);
-    for (auto* a : {&i, &j, &e}) a->resize(size);
+    for (auto* a : {&i, &j, &e, &s}) a->resize(size);
     for (auto* a : {&fx, &fy, &fz, &tix, &tiy, &tiz, &tjx, &tjy, &tjz, &rolling_i, &rolling_j,
                     &hx, &hy, &hz})
       a->resize(size);
   }
-  std::size_t bytes() const { return i.capacity() * (3 * sizeof(Index) + 14 * sizeof(double)); }
+  std::size_t bytes() const { return i.capacity() * (4 * sizeof(Index) + 14 * sizeof(double)); }
 };
 
 struct ForceScratch {
@@ -58,6 +58,10 @@ struct ForceScratch {
   // go to its block (force, torque, rolling) — its own rows are written in the store directly
   // — so only that range of the block is cleared and summed each step.
   std::vector<std::size_t> cross_lo, cross_hi;
+  // Per thread, the contacts that began this step and the slots of those that parted
+  // (NeighborList::give_slots after the loop).
+  std::vector<std::vector<NeighborList::NewContact>> begun;
+  std::vector<std::vector<Index>> parted;
   std::size_t bytes() const;
 };
 

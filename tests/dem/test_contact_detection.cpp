@@ -56,7 +56,20 @@ std::vector<char> touching_any(const ParticleStore& p) {
   return out;
 }
 
-/// Runs 600 steps checking every particle's force against brute force. `feed` (if any) runs
+/// Pairs touching (centre distance below the radii's sum), by brute force.
+std::size_t touching_pairs(const ParticleStore& p) {
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    for (std::size_t j = i + 1; j < p.size(); ++j) {
+      const double sum_r = p.radius[i] + p.radius[j];
+      n += (p.x[i] - p.x[j]).squaredNorm() < sum_r * sum_r;
+    }
+  return n;
+}
+
+/// Runs 600 steps checking every particle's force against brute force, and that exactly the
+/// pairs in contact hold a tangential history (NeighborList::contact_history: a slot each,
+/// given back when the pair parts, none for the listed pairs apart). `feed` (if any) runs
 /// before each step, as a feeder's hook would.
 void every_contact_is_felt(Simulation& sim, const std::function<void(Simulation&)>& feed = {}) {
   std::size_t felt = 0;
@@ -71,6 +84,15 @@ void every_contact_is_felt(Simulation& sim, const std::function<void(Simulation&
           << "step " << sim.step_count() << ", particle " << p.id[i];
       felt += has_force;
     }
+    ASSERT_EQ(sim.neighbors().histories_held(), touching_pairs(p)) << "step " << sim.step_count();
+    const NeighborList& list = sim.neighbors();
+    for (std::size_t i = 0; i < list.rows(); ++i)
+      for (Index e = list.offsets()[i]; e < list.offsets()[i + 1]; ++e) {
+        const Index j = list.partner()[e];
+        const double sum_r = p.radius[i] + p.radius[j];
+        if ((p.x[i] - p.x[j]).squaredNorm() >= sum_r * sum_r)
+          ASSERT_TRUE(list.history_at(e).isZero(0.0)) << "step " << sim.step_count();
+      }
   }
   EXPECT_GT(felt, 1000u);  // contacts did happen
   EXPECT_GE(sim.neighbors().builds(), 5u);  // and the list was rebuilt along the way

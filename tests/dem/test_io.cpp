@@ -371,7 +371,7 @@ TEST(Checkpoint, HistoryFollowsGlobalIdsThroughResort) {
   };
   for (std::size_t i = 0; i < list.rows(); ++i)
     for (Index k = list.offsets()[i]; k < list.offsets()[i + 1]; ++k)
-      list.history()[k] = value_of(p.id[i], p.id[list.partner()[k]]) + Vec3(1, 1, 1);
+      list.set_history(k, value_of(p.id[i], p.id[list.partner()[k]]) + Vec3(1, 1, 1));
   const auto saved = capture_history(p, list);
   EXPECT_EQ(saved.size(), list.pairs());
 
@@ -388,7 +388,7 @@ TEST(Checkpoint, HistoryFollowsGlobalIdsThroughResort) {
   EXPECT_EQ(restore_history(r.particles, fresh, r.history), list.pairs());
   for (std::size_t i = 0; i < fresh.rows(); ++i)
     for (Index k = fresh.offsets()[i]; k < fresh.offsets()[i + 1]; ++k)
-      EXPECT_EQ(fresh.history()[k],
+      EXPECT_EQ(fresh.history_at(k),
                 value_of(r.particles.id[i], r.particles.id[fresh.partner()[k]]) + Vec3(1, 1, 1));
 }
 

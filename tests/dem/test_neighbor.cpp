@@ -296,7 +296,7 @@ TEST(Neighbor, HistorySurvivesRebuildAndResort) {
   for (std::size_t i = 0; i < list.rows(); ++i)
     for (Index e = list.offsets()[i]; e < list.offsets()[i + 1]; ++e) {
       const ParticleId a = p.id[i], b = p.id[list.partner()[e]];
-      list.history()[e] = tag(a, b);
+      list.set_history(e, tag(a, b));
       old_pairs.insert({a, b});
     }
 
@@ -317,10 +317,10 @@ TEST(Neighbor, HistorySurvivesRebuildAndResort) {
       const ParticleId a = p.id[i], b = p.id[list.partner()[e]];
       if (old_pairs.count({a, b})) {
         ++survived;
-        EXPECT_EQ(list.history()[e], tag(a, b)) << "pair " << a << ", " << b;
+        EXPECT_EQ(list.history_at(e), tag(a, b)) << "pair " << a << ", " << b;
       } else {
         ++fresh;
-        EXPECT_TRUE(list.history()[e].isZero(0.0)) << "new pair " << a << ", " << b;
+        EXPECT_TRUE(list.history_at(e).isZero(0.0)) << "new pair " << a << ", " << b;
       }
     }
   EXPECT_GT(survived, 1000u);
@@ -691,7 +691,7 @@ TEST(Neighbor, MemoryFollowsTheListNotItsPast) {
       list.append(p, 0.0);
     }
     // Every pair holds a history, the worst case for what a build carries.
-    for (Vec3& h : list.history()) h = Vec3(1e-5, 2e-5, 3e-5);
+    for (std::size_t e = 0; e < list.pairs(); ++e) list.set_history(e, Vec3(1e-5, 2e-5, 3e-5));
     jiggle(p, kSkin_m, rng);
     list.build(p, true);
   }
@@ -699,6 +699,7 @@ TEST(Neighbor, MemoryFollowsTheListNotItsPast) {
   NeighborList fresh(kSkin_m);
   fresh.build(copy, true);
   ASSERT_EQ(fresh.pairs(), list.pairs());
+  for (std::size_t e = 0; e < fresh.pairs(); ++e) fresh.set_history(e, Vec3(1e-5, 2e-5, 3e-5));
   const double ratio = double(list.bytes()) / double(fresh.bytes());
   EXPECT_LT(ratio, 1.4) << list.bytes() << " bytes against " << fresh.bytes() << " for "
                         << list.pairs() << " pairs of " << p.size() << " particles";
@@ -726,7 +727,7 @@ TEST(Neighbor, AppendedHistoryAndRemovalMaskSurviveTheBuild) {
     for (Index e = list.offsets()[i]; e < list.offsets()[i + 1]; ++e) {
       const Index j = list.partner()[e];
       const ParticleId a = p.id[i], b = p.id[j];
-      list.history()[e] = seen_by(a, b);
+      list.set_history(e, seen_by(a, b));
       old_pairs.insert({std::min(a, b), std::max(a, b)});
       if (p.radius[i] < p.radius[j] || (p.radius[i] == p.radius[j] && a > b)) ++against_rule;
     }
@@ -750,9 +751,9 @@ TEST(Neighbor, AppendedHistoryAndRemovalMaskSurviveTheBuild) {
       const ParticleId a = p.id[i], b = p.id[list.partner()[e]];
       if (old_pairs.count({std::min(a, b), std::max(a, b)})) {
         ++survived;
-        EXPECT_EQ(list.history()[e], seen_by(a, b)) << "pair " << a << ", " << b;
+        EXPECT_EQ(list.history_at(e), seen_by(a, b)) << "pair " << a << ", " << b;
       } else {
-        EXPECT_TRUE(list.history()[e].isZero(0.0));
+        EXPECT_TRUE(list.history_at(e).isZero(0.0));
       }
     }
   EXPECT_GT(survived, 1000u);
