@@ -3,6 +3,10 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cstdint>
+#include <exception>
+#include <functional>
+#include <vector>
 
 #include "dem/instruments/csv_output.hpp"
 #include "dem/instruments/instruments_summary.hpp"
@@ -41,6 +45,26 @@ ChuteEnvelope chute_envelope(const FurnaceGeometry& g, double d_max) {
   e.feed_column_radius_m = 0.5 * g.feeder.inner_diameter_m + d_max;
   e.feed_column_z_min_m = g.chute.pivot_height_m - g.chute.bottom_offset_m;
   return e;
+}
+
+// Fewer particles than this are sampled on one thread (starting threads would cost more).
+constexpr std::size_t kMinParticlesForThreadedSampling = 4096;
+
+/// Runs the tasks, several at once when `threaded` (a dynamic schedule: their costs differ);
+/// an exception a task throws is rethrown here, after all have run.
+void run_side_by_side(const std::vector<std::function<void()>>& tasks, bool threaded) {
+  std::exception_ptr failure;
+  const auto count = static_cast<std::int64_t>(tasks.size());
+#pragma omp parallel for schedule(dynamic, 1) if (threaded)
+  for (std::int64_t k = 0; k < count; ++k) {
+    try {
+      tasks[k]();
+    } catch (...) {
+#pragma omp critical(burden_side_by_side)
+      if (!failure) failure = std::current_exception();
+    }
+  }
+  if (failure) std::rethrow_exception(failure);
 }
 
 }  // namespace
@@ -104,11 +128,15 @@ void ChargingRun::sample(const Simulation& sim) {
   const ParticleStore& p = sim.particles();
   const double t = sim.time();
   const ChuteFrame frame = kinematics_.frame(t);
-  piv_.sample(p, t, frame);
-  flow_width_.sample(p, t, frame);
-  mass_flow_.sample(p, t, frame);
-  for (MeteringRod& rod : rods_) rod.sample(p, t);
-  if (trajectory_) trajectory_->sample(p, t);
+  // Each instrument keeps its own state and only reads the store: they sample side by side,
+  // one per thread at a time (serial, they were 4 % of the full rig's wall time with the
+  // second core idle). What each records does not depend on the order they run in.
+  std::vector<std::function<void()>> instruments = {
+      [&] { piv_.sample(p, t, frame); }, [&] { flow_width_.sample(p, t, frame); },
+      [&] { mass_flow_.sample(p, t, frame); }};
+  for (MeteringRod& rod : rods_) instruments.push_back([&rod, &p, t] { rod.sample(p, t); });
+  if (trajectory_) instruments.push_back([&] { trajectory_->sample(p, t); });
+  run_side_by_side(instruments, p.size() >= kMinParticlesForThreadedSampling);
   ++samples_;
 }
 

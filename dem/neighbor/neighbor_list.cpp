@@ -74,17 +74,28 @@ void NeighborList::map_previous_rows(const ParticleStore& p,
 void NeighborList::keep_held_history() {
   // Only pairs in contact hold a slot: ~10 % of the listed pairs in the rig's stream. Keeping
   // just those (instead of the whole old list beside the new one) is all the build carries.
-  const std::size_t n_old = rows();
-  kept_offsets_.assign(n_old + 1, 0);
-  kept_partner_.clear();
-  kept_slot_.clear();
-  for (std::size_t r = 0; r < n_old; ++r) {
+  // Counted per row, then written per row (both threaded: serial, this pass was a third of a
+  // rebuild's serial time on the rig).
+  const auto n_old = static_cast<std::int64_t>(rows());
+  kept_offsets_.assign(std::size_t(n_old) + 1, 0);
+#pragma omp parallel for schedule(static) if (n_old >= 4096)
+  for (std::int64_t r = 0; r < n_old; ++r) {
+    Index kept = 0;
+    for (Index e = offsets_[r]; e < offsets_[r + 1]; ++e) kept += slot_[e] != 0;
+    kept_offsets_[r + 1] = kept;
+  }
+  std::partial_sum(kept_offsets_.begin(), kept_offsets_.end(), kept_offsets_.begin());
+  kept_partner_.resize(kept_offsets_.back());
+  kept_slot_.resize(kept_offsets_.back());
+#pragma omp parallel for schedule(static) if (n_old >= 4096)
+  for (std::int64_t r = 0; r < n_old; ++r) {
+    Index k = kept_offsets_[r];
     for (Index e = offsets_[r]; e < offsets_[r + 1]; ++e)
       if (slot_[e] != 0) {
-        kept_partner_.push_back(partner_[e]);
-        kept_slot_.push_back(slot_[e]);
+        kept_partner_[k] = partner_[e];
+        kept_slot_[k] = slot_[e];
+        ++k;
       }
-    kept_offsets_[r + 1] = static_cast<Index>(kept_partner_.size());
   }
 }
 
