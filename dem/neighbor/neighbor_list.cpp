@@ -74,8 +74,8 @@ void NeighborList::map_previous_rows(const ParticleStore& p,
 void NeighborList::keep_held_history() {
   // Only pairs in contact hold a slot: ~10 % of the listed pairs in the rig's stream. Keeping
   // just those (instead of the whole old list beside the new one) is all the build carries.
-  // Counted per row, then written per row (both threaded: serial, this pass was a third of a
-  // rebuild's serial time on the rig).
+  // Counted per row, then written per row, both threaded (serial, this pass was one of the
+  // rebuild's largest serial parts on the rig).
   const auto n_old = static_cast<std::int64_t>(rows());
   kept_offsets_.assign(std::size_t(n_old) + 1, 0);
 #pragma omp parallel for schedule(static) if (n_old >= 4096)
@@ -150,16 +150,18 @@ void NeighborList::set_history(std::size_t e, const Vec3& h) {
     s = 0;
     return;
   }
-  if (s == 0) {
-    if (free_slots_.empty()) {
-      slot_history_.push_back(Vec3::Zero());
-      s = static_cast<Index>(slot_history_.size() - 1);
-    } else {
-      s = free_slots_.back();
-      free_slots_.pop_back();
-    }
-  }
+  if (s == 0) s = take_slot();
   slot_history_[s] = h;
+}
+
+Index NeighborList::take_slot() {
+  if (free_slots_.empty()) {
+    slot_history_.push_back(Vec3::Zero());
+    return static_cast<Index>(slot_history_.size() - 1);
+  }
+  const Index s = free_slots_.back();
+  free_slots_.pop_back();
+  return s;
 }
 
 std::vector<Vec3> NeighborList::history() const {
@@ -172,15 +174,9 @@ void NeighborList::give_slots(const std::vector<NewContact>& begun,
                               const std::vector<Index>& freed) {
   free_slots_.insert(free_slots_.end(), freed.begin(), freed.end());
   for (const NewContact& c : begun) {
-    Index& s = slot_[c.entry];
-    if (free_slots_.empty()) {
-      slot_history_.push_back(c.history);
-      s = static_cast<Index>(slot_history_.size() - 1);
-    } else {
-      s = free_slots_.back();
-      free_slots_.pop_back();
-      slot_history_[s] = c.history;
-    }
+    const Index s = take_slot();
+    slot_[c.entry] = s;
+    slot_history_[s] = c.history;
   }
 }
 

@@ -214,6 +214,8 @@ class NeighborList {
   void map_previous_rows(const ParticleStore& p, const std::vector<Index>& old_index,
                          std::size_t old_rows, bool layout_known);
   void keep_held_history();
+  /// A free history slot (a new one when none is free).
+  Index take_slot();
   void carry_history();
   void search(const ParticleStore& p);
   /// Cell edge across the rows for this build: from the particles' local number density,
