@@ -160,8 +160,8 @@ class NeighborList {
   /// 11 % of the listed pairs): each list entry has a slot, 0 for none, and the histories are
   /// kept by slot, slot 0 being a zero that is never written. A listed pair costs 4 bytes of
   /// slot instead of 24 of history and a flag. The loop reads the slot of each pair it tests,
-  /// gives the slot back when the pair parts (take_slot) and, after the loop, has slots given
-  /// to the pairs that came into contact (give_slots).
+  /// clears it when the pair parts and, after the loop, hands the parted pairs' slots back and
+  /// has slots given to the pairs that came into contact (give_slots).
   struct ContactHistory {
     Vec3* history;  // by slot
     Index* slot;    // by list entry

@@ -82,13 +82,9 @@ double half_kick_arrays(ParticleStore& p, std::size_t begin, std::size_t end, co
   double* V = p.v.front().data();
   double* W = p.omega.front().data();
   double* X = p.x.front().data();
-  // Read through const pointers, cleared through the others (the same arrays).
-  double* Fw = p.force.front().data();
-  double* Tw = p.torque.front().data();
-  double* Rw = p.rolling_torque.data();
-  const double* F = Fw;
-  const double* T = Tw;
-  const double* rolling = Rw;
+  double* F = p.force.front().data();  // read, then cleared with k.clear_forces
+  double* T = p.torque.front().data();
+  double* rolling = p.rolling_torque.data();
   const double* mass = p.mass.data();
   const double* inertia = p.inertia.data();
   const std::uint8_t* level = p.skin_level.data();
@@ -125,9 +121,9 @@ double half_kick_arrays(ParticleStore& p, std::size_t begin, std::size_t end, co
     W[i3 + 1] = w1;
     W[i3 + 2] = w2;
     if (clear) {
-      Fw[i3] = Fw[i3 + 1] = Fw[i3 + 2] = 0.0;
-      Tw[i3] = Tw[i3 + 1] = Tw[i3 + 2] = 0.0;
-      Rw[i] = 0.0;
+      F[i3] = F[i3 + 1] = F[i3 + 2] = 0.0;
+      T[i3] = T[i3 + 1] = T[i3 + 2] = 0.0;
+      rolling[i] = 0.0;
     }
     if (drift) {
       X[i3] += dt * v0;
