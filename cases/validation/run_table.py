@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """Markdown table of validation runs, one row per run folder (its summary.json): role, case,
-tilt, the --set overrides, the outlet numbers, the 0-degree rod band and the run's wall time.
+tilt, the --set overrides, the outlet numbers, the 0-degree rod band, the run's wall time and
+its thread count.
 
     run_table.py ROLE=RUN [ROLE=RUN ...]      e.g. "calibration=/tmp/val/cal-a3"
 
@@ -45,7 +46,7 @@ def row(role, folder):
             f"{fmt(outlet.get('mean_velocity_m_per_s'), 3)} | "
             f"{fmt(None if width is None else 1000.0 * width, 0)} | "
             f"{rod_band_mm(s, 0.0)} | {s['particles']['inserted']} | {s['steps']} | "
-            f"{wall_s:.0f} |")
+            f"{wall_s:.0f} | {s.get('openmp', {}).get('threads', '–')} |")
 
 
 def main(argv):
@@ -53,8 +54,8 @@ def main(argv):
         print(__doc__, file=sys.stderr)
         return 2
     print("| role, run | case | tilt [deg] | overrides | surface v [m/s] | mean v [m/s] | "
-          "flow width [mm] | 0° rod band [mm] | particles fed | steps | wall [s] |")
-    print("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
+          "flow width [mm] | 0° rod band [mm] | particles fed | steps | wall [s] | threads |")
+    print("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
     for item in argv:
         role, _, folder = item.partition("=")
         print(row(role, folder))

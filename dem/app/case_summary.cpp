@@ -17,6 +17,13 @@ void fill_case_summary(RunSummary& s, AssembledCase& a, const std::string& statu
   s.set("end_time_s", a.end_time_s());
   s.set("time_step_s", sim.time_step());
   s.set("shortest_contact_duration_s", sim.initialised() ? sim.shortest_contact_duration() : 0.0);
+  // The contact law the run used (what a comparison of runs must tell apart).
+  const dem::ContactSettings& contact = sim.settings().contact;
+  s.set("contact", {{"normal", contact.normal},
+                    {"tangential", contact.tangential},
+                    {"rolling", contact.rolling}});
+  if (contact.normal == "linear")
+    s.set("contact.normal_stiffness_N_per_m", contact.normal_stiffness_N_per_m);
   s.set("particles.in_system", sim.particles().size());
   s.set("particles.inserted", a.inserted_count());
   s.set("particles.deleted", a.deleted_count());

@@ -8,6 +8,7 @@ import json
 import math
 import os
 import re
+import tomllib
 
 import numpy as np
 
@@ -96,7 +97,35 @@ class Run:
         return {k: _number(ledger, k, self.summary_path, "mass_kg.")
                 for k in ("inserted", "in_system", "deleted", "out_of_domain")}
 
+    def case_value(self, dotted):
+        """A case-file setting of this run, e.g. "contact.normal": its last `--set` override
+        (summary.json `overrides`), else the run folder's copy of the case file (case.toml);
+        None when neither holds it. Array entries ("materials[0].x") by override only."""
+        for assignment in reversed(self.summary.get("overrides", []) or []):
+            if isinstance(assignment, str) and "=" in assignment:
+                key, value = assignment.split("=", 1)
+                if key.strip() == dotted:
+                    return _toml_value(value)
+        node = self._case_file()
+        for part in dotted.split("."):
+            if not isinstance(node, dict) or part not in node:
+                return None
+            node = node[part]
+        return node
+
     # ---- internals -----------------------------------------------------------------------
+    def _case_file(self):
+        if not hasattr(self, "_case_table"):
+            path = os.path.join(self.folder, "case.toml")
+            self._case_table = {}
+            if os.path.isfile(path):
+                try:
+                    with open(path, "rb") as f:
+                        self._case_table = tomllib.load(f)
+                except (OSError, tomllib.TOMLDecodeError) as e:
+                    raise BadInput(f"{path}: cannot read the run's case file: {e}") from e
+        return self._case_table
+
     def _parameter(self, key):
         aliases = PARAMETER_KEYS[key]
         queue = [("", self.summary)]
@@ -273,6 +302,14 @@ def _from_overrides(summary, aliases, path):
                 raise BadInput(f"{path}: key 'overrides': '{assignment}' is not a number") \
                     from None
     return None
+
+
+def _toml_value(text):
+    """The value of a --set assignment as the case file would read it (a bare word: a string)."""
+    try:
+        return tomllib.loads(f"v = {text}")["v"]
+    except tomllib.TOMLDecodeError:
+        return text.strip()
 
 
 def _is_real(x):

@@ -139,7 +139,7 @@ struct ShippedCase {
 };
 
 TEST(ChargingCases, ShippedCasesValidate) {
-  const ShippedCase cases[] = {{"onethird-scale", 13.4, 60.2, 0.020, 2},
+  const ShippedCase cases[] = {{"onethird-scale", 13.4, 60.2, 0.020, 4},  // 0° (+ its band ends), 30°
                                {"nagoya3", 8.0, 670.0, 0.035, 1},
                                {"demo", 13.4, 60.2, 0.020, 2}};
   for (const ShippedCase& c : cases) {

@@ -29,11 +29,16 @@ def instrument(run, name, time, file):
 
 def make_run(folder, case="onethird-scale", tilt=51.1, surface_v=3.2, mean_v=2.9, width_m=0.2,
              rod_band_m=(0.30, 0.45, 0.60), rod_angle_deg=0.0, band_shift_m=(0.0, 0.0, 0.0),
-             landing_shift_bins=0, with_instruments=True, with_vtp=True, with_records=True):
+             landing_shift_bins=0, with_instruments=True, with_vtp=True, with_records=True,
+             overrides=(), case_toml=None, fraction_of_feed=None, extra_rods=()):
     """A run folder as `burden run` leaves it. The rod band is given exactly in summary.json;
     the trajectory lines are r = 1 + depth + shift; each size class lands in a block of bins
-    starting at bin 5 + 3 k + landing_shift_bins."""
+    starting at bin 5 + 3 k + landing_shift_bins. `overrides` are the --set assignments the
+    summary records, `case_toml` the text of the run's copy of its case file."""
     os.makedirs(folder, exist_ok=True)
+    if case_toml is not None:
+        with open(os.path.join(folder, "case.toml"), "w") as f:
+            f.write(case_toml)
     summary = {
         "status": "completed", "simulated_time_s": 2.0,
         "case": f"cases/{case}/case.toml",
@@ -44,7 +49,12 @@ def make_run(folder, case="onethird-scale", tilt=51.1, surface_v=3.2, mean_v=2.9
                    "flow_width_m": width_m, "mass_flow_kg_per_s": 59.0, "piv_frames": 4},
         "rods": [{"name": "rod0", "band_m": list(rod_band_m), "impacts": 5, "mass_kg": 1.0,
                   "insertion_angle_deg": rod_angle_deg}],
+        "overrides": list(overrides),
     }
+    summary["rods"] += [{"name": name, "band_m": list(band), "impacts": 5, "mass_kg": 1.0,
+                         "insertion_angle_deg": rod_angle_deg} for name, band in extra_rods]
+    if fraction_of_feed is not None:
+        summary["outlet"]["fraction_of_feed"] = fraction_of_feed
     with open(os.path.join(folder, "summary.json"), "w") as f:
         json.dump(summary, f, indent=2)
     if not with_instruments:

@@ -119,6 +119,106 @@ class Report(unittest.TestCase):
                           for t in ("51.1", "49.3", "47.4")])
 
 
+class ValidationModels(unittest.TestCase):
+    """Runs of two contact models: the linear eq. (4) is the primary set, Hertz the variant;
+    the case set is "full" only when every run feeds all of Table 1 for a whole rotation."""
+    FULL_CASE = ("[contact]\nnormal = \"hertz\"\n[charging]\nrotations = 1.0\n"
+                 "[feed.sizes]\ndiameters_mm = [5.0, 7.5, 9.5, 10.5, 12.5, 15.0, 17.5, 20.0]\n")
+    LINEAR = {"51.1": 3.05, "47.4": 3.25}
+    HERTZ = {"51.1": 3.08, "49.3": 3.16}
+
+    def validate(self, case_toml, name):
+        d = os.path.join(self.tmp.name, name)
+        runs = [synthetic.make_run(os.path.join(d, f"lin-{t}"), tilt=float(t), surface_v=v,
+                                   overrides=["contact.normal=linear",
+                                              "contact.normal_stiffness_N_per_m=1.1e4"],
+                                   case_toml=case_toml, fraction_of_feed=0.97,
+                                   with_vtp=False)
+                for t, v in self.LINEAR.items()]
+        runs += [synthetic.make_run(os.path.join(d, f"hertz-{t}"), tilt=float(t), surface_v=v,
+                                    case_toml=case_toml, with_vtp=False)
+                 for t, v in self.HERTZ.items()]
+        vjson, vmd = os.path.join(d, "v.json"), os.path.join(d, "v.md")
+        result = run_script("report", *runs, "--out", os.path.join(d, "report"),
+                            "--validation", vjson, "--validation-md", vmd)
+        self.assertEqual(result.returncode, 0, result.stderr)
+        with open(vjson) as f, open(vmd) as g:
+            return json.load(f), g.read()
+
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.TemporaryDirectory()
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.tmp.cleanup()
+
+    def test_linear_is_primary_hertz_the_variant(self):
+        v, md = self.validate(self.FULL_CASE, "full")
+        self.assertEqual(v["contact_model"], "linear")
+        self.assertEqual(v["case_set"], "full")
+        self.assertEqual(v["discharge_velocity_m_per_s"],
+                         {"51.1": 3.05, "49.3": None, "47.4": 3.25})
+        self.assertIn("onethird-scale 49.3", v["missing"])
+        hertz = v["variants"]["hertz"]
+        self.assertEqual(hertz["discharge_velocity_m_per_s"],
+                         {"51.1": 3.08, "49.3": 3.16, "47.4": None})
+        self.assertAlmostEqual(hertz["discharge_velocity_error_percent"]["49.3"],
+                               100 * (3.16 - 3.13) / 3.13)
+        self.assertEqual(v["outlet_fraction_of_feed"], {"51.1": 0.97, "47.4": 0.97})
+        self.assertEqual(hertz["outlet_fraction_of_feed"], {"51.1": None, "49.3": None})
+        self.assertEqual(table_row(md, "burden, linear, eq. (4) (primary)")[1:],
+                         ["3.05 (-1.9 %)", "– (no run)", "3.25 (+1.2 %)"])
+        self.assertEqual(table_row(md, "burden, Hertz-Mindlin (variant)")[1:],
+                         ["3.08 (-1.0 %)", "3.16 (+1.0 %)", "– (no run)"])
+
+    def test_bands_from_one_at_a_time_runs_and_the_band_rods(self):
+        d = os.path.join(self.tmp.name, "bands")
+        linear = ["contact.normal=linear", "contact.normal_stiffness_N_per_m=1.1e4"]
+
+        def run(name, tilt, v, moved=(), **kw):
+            return synthetic.make_run(os.path.join(d, name), tilt=tilt, surface_v=v,
+                                      overrides=linear + list(moved), case_toml=self.FULL_CASE,
+                                      with_vtp=False, **kw)
+        runs = [run("lin-51.1", 51.1, 3.05),
+                run("lin-47.4", 47.4, 3.25, extra_rods=[("rod0_band_lo", (0.25, 0.40, 0.55)),
+                                                        ("rod0_band_hi", (0.35, 0.52, 0.58))]),
+                run("long", 51.1, 3.20, ["furnace.chute.length_m=1.5"]),
+                run("short", 51.1, 3.00, ["furnace.chute.length_m=1.2"]),
+                run("fast-feed", 51.1, 3.08, ["feed.drop_height_m=0.42"])]
+        vjson = os.path.join(d, "v.json")
+        result = run_script("report", *runs, "--out", os.path.join(d, "report"),
+                            "--validation", vjson, "--validation-md", os.path.join(d, "v.md"))
+        self.assertEqual(result.returncode, 0, result.stderr)
+        with open(vjson) as f:
+            v = json.load(f)
+        # The band runs are not predictions: the 51.1 point is the one run without a move.
+        self.assertEqual(v["discharge_velocity_m_per_s"]["51.1"], 3.05)
+        self.assertEqual(v["bands"]["discharge_velocity_m_per_s"], {"51.1": [3.00, 3.20]})
+        self.assertEqual(v["bands_by_assumption"]["discharge_velocity_m_per_s"]["51.1"],
+                         {"chute length": [3.00, 3.20],
+                          "entry speed (feeder drop)": [3.05, 3.08]})
+        self.assertEqual(v["dominant_assumption"]["discharge_velocity_m_per_s"]["51.1"],
+                         "chute length")
+        self.assertTrue(v["measured_inside_band"]["discharge_velocity_m_per_s"]["51.1"])
+        # Every synthetic run has a 0.2 m flow width: a band of zero width misses 0.191 m.
+        self.assertEqual(v["bands"]["flow_width_m"], {"51.1": [0.2, 0.2]})
+        self.assertFalse(v["measured_inside_band"]["flow_width_m"]["51.1"])
+        self.assertEqual(v["bands"]["rod_band_47_4_m"],
+                         [[0.25, 0.35], [0.40, 0.52], [0.55, 0.60]])
+        self.assertEqual(v["dominant_assumption"]["rod_band_47_4_m"], ["rod height"] * 3)
+        self.assertEqual(v["measured_inside_band"]["rod_band_47_4_m"], [True, None, True])
+        self.assertEqual(sorted(v["band_runs"].values()),
+                         ["chute length", "chute length", "entry speed (feeder drop)"])
+
+    def test_reduced_sizes_or_a_part_rotation_are_not_the_full_set(self):
+        for name, text in (("sizes", self.FULL_CASE.replace("5.0, 7.5, 9.5, ", "")),
+                           ("rotation", self.FULL_CASE.replace("rotations = 1.0",
+                                                               "rotations = 0.33"))):
+            v, _ = self.validate(text, name)
+            self.assertEqual(v["case_set"], "reduced", name)
+
+
 class Compare(unittest.TestCase):
     BAND_A = (0.30, 0.45, 0.60)
     ROD_SHIFT = (0.012, -0.020, 0.031)
