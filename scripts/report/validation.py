@@ -81,7 +81,10 @@ def build(runs, ref):
     for r in runs:
         groups.setdefault(contact_model(r), []).append(r)
     primary = PRIMARY_MODEL if PRIMARY_MODEL in groups else next(iter(groups), None)
-    out = {"source": ref["source"], "case_set": case_set(runs, ref),
+    # Band runs may stop early (their numbers are measured by then): the case set is that of
+    # the prediction runs.
+    out = {"source": ref["source"],
+           "case_set": case_set([r for r in runs if band_assumption(r) is None], ref),
            "contact_model": primary, "measured": {}, "report_dem": {}}
     points = [r for r in groups.get(primary, []) if band_assumption(r) is None]
     out.update(_model_results(points, ref, out))

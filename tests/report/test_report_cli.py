@@ -185,7 +185,8 @@ class ValidationModels(unittest.TestCase):
                                                         ("rod0_band_hi", (0.35, 0.52, 0.58))]),
                 run("long", 51.1, 3.20, ["furnace.chute.length_m=1.5"]),
                 run("short", 51.1, 3.00, ["furnace.chute.length_m=1.2"]),
-                run("fast-feed", 51.1, 3.08, ["feed.drop_height_m=0.42"])]
+                run("fast-feed", 51.1, 3.08, ["feed.drop_height_m=0.42",
+                                              "charging.rotations=0.62533"])]
         vjson = os.path.join(d, "v.json")
         result = run_script("report", *runs, "--out", os.path.join(d, "report"),
                             "--validation", vjson, "--validation-md", os.path.join(d, "v.md"))
@@ -194,6 +195,7 @@ class ValidationModels(unittest.TestCase):
             v = json.load(f)
         # The band runs are not predictions: the 51.1 point is the one run without a move.
         self.assertEqual(v["discharge_velocity_m_per_s"]["51.1"], 3.05)
+        self.assertEqual(v["case_set"], "full")  # though the band runs stop early
         self.assertEqual(v["bands"]["discharge_velocity_m_per_s"], {"51.1": [3.00, 3.20]})
         self.assertEqual(v["bands_by_assumption"]["discharge_velocity_m_per_s"]["51.1"],
                          {"chute length": [3.00, 3.20],
