@@ -73,6 +73,14 @@ class ParticleStore {
   /// than the store (the particles it leaves out are removed) but names each index once.
   void permute(const std::vector<Index>& order);
 
+  /// After the arrays were written directly (all of them, to one size: particles received
+  /// from another rank): marks the lists built for the store as stale, as an insertion or a
+  /// re-sort does.
+  void arrays_changed() {
+    ++generation_;
+    ++layout_;
+  }
+
   void reserve(std::size_t n);
   ParticleId next_id() const { return next_id_; }
   void set_next_id(ParticleId next) { next_id_ = next; }  // for checkpoints

@@ -1,0 +1,60 @@
+#include "dem/parallel/particle_packing.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cstdint>
+#include <iterator>
+
+#include "dem/core/state_stream.hpp"
+
+namespace burden::dem::parallel {
+
+std::string pack_particles(const ParticleStore& p, const std::vector<Index>& which) {
+  StateWriter w;
+  w.pod(static_cast<std::uint64_t>(which.size()));
+  w.pod(static_cast<std::uint8_t>(p.coupled()));
+  p.for_each_array([&](const auto& a) {
+    std::remove_cv_t<std::remove_reference_t<decltype(a)>> picked;
+    if (a.size() == p.size()) {  // not an unused (empty) coupling array
+      picked.reserve(which.size());
+      for (const Index i : which) picked.push_back(a[i]);
+    }
+    w.array(picked);
+  });
+  return w.release();
+}
+
+std::size_t unpack_particles(const std::string& bytes, ParticleStore& p,
+                             const std::string& source) {
+  // Two passes over the buffer: the first only checks it, so that a malformed one leaves the
+  // store as it was.
+  std::uint64_t n = 0;
+  for (const bool append : {false, true}) {
+    StateReader r(bytes, source);
+    n = r.pod<std::uint64_t>();
+    const bool coupled = r.pod<std::uint8_t>() != 0;
+    if (coupled != p.coupled())
+      throw InputError(fmt::format("{}: the particles come {} coupling arrays, the store here "
+                                   "{} them", source, coupled ? "with" : "without",
+                                   p.coupled() ? "has" : "has not"));
+    const std::size_t before = p.size();
+    const void* coupling[] = {&p.drag_K, &p.drag_u, &p.extra_force, &p.drag_impulse};
+    p.for_each_array([&](auto& a) {
+      std::remove_reference_t<decltype(a)> received;
+      // The coupling arrays of uncoupled stores come and stay empty; the others hold n entries.
+      const bool in_use =
+          coupled || std::find(std::begin(coupling), std::end(coupling), &a) == std::end(coupling);
+      r.array(received, n, !coupled);
+      if (in_use && received.size() != n)
+        throw InputError(fmt::format("{}: malformed particle buffer (an array of {} entries, "
+                                     "{} particles announced)", source, received.size(), n));
+      if (append && in_use) a.insert(a.end(), received.begin(), received.end());
+    });
+    r.finish();
+  }
+  p.arrays_changed();
+  return static_cast<std::size_t>(n);
+}
+
+}  // namespace burden::dem::parallel

@@ -1,0 +1,22 @@
+#pragma once
+// Particles as bytes for another rank: at a rebuild the particles that left a rank's cell
+// travel with every per-particle array (ParticleStore::for_each_array), their global ids
+// included, and the receiver appends them (issue 10; docs/parallel.md).
+#include <string>
+#include <vector>
+
+#include "dem/core/types.hpp"
+#include "dem/particles/particle_store.hpp"
+
+namespace burden::dem::parallel {
+
+/// Every array entry of the particles `which` of `p`, in that order.
+std::string pack_particles(const ParticleStore& p, const std::vector<Index>& which);
+
+/// Appends the particles packed in `bytes` to `p` (after its own, in the packed order) and
+/// returns how many. Throws InputError naming `source` on a malformed buffer, or when the
+/// sender's store and `p` disagree on the coupling arrays.
+std::size_t unpack_particles(const std::string& bytes, ParticleStore& p,
+                             const std::string& source);
+
+}  // namespace burden::dem::parallel
