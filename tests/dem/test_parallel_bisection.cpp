@@ -1,6 +1,7 @@
 // Recursive coordinate bisection (dem/parallel/bisection.hpp): balanced work, a tiling of all
 // space, ghost targets by distance, and the same cuts whether the particles sit on one rank
-// or are spread over several (ranks played by threads that reduce through shared memory).
+// or are spread over several (ranks played by threads that reduce through shared memory); the
+// exchange plan (dem/parallel/exchange_plan.hpp) against the cells by brute force.
 #include <gtest/gtest.h>
 
 #include <condition_variable>
@@ -9,6 +10,7 @@
 #include <thread>
 
 #include "dem/parallel/bisection.hpp"
+#include "dem/parallel/exchange_plan.hpp"
 
 using namespace burden::dem;
 using namespace burden::dem::parallel;
@@ -183,4 +185,49 @@ TEST(Bisection, EmptyRanksAndCoincidentPointsStillGiveEveryPartACell) {
   EXPECT_GE(none.owner(Vec3(1, 2, 3)), 0);
   EXPECT_THROW(Bisection::build(x.data(), w.data(), x.size(), 0, SerialReduction()),
                std::invalid_argument);
+}
+
+TEST(ExchangePlan, LeavingAndGhostListsMatchTheCellsByBruteForce) {
+  const auto x = random_points(3000, 8, Vec3(1.0, 1.0, 1.0));
+  ParticleStore p;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    NewParticle q;
+    q.position = x[i];
+    q.radius_m = 0.005 + 0.01 * double(i % 3);
+    q.density_kg_per_m3 = 3300.0;
+    p.add(q);
+  }
+  const std::vector<double> w(x.size(), 1.0);
+  const Bisection cells = Bisection::build(x.data(), w.data(), x.size(), 4, SerialReduction());
+  const int self = 2;
+  const auto leaving = leaving_particles(p, p.size(), cells, self);
+  ASSERT_EQ(leaving.size(), 4u);
+  EXPECT_TRUE(leaving[self].empty());
+  std::size_t left = 0;
+  for (int r = 0; r < 4; ++r) {
+    std::vector<Index> expected;
+    for (std::size_t i = 0; i < p.size(); ++i)
+      if (r != self && cells.boxes()[r].contains(p.x[i])) expected.push_back(Index(i));
+    EXPECT_EQ(leaving[r], expected) << "rank " << r;
+    left += expected.size();
+  }
+  EXPECT_GT(left, 0u);
+  // Ghosts, from the particles this rank keeps: moved to the front as a rebuild would.
+  std::vector<Index> keep;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (cells.owner(p.x[i]) == self) keep.push_back(Index(i));
+  p.permute(keep);
+  const double beyond = 0.025 + 0.004;  // largest radius + skin
+  const auto ghosts = ghost_lists(p, p.size(), cells, self, beyond);
+  std::size_t sent = 0;
+  for (int r = 0; r < 4; ++r) {
+    std::vector<Index> expected;
+    for (std::size_t i = 0; i < p.size(); ++i)
+      if (r != self && cells.boxes()[r].distance(p.x[i]) <= p.radius[i] + beyond)
+        expected.push_back(Index(i));
+    EXPECT_EQ(ghosts[r], expected) << "rank " << r;
+    sent += expected.size();
+  }
+  EXPECT_GT(sent, 0u);
+  EXPECT_LT(sent, p.size());  // only the particles near the cell faces
 }
