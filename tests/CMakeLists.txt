@@ -20,8 +20,13 @@ endif()
 if(NOT BURDEN_SANITIZE)
   # Smoke tests through the real binaries live in tests/cases/CMakeLists.txt.
   add_subdirectory(cases)
-  # Tests of the Python report/compare scripts.
+  # Tests of the Python report/compare scripts, and of burden render.
   add_subdirectory(report)
+  add_subdirectory(render)
+  # The decomposition's exchange on MPI ranks (where MPI is found).
+  if(TARGET burden_mpi)
+    add_subdirectory(mpi)
+  endif()
 endif()
 # Coupling tests (drag laws, DEM side; burdenFoam runs when it is built).
 if(TARGET burden_coupling_core)

@@ -1,0 +1,35 @@
+#pragma once
+// The ranks of an MPI job as the decomposition sees them: reductions over ranks and a
+// point-to-point exchange of byte buffers. The one place of the DEM that calls MPI
+// (docs/parallel.md); it is built only where CMake finds MPI (library burden_mpi).
+#include <mpi.h>
+
+#include <string>
+#include <vector>
+
+#include "dem/parallel/bisection.hpp"
+
+namespace burden::dem::parallel {
+
+class MpiCommunicator final : public Reduction {
+ public:
+  /// The ranks of `comm` (MPI_Init must have run).
+  explicit MpiCommunicator(MPI_Comm comm = MPI_COMM_WORLD);
+
+  int rank() const { return rank_; }
+  int size() const { return size_; }
+
+  void sum(std::vector<double>& values) const override;
+  void max(std::vector<double>& values) const override;
+
+  /// Sends send[r] to rank r, for every rank r, and returns what each rank sent to this one,
+  /// by rank (send[rank()] comes back as it is). Collective; empty buffers cost no message.
+  std::vector<std::string> exchange(const std::vector<std::string>& send) const;
+
+ private:
+  MPI_Comm comm_;
+  int rank_ = 0;
+  int size_ = 1;
+};
+
+}  // namespace burden::dem::parallel

@@ -1,0 +1,14 @@
+# The decomposition's exchange on real ranks: mpirun -np 1, 2 and 3 (oversubscribed on a
+# 2-core machine; as root in containers, hence --allow-run-as-root).
+add_executable(test_mpi_exchange test_mpi_exchange.cpp)
+target_link_libraries(test_mpi_exchange PRIVATE burden_mpi)
+find_program(BURDEN_MPIEXEC NAMES mpirun mpiexec)
+if(BURDEN_MPIEXEC)
+  foreach(np 1 2 3)
+    add_test(NAME mpi_exchange_${np}_ranks
+             COMMAND ${BURDEN_MPIEXEC} -np ${np} --allow-run-as-root --oversubscribe
+                     $<TARGET_FILE:test_mpi_exchange>)
+    set_tests_properties(mpi_exchange_${np}_ranks PROPERTIES TIMEOUT 120
+                         ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=PASSIVE")
+  endforeach()
+endif()
