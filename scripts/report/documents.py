@@ -3,7 +3,7 @@ import json
 import math
 import os
 
-from . import compare, plots, reference
+from . import compare, plots, reference, stills
 from .tables import HEADLINE_HEADER, fmt, headline_rows, table
 
 
@@ -43,6 +43,11 @@ def write_report(runs, out):
              ""]
     for label, run in zip(labels, runs):
         parts += [f"## {label}", "", table(HEADLINE_HEADER, headline_rows(run, ref)), ""]
+        picture, note = stills.still(run, label, out)
+        if picture:  # the ParaView still: particles by speed, walls and instruments
+            parts += [f"![{label}: side view ({stills.STILL})]({picture})", ""]
+        if note:
+            notes.append(f"{label}: {note}")
     parts += ["## Plots", ""] + _images(files) + [""] + _notes(runs, labels, notes)
     path = os.path.join(out, "report.md")
     with open(path, "w") as f:

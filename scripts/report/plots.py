@@ -15,6 +15,11 @@ MAX_SCATTER_POINTS = 20000  # subsample a snapshot beyond this many particles
 SNAPSHOT_MARKER_SIZE = 1.0
 COLOURS = plt.rcParams["axes.prop_cycle"].by_key()["color"]
 LINE_STYLES = {"lower": ":", "main": "-", "upper": "--"}
+# Landing bins with fewer particles are greyed out in the mean-diameter curves: the mean of a
+# handful of particles jumps between the size classes (15 to 18.5 mm on the demo's outer bins),
+# while with 30 its standard error is under a fifth of the size spread.
+MIN_PARTICLES_PER_BIN = 30
+THIN_BIN_COLOUR = "0.75"
 
 
 def colour(k):
@@ -152,11 +157,21 @@ def landing_distribution(runs, labels, out):
                     d["classes"]) - 1)), ls=styles[k % len(styles)],
                     label=f"{labels[k]}: d = {diameter * 1e3:g} mm")
         mid = 0.5 * (d["from_m"] + d["to_m"])
-        bottom.plot(mid, d["mean_diameter_m"] * 1e3, "o-", ms=3, color=colour(k),
-                    label=f"{labels[k]}: mass mean")
-        if d["harmonic_mean_diameter_m"] is not None:
-            bottom.plot(mid, d["harmonic_mean_diameter_m"] * 1e3, "s--", ms=3, color=colour(k),
-                        mfc="none", label=f"{labels[k]}: harmonic (d32)")
+        thin = _thin_bins(runs[k], d)
+        for key, marker, name in (("mean_diameter_m", "o-", "mass mean"),
+                                  ("harmonic_mean_diameter_m", "s--", "harmonic (d32)")):
+            if d[key] is None:
+                continue
+            diameter_mm = d[key] * 1e3
+            bottom.plot(mid, np.where(thin, np.nan, diameter_mm), marker, ms=3, color=colour(k),
+                        mfc=colour(k) if marker[0] == "o" else "none",
+                        label=f"{labels[k]}: {name}")
+            if thin.any():
+                bottom.plot(mid[thin], diameter_mm[thin], marker[0], ms=3, mfc="none",
+                            color=THIN_BIN_COLOUR)
+        if thin.any():
+            bottom.plot([], [], "o", ms=3, mfc="none", color=THIN_BIN_COLOUR,
+                        label=f"{labels[k]}: bins of < {MIN_PARTICLES_PER_BIN} particles")
     top.set_ylabel("mass fraction of the size class per bin")
     top.legend(fontsize=6, ncol=2)
     top.grid(alpha=0.3)
@@ -165,6 +180,23 @@ def landing_distribution(runs, labels, out):
     bottom.legend(fontsize=7)
     bottom.grid(alpha=0.3)
     return [_save(fig, out, "landing_distribution.png")], []
+
+
+def _thin_bins(run, dist):
+    """Bins with some but fewer than MIN_PARTICLES_PER_BIN landed particles (none marked when
+    the run has no counts): radial.csv's count column, else the landing records binned."""
+    edges = np.append(dist["from_m"], dist["to_m"][-1])
+    counts = None
+    if run.landing:
+        table = next(iter(run.landing.values()))["table"]
+        if "count" in table:
+            counts = np.asarray(table["count"], dtype=float)
+    if counts is None and dist["records"]:
+        radii = np.concatenate([r for r, _ in dist["records"].values()])
+        counts = np.histogram(radii, edges)[0].astype(float)
+    if counts is None or len(counts) != len(dist["from_m"]):
+        return np.zeros(len(dist["from_m"]), dtype=bool)
+    return (counts > 0) & (counts < MIN_PARTICLES_PER_BIN)
 
 
 def mass_flow(runs, labels, out):
