@@ -36,5 +36,7 @@ int export_liggghts_command(const std::string& case_path, const std::string& dir
                             const std::vector<std::string>& overrides);
 /// verb "report" (args: RUN... [--out DIR] ...) or "compare" (RUN_A RUN_B [--out DIR]).
 int report_command(const std::string& verb, const std::vector<std::string>& args);
+/// args: RUN [--out DIR] [--time T | --all] [--view side|top|camera] (docs/render.md).
+int render_command(const std::vector<std::string>& args);
 
 }  // namespace burden::app

@@ -1,5 +1,5 @@
 // burden: DEM of blast-furnace top charging. `burden run CASE`, `burden check CASE`,
-// `burden export-liggghts CASE DIR`.
+// `burden export-liggghts CASE DIR`, `burden report`, `burden compare`, `burden render`.
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
@@ -113,8 +113,8 @@ int main(int argc, char** argv) {
       ->expected(1)
       ->take_all();
 
-  // Everything after `report` / `compare` goes unchanged to scripts/burden_report.py, which
-  // parses it (and answers --help).
+  // Everything after `report` / `compare` goes unchanged to scripts/burden_report.py, after
+  // `render` to scripts/burden_render.py; the script parses it (and answers --help).
   CLI::App* report_cmd = cli.add_subcommand(
       "report", "Plots and report.md of runs: RUN... [--out DIR] [--validation JSON ...]");
   report_cmd->prefix_command();
@@ -123,6 +123,11 @@ int main(int argc, char** argv) {
       "compare", "Two runs side by side (gas on/off, two angles): RUN_A RUN_B [--out DIR]");
   compare_cmd->prefix_command();
   compare_cmd->set_help_flag();
+  CLI::App* render_cmd = cli.add_subcommand(
+      "render", "ParaView pictures of a run (stills, animation): RUN [--out DIR] [--time T|--all] "
+                "[--view side|top|camera]");
+  render_cmd->prefix_command();
+  render_cmd->set_help_flag();
 
   // A first word that is no command (a typo, a case path without `run`): name the commands.
   // CLI11 alone answers "A subcommand is required", which does not say which there are.
@@ -152,6 +157,7 @@ int main(int argc, char** argv) {
     if (*export_cmd) return export_liggghts_command(export_case, export_dir, export_overrides);
     if (*report_cmd) return report_command("report", report_cmd->remaining());
     if (*compare_cmd) return report_command("compare", compare_cmd->remaining());
+    if (*render_cmd) return render_command(render_cmd->remaining());
     return kExitFailure;
   });
 }

@@ -1,0 +1,95 @@
+#!/usr/bin/env python3
+"""`burden render` of the chute-charging demo through the real binary, on a virtual display:
+the side and top stills must show particle colours where the chute projects and the colour
+bar; the camera still the bar; the state file and an animation must exist.
+
+  render_demo.py BURDEN_EXE SOURCE_DIR WORK_DIR
+
+Exit 0 passed, 1 failed, 77 skipped (ParaView or Xvfb missing: the message says what to
+install)."""
+import json
+import os
+import shutil
+import subprocess
+import sys
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, os.path.join(HERE, "..", "..", "scripts"))
+import picture  # noqa: E402
+from render import animation  # noqa: E402
+from render.furnace import Furnace  # noqa: E402
+from render.run_folder import RunFolder  # noqa: E402
+
+SKIP = 77
+DEMO_END_S = 0.8   # the stream has reached the outlet (~0.6 s); ~10 s of DEM on one thread
+ANIMATION_SIZE = "480x300"
+
+
+def main(burden, source, work):
+    needs = [] if shutil.which("pvbatch") else ["pvbatch (paraview, python3-paraview)"]
+    if not os.environ.get("DISPLAY") and not shutil.which("Xvfb"):
+        needs.append("Xvfb (xvfb)")
+    if needs:
+        print(f"SKIPPED: burden render needs {', '.join(needs)}: apt-get install -y "
+              f"--no-install-recommends paraview python3-paraview xvfb xauth ffmpeg")
+        return SKIP
+    shutil.rmtree(work, ignore_errors=True)
+    run = os.path.join(work, "run")
+    subprocess.run([burden, "run", os.path.join(source, "cases", "demo"), "--out", run,
+                    "--set", "simulation.threads=1", "--set",
+                    f"simulation.end_time_s={DEMO_END_S}"], check=True,
+                   stderr=subprocess.DEVNULL)
+    out = os.path.join(work, "render")
+    subprocess.run([burden, "render", run, "--out", out], check=True)
+    failures = check_stills(out)
+    movie = os.path.join(work, "movie")
+    subprocess.run([burden, "render", run, "--all", "--size", ANIMATION_SIZE, "--out", movie],
+                   check=True)
+    failures += check_animation(movie, len(RunFolder(run).snapshots))
+    for f in failures:
+        print("FAIL:", f)
+    print("render_demo: " + ("failed" if failures else f"passed ({out})"))
+    return 1 if failures else 0
+
+
+def check_stills(out):
+    with open(os.path.join(out, "render.json")) as f:
+        plan = json.load(f)
+    run = RunFolder(plan["run"])
+    furnace = Furnace(run.case, run.case_file)
+    failures = []
+    for still in plan["stills"]:
+        image = picture.read_png(still["file"])
+        name = os.path.basename(still["file"])
+        failures += [f"{name}: {m}" for m in picture.colour_bar_failures(image,
+                                                                         plan["colour_bar"])]
+        cam = still["camera"]
+        if cam["parallel"]:  # the chute's width in pixels: half its depth each side
+            radius_px = 0.25 * float(furnace.chute["radius_m"]) * plan["size"][1] / \
+                cam["parallel_scale"]
+            failures += [f"{name}: {m}" for m in picture.chute_failures(
+                image, cam, plan["size"], furnace.chute_axis(still["time_s"]), radius_px)]
+    state = plan["state_file"]
+    with open(state) as f:
+        if "<ServerManagerState" not in f.read(4096):
+            failures.append(f"{state}: not a ParaView state file")
+    return failures
+
+
+def check_animation(out, snapshots):
+    found = [f for f in ("side.mp4", "side_animation.png") if os.path.isfile(os.path.join(out, f))]
+    if not found:
+        return [f"{out}: no side.mp4 or side_animation.png"]
+    path = os.path.join(out, found[0])
+    if path.endswith(".png"):
+        frames = animation.frame_count(path)
+    else:
+        probe = subprocess.run(["ffprobe", "-v", "error", "-count_frames", "-select_streams",
+                                "v:0", "-show_entries", "stream=nb_read_frames", "-of", "csv=p=0",
+                                path], capture_output=True, text=True)
+        frames = int(probe.stdout.strip() or 0)
+    return [] if frames == snapshots else [f"{path}: {frames} frames for {snapshots} snapshots"]
+
+
+if __name__ == "__main__":
+    sys.exit(main(*sys.argv[1:4]))
