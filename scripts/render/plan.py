@@ -12,7 +12,7 @@ SIZE = (1440, 900)            # 16:10: the side view's 3.2 m throat with room fo
 SPEED_MAX_M_PER_S = 6.0       # free fall from the rig's outlet to the stock line: ~5.5 m/s
 GAS_SPEED_MAX_M_PER_S = 4.0   # twice the demo's blower velocity
 TIME_TOLERANCE_S = 1e-6       # --time at a snapshot's time to write precision
-TOP_SLICE_ABOVE_STOCK_LINE_M = 0.25  # top view's gas slice: under the falling stream
+TOP_SLICE_ABOVE_STOCK_LINE_M = 0.25  # top and camera views' gas slice: under the stream
 THROAT_RIM_M = 0.02           # width of the ring drawn on the throat's top edge
 CHARGING_WALLS = {"0": "chute", "1": "feeder", "2": "throat"}  # ChargingRun::add_walls order
 PARTICLE_BAR = {"position": [0.90, 0.2], "length": 0.6, "thickness_px": 16}
@@ -96,5 +96,6 @@ def legend(furnace, piv, coupled):
     if piv:
         parts.append("PIV camera and its axis (black)")
     if coupled:
-        parts.append("gas: slice through the furnace axis (top view: 0.25 m above the stock line)")
+        parts.append("gas: side view, slice through the furnace axis; top and camera views, "
+                     f"{TOP_SLICE_ABOVE_STOCK_LINE_M} m above the stock line")
     return "\n".join(parts)

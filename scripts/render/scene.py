@@ -230,8 +230,10 @@ class Scene:
                 d.Visibility = int(view_name != "camera")
         if self.chute_turn is not None:
             self.chute_turn.Transform.Rotate = [0.0, 0.0, self.plan["chute_turn_deg_per_s"] * t]
-        for name, d in self.slices.items():  # top: the horizontal slice; else the axial one
-            d.Visibility = int((name == "horizontal") == (view_name == "top"))
+        # Side: the axial slice. The top view and the camera (which stands in the axial plane,
+        # so sees it edge-on) get the horizontal one, under the falling stream.
+        for name, d in self.slices.items():
+            d.Visibility = int((name == "axial") == (view_name == "side"))
         self.view.CameraPosition = cam["position"]
         self.view.CameraFocalPoint = cam["focal_point"]
         self.view.CameraViewUp = cam["view_up"]
