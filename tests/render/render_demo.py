@@ -1,12 +1,14 @@
 #!/usr/bin/env python3
 """`burden render` of the chute-charging demo through the real binary, on a virtual display:
 the side and top stills must show particle colours where the chute projects and the colour
-bar; the camera still the bar; the state file and an animation must exist.
+bar; the camera still the bar; the state file and (gas off) an animation must exist. The
+coupled twin (cases/demo-gas through blockMesh and burdenFoam) also the gas bar.
 
-  render_demo.py BURDEN_EXE SOURCE_DIR WORK_DIR
+  render_demo.py dem BURDEN_EXE SOURCE_DIR WORK_DIR
+  render_demo.py coupled BURDEN_EXE SOURCE_DIR WORK_DIR BURDENFOAM_EXE
 
-Exit 0 passed, 1 failed, 77 skipped (ParaView or Xvfb missing: the message says what to
-install)."""
+Exit 0 passed, 1 failed, 77 skipped (ParaView or Xvfb missing, or for the coupled run
+OpenFOAM's blockMesh / foamDictionary: the message says what to install)."""
 import json
 import os
 import shutil
@@ -23,9 +25,10 @@ from render.run_folder import RunFolder  # noqa: E402
 SKIP = 77
 DEMO_END_S = 0.8   # the stream has reached the outlet (~0.6 s); ~10 s of DEM on one thread
 ANIMATION_SIZE = "480x300"
+GAS_BAR_MIN_FRACTION = 0.5  # the Blues map's light end is nearly white
 
 
-def main(burden, source, work):
+def main(mode, burden, source, work, burden_foam=None):
     needs = [] if shutil.which("pvbatch") else ["pvbatch (paraview, python3-paraview)"]
     if not os.environ.get("DISPLAY") and not shutil.which("Xvfb"):
         needs.append("Xvfb (xvfb)")
@@ -34,22 +37,52 @@ def main(burden, source, work):
               f"--no-install-recommends paraview python3-paraview xvfb xauth ffmpeg")
         return SKIP
     shutil.rmtree(work, ignore_errors=True)
-    run = os.path.join(work, "run")
-    subprocess.run([burden, "run", os.path.join(source, "cases", "demo"), "--out", run,
-                    "--set", "simulation.threads=1", "--set",
-                    f"simulation.end_time_s={DEMO_END_S}"], check=True,
-                   stderr=subprocess.DEVNULL)
+    if mode == "coupled":
+        foam = [t for t in ("blockMesh", "foamDictionary") if not shutil.which(t)]
+        if foam or not (burden_foam and os.access(burden_foam, os.X_OK)):
+            print(f"SKIPPED: the coupled demo needs burdenFoam and OpenFOAM's "
+                  f"{', '.join(foam) or 'utilities'} (scripts/setup)")
+            return SKIP
+        run = coupled_demo(source, work, os.path.abspath(burden_foam))
+    else:
+        run = os.path.join(work, "run")
+        subprocess.run([burden, "run", os.path.join(source, "cases", "demo"), "--out", run,
+                        "--set", "simulation.threads=1", "--set",
+                        f"simulation.end_time_s={DEMO_END_S}"], check=True,
+                       stderr=subprocess.DEVNULL)
     out = os.path.join(work, "render")
     subprocess.run([burden, "render", run, "--out", out], check=True)
     failures = check_stills(out)
-    movie = os.path.join(work, "movie")
-    subprocess.run([burden, "render", run, "--all", "--size", ANIMATION_SIZE, "--out", movie],
-                   check=True)
-    failures += check_animation(movie, len(RunFolder(run).snapshots))
+    if mode == "dem":
+        movie = os.path.join(work, "movie")
+        subprocess.run([burden, "render", run, "--all", "--size", ANIMATION_SIZE, "--out",
+                        movie], check=True)
+        failures += check_animation(movie, len(RunFolder(run).snapshots))
     for f in failures:
         print("FAIL:", f)
     print("render_demo: " + ("failed" if failures else f"passed ({out})"))
     return 1 if failures else 0
+
+
+def coupled_demo(source, work, burden_foam):
+    """cases/demo-gas beside a copy of cases/demo (its demCase), cut to DEMO_END_S, the DEM
+    on one thread, through blockMesh and burdenFoam (~15 s); returns the gas case folder."""
+    for name in ("demo", "demo-gas"):
+        shutil.copytree(os.path.join(source, "cases", name), os.path.join(work, name))
+    gas = os.path.join(work, "demo-gas")
+    env = dict(os.environ, OMP_NUM_THREADS="1", OMP_WAIT_POLICY="PASSIVE")
+    env.setdefault("WM_PROJECT_DIR", "/usr/share/openfoam")
+    for path, entry, value in (
+            ("system/controlDict", "endTime", repr(DEMO_END_S)),
+            ("constant/couplingProperties", "demOverrides",
+             f'("simulation.threads=1" "simulation.end_time_s={DEMO_END_S!r}")')):
+        subprocess.run(["foamDictionary", "-entry", entry, "-set", value, path], cwd=gas,
+                       env=env, check=True, stdout=subprocess.DEVNULL)
+    for command in (["blockMesh"], [burden_foam]):
+        with open(os.path.join(gas, f"log.{os.path.basename(command[0])}"), "w") as log:
+            subprocess.run(command, cwd=gas, env=env, check=True, stdout=log,
+                           stderr=subprocess.STDOUT)
+    return gas
 
 
 def check_stills(out):
@@ -63,6 +96,9 @@ def check_stills(out):
         name = os.path.basename(still["file"])
         failures += [f"{name}: {m}" for m in picture.colour_bar_failures(image,
                                                                          plan["colour_bar"])]
+        if plan["coupled"]:
+            failures += [f"{name}: gas {m}" for m in picture.colour_bar_failures(
+                image, plan["gas_colour_bar"], GAS_BAR_MIN_FRACTION)]
         cam = still["camera"]
         if cam["parallel"]:  # the chute's width in pixels: half its depth each side
             radius_px = 0.25 * float(furnace.chute["radius_m"]) * plan["size"][1] / \
@@ -92,4 +128,4 @@ def check_animation(out, snapshots):
 
 
 if __name__ == "__main__":
-    sys.exit(main(*sys.argv[1:4]))
+    sys.exit(main(*sys.argv[1:]))

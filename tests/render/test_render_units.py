@@ -192,6 +192,13 @@ class PictureChecks(unittest.TestCase):
         self.assertEqual(len(failures), 1, failures)
         self.assertIn("along the chute", failures[0])
 
+    def test_gas_blue_along_the_chute_is_not_particle_colour(self):
+        image = self.picture()
+        image[np.all(image == (30, 200, 60), axis=-1)] = (70, 130, 190)  # the Blues map's 2 m/s
+        failures = self.failures(image)
+        self.assertEqual(len(failures), 1, failures)
+        self.assertIn("along the chute", failures[0])
+
     def test_a_bar_of_one_colour_fails(self):
         image = self.picture()
         image[60:240, 360:370] = (30, 200, 60)
