@@ -124,8 +124,9 @@ int main(int argc, char** argv) {
   compare_cmd->prefix_command();
   compare_cmd->set_help_flag();
   CLI::App* render_cmd = cli.add_subcommand(
-      "render", "ParaView pictures of a run (stills, animation): RUN [--out DIR] [--time T|--all] "
-                "[--view side|top|camera]");
+      "render",
+      "ParaView pictures of a run (stills, animation): RUN [--out DIR] [--time T|--all] "
+      "[--view side|top|camera]");
   render_cmd->prefix_command();
   render_cmd->set_help_flag();
 

@@ -26,13 +26,13 @@ fs::path script_path(const char* env_var, const std::string& name) {
 
 // Runs `python3 SCRIPT ARGS...` and returns its exit status. BURDEN_EXE tells the script which
 // burden started it (burden render calls export-liggghts for a coupled run's walls).
-int run_script(const char* env_var, const std::string& name,
-               const std::vector<std::string>& args) {
+int run_script(const char* env_var, const std::string& name, const std::vector<std::string>& args) {
   const fs::path script = script_path(env_var, name);
   if (!fs::exists(script))
-    throw dem::InputError(fmt::format("script {} not found: set {} to scripts/{} of the burden "
-                                      "source tree",
-                                      script.string(), env_var, name));
+    throw dem::InputError(
+        fmt::format("script {} not found: set {} to scripts/{} of the burden "
+                    "source tree",
+                    script.string(), env_var, name));
   std::vector<std::string> argv_s{"python3", script.string()};
   argv_s.insert(argv_s.end(), args.begin(), args.end());
   std::vector<char*> argv;

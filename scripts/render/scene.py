@@ -65,7 +65,8 @@ class Scene:
         self._throat_rim()
         if plan["coupled"]:
             self._gas()
-        self.time_text = self._text("", "Upper Left Corner", 22)
+        # The time from the view's own time, so it follows in the state file's animation too.
+        self._label(pv.AnnotateTime(Format="t = {time:.3f} s"), "Upper Left Corner", 22)
         self.title_text = self._text(plan["title"], "Upper Center", 16)
         self._text(plan["legend"], "Lower Left Corner", 12)
 
@@ -143,7 +144,8 @@ class Scene:
         """The throat's top edge as a thin ring: the top view sees the throat wall edge-on."""
         rim = self.plan.get("throat_rim")
         if rim:
-            ring = pv.Disk(InnerRadius=rim["radius_m"], OuterRadius=rim["radius_m"] + rim["width_m"],
+            inner = rim["radius_m"]
+            ring = pv.Disk(InnerRadius=inner, OuterRadius=inner + rim["width_m"],
                            CircumferentialResolution=144)
             ring = pv.Transform(Input=ring)
             ring.Transform = "Transform"
@@ -211,7 +213,9 @@ class Scene:
             self.slices[name] = d
 
     def _text(self, text, where, size):
-        source = pv.Text(Text=text)
+        return self._label(pv.Text(Text=text), where, size)
+
+    def _label(self, source, where, size):
         d = pv.Show(source, self.view)
         d.WindowLocation = where
         d.FontSize = size
@@ -222,7 +226,6 @@ class Scene:
     def show(self, view_name, t, cam):
         self.view.ViewTime = t
         pv.GetAnimationScene().AnimationTime = t
-        self.time_text.Text = f"t = {t:.3f} s"
         self.title_text.Text = f"{self.plan['title']}: {view_name} view"
         # The camera view is taken from the camera on the throat wall: neither in its way.
         for d in [self.walls.get("throat")] + self.camera_parts:

@@ -1,8 +1,9 @@
 #!/usr/bin/env python3
 """`burden render` of the chute-charging demo through the real binary, on a virtual display:
 the side and top stills must show particle colours where the chute projects and the colour
-bar; the camera still the bar; the state file and (gas off) an animation must exist. The
-coupled twin (cases/demo-gas through blockMesh and burdenFoam) also the gas bar.
+bar; the camera still the bar; the state file and (gas off) an animation must exist, and
+`burden report` must embed a still it rendered. The coupled twin (cases/demo-gas through
+blockMesh and burdenFoam) also the gas bar.
 
   render_demo.py dem BURDEN_EXE SOURCE_DIR WORK_DIR
   render_demo.py coupled BURDEN_EXE SOURCE_DIR WORK_DIR BURDENFOAM_EXE
@@ -58,6 +59,7 @@ def main(mode, burden, source, work, burden_foam=None):
         subprocess.run([burden, "render", run, "--all", "--size", ANIMATION_SIZE, "--out",
                         movie], check=True)
         failures += check_animation(movie, len(RunFolder(run).snapshots))
+        failures += check_report(burden, run, os.path.join(work, "report"))
     for f in failures:
         print("FAIL:", f)
     print("render_demo: " + ("failed" if failures else f"passed ({out})"))
@@ -110,6 +112,20 @@ def check_stills(out):
         if "<ServerManagerState" not in f.read(4096):
             failures.append(f"{state}: not a ParaView state file")
     return failures
+
+
+def check_report(burden, run, out):
+    """burden report renders the run's still itself (the run has no RUN/render/) and links it."""
+    subprocess.run([burden, "report", run, "--out", out], check=True, stdout=subprocess.DEVNULL)
+    with open(os.path.join(out, "report.md")) as f:
+        links = [ln.strip().split("](")[1].rstrip(")") for ln in f
+                 if "side view (side.png)" in ln]
+    if len(links) != 1 or not os.path.isfile(os.path.join(out, links[0])):
+        return [f"{out}/report.md: no link to a rendered still ({links})"]
+    image = picture.read_png(os.path.join(out, links[0]))
+    with open(os.path.join(out, os.path.dirname(links[0]), "render.json")) as f:
+        bar = json.load(f)["colour_bar"]
+    return [f"report still: {m}" for m in picture.colour_bar_failures(image, bar)]
 
 
 def check_animation(out, snapshots):
