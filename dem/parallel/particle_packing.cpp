@@ -38,7 +38,6 @@ std::size_t unpack_particles(const std::string& bytes, ParticleStore& p,
       throw InputError(fmt::format("{}: the particles come {} coupling arrays, the store here "
                                    "{} them", source, coupled ? "with" : "without",
                                    p.coupled() ? "has" : "has not"));
-    const std::size_t before = p.size();
     const void* coupling[] = {&p.drag_K, &p.drag_u, &p.extra_force, &p.drag_impulse};
     p.for_each_array([&](auto& a) {
       std::remove_reference_t<decltype(a)> received;
@@ -55,6 +54,36 @@ std::size_t unpack_particles(const std::string& bytes, ParticleStore& p,
   }
   p.arrays_changed();
   return static_cast<std::size_t>(n);
+}
+
+std::string pack_ghost_motion(const ParticleStore& p, const std::vector<Index>& which) {
+  std::vector<Vec3> motion;
+  motion.reserve(3 * which.size());
+  for (const Index i : which) {
+    motion.push_back(p.x[i]);
+    motion.push_back(p.v[i]);
+    motion.push_back(p.omega[i]);
+  }
+  StateWriter w;
+  w.array(motion);
+  return w.release();
+}
+
+std::size_t unpack_ghost_motion(const std::string& bytes, ParticleStore& p, std::size_t first,
+                                std::size_t n, const std::string& source) {
+  if (first + n > p.size())
+    throw InputError(fmt::format("{}: ghosts [{}, {}) beyond the store's {} particles", source,
+                                 first, first + n, p.size()));
+  StateReader r(bytes, source);
+  std::vector<Vec3> motion;
+  r.array(motion, 3 * n, false);
+  r.finish();
+  for (std::size_t k = 0; k < n; ++k) {
+    p.x[first + k] = motion[3 * k];
+    p.v[first + k] = motion[3 * k + 1];
+    p.omega[first + k] = motion[3 * k + 2];
+  }
+  return n;
 }
 
 }  // namespace burden::dem::parallel

@@ -19,4 +19,14 @@ std::string pack_particles(const ParticleStore& p, const std::vector<Index>& whi
 std::size_t unpack_particles(const std::string& bytes, ParticleStore& p,
                              const std::string& source);
 
+/// The moving state of ghosts between rebuilds: position, velocity and angular velocity of the
+/// particles `which` (a ghost list of the last rebuild), in that order.
+std::string pack_ghost_motion(const ParticleStore& p, const std::vector<Index>& which);
+
+/// Writes the state of pack_ghost_motion over the ghosts [first, first + n) of `p` — the block
+/// the same list filled at the rebuild — and returns n. Throws InputError naming `source` when
+/// the buffer does not hold the block's n entries.
+std::size_t unpack_ghost_motion(const std::string& bytes, ParticleStore& p, std::size_t first,
+                                std::size_t n, const std::string& source);
+
 }  // namespace burden::dem::parallel

@@ -3,7 +3,8 @@
 // ghosts. Checked on every rank: it owns exactly the particles in its cell (by id), every
 // particle is owned once over all ranks, and the ghosts it received are exactly the other
 // ranks' particles within reach of its cell (brute force over the whole set, which every rank
-// can regenerate from the seed). Exit status 0 only when every rank passes.
+// can regenerate from the seed); then the owners move their particles and every ghost follows
+// along the same lists. Exit status 0 only when every rank passes.
 #include <mpi.h>
 
 #include <algorithm>
@@ -109,8 +110,10 @@ int main(int argc, char** argv) {
     const auto ghost_send = ghost_lists(p, p.size(), cells, me, kBeyondRadius);
     const auto ghost_in = comm.exchange(pack_each(p, ghost_send));
     ParticleStore ghosts;
+    std::vector<std::size_t> block(ranks, 0);  // each rank's ghosts, in rank order
     for (int r = 0; r < ranks; ++r)
-      if (r != me) unpack_particles(ghost_in[r], ghosts, "ghosts from rank " + std::to_string(r));
+      if (r != me)
+        block[r] = unpack_particles(ghost_in[r], ghosts, "ghosts from rank " + std::to_string(r));
     std::set<ParticleId> expected_ghosts;
     for (int i = 0; i < kParticles; ++i)
       if (cells.owner(g.x[i]) != me &&
@@ -119,6 +122,29 @@ int main(int argc, char** argv) {
     expect(ids(ghosts) == expected_ghosts && ghosts.size() == expected_ghosts.size(), me,
            "received exactly the other ranks' particles within reach");
     expect(ranks == 1 || !expected_ghosts.empty(), me, "the reach crosses a cell face");
+
+    // Between rebuilds: the owners move their particles, the ghosts follow along the same
+    // lists, each rank's block where the rebuild put it.
+    const auto moved = [](ParticleId id) { return Vec3(1e-3 * double(id % 7), -2e-3, 5e-4); };
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      p.x[i] += moved(p.id[i]);
+      p.v[i] = Vec3(double(p.id[i]), 0.0, 1.0);
+    }
+    std::vector<std::string> motion;
+    for (const auto& l : ghost_send) motion.push_back(pack_ghost_motion(p, l));
+    const auto motion_in = comm.exchange(motion);
+    std::size_t first = 0;
+    for (int r = 0; r < ranks; ++r) {
+      if (r == me) continue;
+      first += unpack_ghost_motion(motion_in[r], ghosts, first, block[r],
+                                   "ghost motion from rank " + std::to_string(r));
+    }
+    bool followed = first == ghosts.size();
+    for (std::size_t i = 0; i < ghosts.size(); ++i) {
+      const ParticleId id = ghosts.id[i];
+      followed &= ghosts.x[i] == g.x[id] + moved(id) && ghosts.v[i] == Vec3(double(id), 0.0, 1.0);
+    }
+    expect(followed, me, "every ghost follows its owner's motion between rebuilds");
 
     std::vector<double> failed{double(failures)};
     comm.sum(failed);
