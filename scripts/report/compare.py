@@ -1,21 +1,16 @@
 """Differences between two runs (B − A): headline numbers, rod percentiles, trajectory band
-lines and landing distribution per size class — e.g. gas on (B) against gas off (A)."""
-from . import landing
+lines, and per size class the landing distribution and rod bands (compare_classes) — e.g. gas
+on (B) against gas off (A)."""
+from . import compare_classes
+from .compare_classes import PERCENTILES  # noqa: F401 (documents reads compare.PERCENTILES)
+from .compare_classes import difference as _diff
 
-PERCENTILES = ("p2_275", "p50", "p97_725")
 LINES = ("lower", "main", "upper")
 PLANE_MATCH_TOLERANCE_M = 1e-6  # planes are matched by their depth below the tip
-CLASS_MATCH_TOLERANCE_M = 1e-6
 HEADLINE = (("surface_velocity_m_per_s", "discharge velocity, surface [m/s]"),
             ("mean_velocity_m_per_s", "discharge velocity, slab mean [m/s]"),
             ("flow_width_m", "flow width [m]"),
             ("mass_flow_kg_per_s", "outlet mass flow [kg/s]"))
-
-
-def _diff(a, b):
-    if a is None or b is None or a != a or b != b:
-        return None
-    return b - a
 
 
 def differences(run_a, run_b):
@@ -56,31 +51,10 @@ def differences(run_a, run_b):
                 entry[line] = {"a_radius_m": a, "b_radius_m": b, "shift_m": _diff(a, b)}
             trajectory.append(entry)
 
-    classes = []
-    da, db = landing.distribution(run_a), landing.distribution(run_b)
-    if da is None or db is None:
-        notes.append("landing distribution missing in "
-                     + " and ".join(n for n, d in (("A", da), ("B", db)) if d is None)
-                     + "; not compared")
-    else:
-        sa, sb = landing.class_statistics(da), landing.class_statistics(db)
-        total_a = sum(s["mass_kg"] for s in sa.values())
-        total_b = sum(s["mass_kg"] for s in sb.values())
-        for d, a in sorted(sa.items()):
-            match = [k for k in sb if abs(k - d) <= CLASS_MATCH_TOLERANCE_M]
-            if not match:
-                notes.append(f"size class {d * 1e3:g} mm is only in run A")
-                continue
-            b = sb[match[0]]
-            classes.append({
-                "diameter_m": d,
-                "mass_fraction": {"a": a["mass_kg"] / total_a if total_a > 0 else None,
-                                  "b": b["mass_kg"] / total_b if total_b > 0 else None},
-                "mean_radius_m": {"a": a["mean_radius_m"], "b": b["mean_radius_m"],
-                                  "shift_m": _diff(a["mean_radius_m"], b["mean_radius_m"])},
-                "band_m": {"a": a["band_m"], "b": b["band_m"],
-                           "shift_m": dict(zip(PERCENTILES, (_diff(x, y) for x, y in
-                                                              zip(a["band_m"], b["band_m"]))))},
-            })
+    # Per size class: landing and rod bands (compare_classes); `landing_classes` keeps the
+    # classes of both runs in the layout compare.json had before the per-class table.
+    classes, class_notes = compare_classes.size_classes(run_a, run_b)
+    notes += class_notes
     return {"a": run_a.folder, "b": run_b.folder, "headline": headline, "rods": rods,
-            "trajectory": trajectory, "landing_classes": classes, "notes": notes}
+            "trajectory": trajectory, "size_classes": classes,
+            "landing_classes": compare_classes.landing_pairs(classes), "notes": notes}

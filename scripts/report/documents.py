@@ -3,7 +3,7 @@ import json
 import math
 import os
 
-from . import compare, plots, reference, stills
+from . import compare, plots, plots_classes, reference, stills
 from .tables import HEADLINE_HEADER, fmt, headline_rows, table
 
 
@@ -65,6 +65,7 @@ def write_compare(run_a, run_b, out):
     os.makedirs(out, exist_ok=True)
     files, notes = plots.all_plots([run_a, run_b], labels, ref, out)
     d = compare.differences(run_a, run_b)
+    class_plot = plots_classes.size_classes(d["size_classes"], labels, out)
     with open(os.path.join(out, "compare.json"), "w") as f:
         json.dump(_json_safe(d), f, indent=2)
         f.write("\n")
@@ -93,26 +94,65 @@ def write_compare(run_a, run_b, out):
         parts += ["## Trajectory band lines (distance from the axis)", "",
                   table(["band", "depth below tip [m]", "z [m]", "line", "A r [m]", "B r [m]",
                          "shift [mm]"], rows), ""]
-    if d["landing_classes"]:
-        rows = []
-        for c in d["landing_classes"]:
-            size = fmt(c["diameter_m"], 1, 1e3)
-            rows.append([size, "mass fraction", fmt(c["mass_fraction"]["a"], 4),
-                         fmt(c["mass_fraction"]["b"], 4), "–"])
-            rows.append([size, "mean landing radius [m]", fmt(c["mean_radius_m"]["a"], 4),
-                         fmt(c["mean_radius_m"]["b"], 4), _signed(c["mean_radius_m"]["shift_m"])])
-            for k, p in enumerate(compare.PERCENTILES):
-                rows.append([size, p.replace("p", "").replace("_", ".") + " % radius [m]",
-                             fmt(c["band_m"]["a"][k], 4), fmt(c["band_m"]["b"][k], 4),
-                             _signed(c["band_m"]["shift_m"][p])])
-        parts += ["## Landing distribution per size class", "",
-                  table(["d [mm]", "quantity", "A", "B", "shift [mm]"], rows), ""]
+    parts += _size_class_section(d["size_classes"], class_plot)
     parts += ["## Plots (A and B overlaid)", ""] + _images(files) + [""]
     parts += _notes([run_a, run_b], labels, notes + d["notes"])
     path = os.path.join(out, "compare.md")
     with open(path, "w") as f:
         f.write("\n".join(parts))
-    return path, files
+    return path, files + ([class_plot] if class_plot else [])
+
+
+def _size_class_section(rows, picture):
+    """One table row per size class: landing band, mean landing radius and mass share of A
+    and B with B − A, and each rod's impact band of that class; the plot below it."""
+    if not rows:
+        return []
+    rods = sorted({name for r in rows for name in r["rods"]})
+    header = ["d [mm]", "landed mass A / B [%]", "landing band A [m]", "landing band B [m]",
+              "band B − A [mm]", "mean landing r A / B [m]", "mean B − A [mm]"]
+    for name in rods:
+        header += [f"rod '{name}' A [mm]", f"'{name}' B [mm]", f"'{name}' B − A [mm]"]
+    table_rows = []
+    for r in rows:
+        land = r["landing"]
+        cells = [fmt(r["diameter_m"], 1, 1e3)]
+        if land is None:
+            cells += ["–"] * 6
+        else:
+            cells += [" / ".join(fmt(land["mass_fraction"][s], 1, 100) for s in "ab"),
+                      _band(land["band_m"]["a"], land["count"]["a"], 4),
+                      _band(land["band_m"]["b"], land["count"]["b"], 4),
+                      _shifts(land["band_m"]["shift_m"]),
+                      " / ".join(fmt(land["mean_radius_m"][s], 4) for s in "ab"),
+                      _signed(land["mean_radius_m"]["shift_m"])]
+        for name in rods:
+            rod = r["rods"].get(name)
+            cells += (["–"] * 3 if rod is None else
+                      [_band(rod["band_m"]["a"], rod["impacts"]["a"], 1, 1e3),
+                       _band(rod["band_m"]["b"], rod["impacts"]["b"], 1, 1e3),
+                       _shifts(rod["band_m"]["shift_m"])])
+        table_rows.append(cells)
+    parts = ["## Per size class", "",
+             "Bands: the 2.275 / 50 / 97.725 % points of the class's own mass; landing radius "
+             "from the furnace axis at the stock line, rod positions from the rod's wall end; "
+             "landed mass: the class's share of the run's landed mass; n: the class's landed "
+             "particles (from the stock-line records) or rod impacts.", "",
+             table(header, table_rows), ""]
+    if picture:
+        parts += [f"![size classes]({picture})", ""]
+    return parts
+
+
+def _band(values, count, digits, scale=1.0):
+    """'p2.275 / p50 / p97.725 (n = particles)': the count tells how far the outer lines can
+    be trusted (each is set by the last ~2 % of the class's mass)."""
+    text = " / ".join(fmt(v, digits, scale) for v in values)
+    return text if count is None else f"{text} (n = {count})"
+
+
+def _shifts(shift):
+    return " / ".join(_signed(shift[p]) for p in compare.PERCENTILES)
 
 
 def _json_safe(x):

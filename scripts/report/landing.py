@@ -44,7 +44,7 @@ def distribution(run):
 
 
 def class_statistics(dist):
-    """{diameter_m: {mass_kg, mean_radius_m, band_m}}: exact from records where they exist,
+    """{diameter_m: {mass_kg, mean_radius_m, band_m, count}}: exact from records where they exist,
     from the bins (mass spread uniformly in a bin) otherwise."""
     out = {}
     records = dist["records"] or {}
@@ -56,12 +56,14 @@ def class_statistics(dist):
             total = float(m.sum())
             mean = float(np.sum(radii * m) / total) if total > 0 else float("nan")
             band = mass_band(radii, m)
+            count = int(radii.size)
         else:
             total = float(masses.sum())
             mean = float(np.sum(mid * masses) / total) if total > 0 else float("nan")
             band = [binned_percentile(dist["from_m"], dist["to_m"], masses, p)
                     for p in BAND_FRACTIONS]
-        out[d] = {"mass_kg": total, "mean_radius_m": mean, "band_m": band}
+            count = None  # radial.csv counts particles per bin, not per class
+        out[d] = {"mass_kg": total, "mean_radius_m": mean, "band_m": band, "count": count}
     return out
 
 
@@ -75,8 +77,15 @@ def _records(run):
     diameters = 2.0 * t["radius_m"][landed]
     radii = np.hypot(t["x_m"][landed], t["y_m"][landed])
     masses = t["mass_kg"][landed]
-    keys = np.round(diameters * 1000.0, CLASS_DECIMALS_MM) / 1000.0
-    return {float(d): (radii[keys == d], masses[keys == d]) for d in np.unique(keys)}
+    return group_by_class(diameters, radii, masses)
+
+
+def group_by_class(diameters, *columns):
+    """{class diameter_m: tuple of `columns` restricted to the class}: particles whose
+    diameters agree to CLASS_DECIMALS_MM (in mm) form one class (the feed's classes are
+    exact diameters; the rounding only absorbs the last digits a CSV writes)."""
+    keys = np.round(np.asarray(diameters, dtype=float) * 1000.0, CLASS_DECIMALS_MM) / 1000.0
+    return {float(d): tuple(np.asarray(c)[keys == d] for c in columns) for d in np.unique(keys)}
 
 
 def _matching(records, d):
