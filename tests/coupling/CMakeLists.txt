@@ -10,6 +10,17 @@ foreach(name test_drag_laws test_settling_dem)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
 endforeach()
 
+# The shipped gas meshes cover the flight from the chute outlet to the stock line (reads the
+# blockMeshDicts and the DEM case files; no OpenFOAM needed).
+find_program(BURDEN_SYSTEM_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(BURDEN_SYSTEM_PYTHON)
+  add_test(NAME coupled_mesh_coverage
+           COMMAND ${BURDEN_SYSTEM_PYTHON} -m unittest -v test_mesh_coverage
+           WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+  set_tests_properties(coupled_mesh_coverage PROPERTIES TIMEOUT 60 LABELS coupled
+                       ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1")
+endif()
+
 # Coupled runs through the real programs (tests/coupling/run_coupled.py): only when burdenFoam is
 # built and the OpenFOAM utilities and Debian's python3 (with numpy) are there.
 if(NOT TARGET burdenFoam)
@@ -26,7 +37,6 @@ find_program(BURDEN_FOAMTOVTK foamToVTK)
 find_program(BURDEN_CHECKMESH checkMesh)
 find_program(BURDEN_FOAMDICTIONARY foamDictionary)
 find_program(BURDEN_MPIRUN mpirun)
-find_program(BURDEN_SYSTEM_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
 # foamDictionary: every driver reads the case's solver controls to check the linear solves.
 if(NOT BURDEN_BLOCKMESH OR NOT BURDEN_FOAMTOVTK OR NOT BURDEN_FOAMDICTIONARY
    OR NOT BURDEN_SYSTEM_PYTHON)
