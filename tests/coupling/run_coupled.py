@@ -14,7 +14,8 @@ foamToVTK). Usage: run_coupled.py TEST WORK_DIR  with TEST one of
             an analytic linear field U0 + G x (test_gas_interpolation) on a uniform, a sheared
             and a graded mesh: cellPoint exact, cell the cell-centre value
   demo_solves  the shipped cases/demo-gas through its Allrun, whole (1.48 s simulated), and
-            through Allrun.parallel (2 processors) cut to 0.3 s: every linear solve converged
+            through Allrun.parallel (2 processors) cut to 0.3 s: every linear solve converged;
+            at every written time the particles outside the gas mesh are exactly those above it
 Every test also fails on any linear solve in its burdenFoam logs that ran to its maxIter or
 ended with the final residual at or above an initial one above the tolerance.
 Exit 0 when every check passes, 1 otherwise (each check printed as PASS/FAIL).
@@ -27,6 +28,8 @@ import sys
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
+sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "meshes" / "onethird-top"))
+import check_coverage  # noqa: E402  (reads a blockMeshDict; needs no OpenFOAM)
 import foam_case as fc  # noqa: E402
 
 PI = math.pi
@@ -339,6 +342,7 @@ def demo_solves(work, failures):
     log = (gas / "log.burdenFoam").read_text()
     fc.check("\nEnd" in log, "demo-gas ran to its endTime", failures)
     fc.check_linear_solves(log, gas, "demo-gas", failures)
+    check_outside_only_above(gas, log, failures)
     if not all(shutil.which(t) for t in ("mpirun", "decomposePar", "reconstructPar")):
         print("demo-gas on 2 processors skipped: mpirun, decomposePar or reconstructPar missing")
         return
@@ -346,6 +350,31 @@ def demo_solves(work, failures):
     fc.run(["bash", "Allrun.parallel"], gas, "Allrun.parallel")
     fc.check_linear_solves((gas / "log.burdenFoam").read_text(), gas,
                            "demo-gas on 2 processors", failures)
+
+
+def check_outside_only_above(gas, log, failures):
+    """At every written time the particles the log counts outside the gas mesh are exactly
+    those above its top (the feeder pipe, the fall onto the chute, the chute head): none drops
+    out of the throat below, e.g. at the wall's flat facets (docs/coupling.md, "What the gas
+    mesh covers"). The particles CSV of a time holds the positions the exchange located."""
+    mesh = check_coverage.read_block_mesh(str(gas / "system" / "blockMeshDict"))
+    z_top = max(v[2] for v in mesh["vertices"])
+    logged = {}
+    for block in log.split("\nTime = ")[1:]:
+        m = re.search(r"(\d+) particles, (\d+) outside the mesh", block)
+        if m:
+            logged[block.split("\n", 1)[0].strip()] = int(m.group(2))
+    below = []
+    times = [t for t in fc.time_dirs(gas) if (t / "burdenParticles.csv").exists()]
+    for t in times:
+        above = sum(float(p["z"]) > z_top
+                    for p in fc.read_particles(t / "burdenParticles.csv").values())
+        if logged.get(t.name) != above:
+            below.append("%s s: %s outside, %d above z = %g m" % (t.name, logged.get(t.name),
+                                                                   above, z_top))
+    short = "; not at " + ", ".join(below) if below else ""
+    fc.check(bool(times) and not below, "demo-gas: at %d written times every particle outside "
+             "the gas mesh is above its top z = %g m%s" % (len(times), z_top, short), failures)
 
 
 def check_all_logs(work, failures):
