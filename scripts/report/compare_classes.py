@@ -43,7 +43,9 @@ def size_classes(run_a, run_b):
     if missing:
         notes.append(f"landing distribution missing in {' and '.join(missing)}; not compared")
     rods = _rod_classes(run_a, run_b, notes)
-    sources = [s for s in (land["A"], land["B"]) if s is not None]
+    # Without both landing distributions the rows are the rods' classes alone (a row with
+    # one run's landing and nothing to compare it with would be empty).
+    sources = [] if missing else [land["A"], land["B"]]
     sources += [per_class for pair in rods.values() for per_class in pair]
     rows = []
     for d in _merged_diameters(sources):

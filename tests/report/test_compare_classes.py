@@ -187,6 +187,21 @@ class PerClassInput(unittest.TestCase):
         self.assertTrue(all(not r["rods"] for r in diff["size_classes"]))
         self.assertNotIn("rod 'rod0' A [mm]", md)
 
+    def test_a_run_without_landing_still_compares_the_rod_per_class(self):
+        a, b = make_pair(self.tmp.name)
+        for name, file in (("landing", "radial.csv"), ("stockLine", "records.csv")):
+            os.remove(synthetic.instrument(b, name, "0.6", file))
+        result, diff, md = compare(a, b, os.path.join(self.tmp.name, "cmp"))
+        self.assertEqual(result.returncode, 0, result.stderr)
+        self.assertIn("landing distribution missing in B; not compared", md)
+        rows = {round(r["diameter_m"] * 1e3, 6): r for r in diff["size_classes"]}
+        self.assertEqual(sorted(rows), [5, 10, 15, 20])  # the rod's classes
+        self.assertIsNone(rows[10]["landing"])
+        self.assertAlmostEqual(rows[10]["rods"]["rod0"]["band_m"]["shift_m"]["p50"],
+                               ROD_B[10] - ROD_A[10], places=12)
+        self.assertEqual(table_row(md, "10.0")[1:7], ["–"] * 6)
+        self.assertIn("](size_classes.png)", md)
+
     def test_a_diameter_that_is_not_positive_exits_2_naming_the_file(self):
         a, b = make_pair(self.tmp.name, bad_diameter=0.0)
         result, _, _ = compare(a, b, os.path.join(self.tmp.name, "cmp"))
