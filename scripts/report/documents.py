@@ -33,8 +33,9 @@ def _notes(runs, labels, extra):
 def write_report(runs, out):
     ref = reference.load()
     labels = [run.label for run in runs]
-    labels = [f"{label} [{k + 1}]" if labels.count(label) > 1 else label
-              for k, label in enumerate(labels)]
+    # Runs of one case and tilt (two contact models, a seed study) are told apart by folder.
+    labels = [f"{label} ({os.path.basename(run.folder)})" if labels.count(label) > 1 else label
+              for label, run in zip(labels, runs)]
     os.makedirs(out, exist_ok=True)
     files, notes = plots.all_plots(runs, labels, ref, out)
     parts = ["# burden report", "", _runs_table(runs, labels), "",
