@@ -87,31 +87,20 @@ def build(runs, ref):
            "case_set": case_set([r for r in runs if band_assumption(r) is None], ref),
            "contact_model": primary, "measured": {}, "report_dem": {}}
     points = [r for r in groups.get(primary, []) if band_assumption(r) is None]
+    band_runs = [r for r in groups.get(primary, []) if r not in points]
     out.update(_model_results(points, ref, out))
-    out.update(_bands(out, [r for r in groups.get(primary, []) if r not in points], ref))
-    out["band_runs"] = {r.folder: band_assumption(r) for r in groups.get(primary, [])
-                        if r not in points}
-    del out["_runs"]
-    out["variants"] = {}
-    for m, g in groups.items():
-        if m != primary:
-            out["variants"][str(m)] = _model_results(
-                [r for r in g if band_assumption(r) is None], ref, None)
-            del out["variants"][str(m)]["_runs"]
+    out.update(_bands(out, points, band_runs, ref))
+    out["band_runs"] = {r.folder: band_assumption(r) for r in band_runs}
+    out["variants"] = {str(m): _model_results([r for r in g if band_assumption(r) is None],
+                                              ref, None)
+                       for m, g in groups.items() if m != primary}
     return out
 
 
 def _flat(results):
-    """(quantity, tilt, index) -> value of one model's predictions (index: the rod band's
-    percentile, 0-2)."""
-    flat = {}
-    for key in ("discharge_velocity_m_per_s", "flow_width_m"):
-        for tilt, x in results[key].items():
-            flat[(key, tilt, None)] = x
-    flat[("nagoya_velocity_m_per_s", None, None)] = results["nagoya_velocity_m_per_s"]
-    for k, x in enumerate(results["rod_band_47_4_m"] or []):
-        flat[("rod_band_47_4_m", None, k)] = x
-    return flat
+    """(quantity, tilt, index) -> value of one model's compared predictions (index: the rod
+    band's percentile, 0-2)."""
+    return _flat_any({key: results[key] for key in QUANTITY_NAMES})
 
 
 def _flat_any(nested):
@@ -149,7 +138,7 @@ def _measured_flat(measured):
     return flat
 
 
-def _bands(v, band_runs, ref):
+def _bands(v, points, band_runs, ref):
     """bands (the [lo, hi] every assumption together spans, the point prediction included),
     bands_by_assumption, dominant_assumption (the widest one-at-a-time span) and
     measured_inside_band, in the predictions' layout."""
@@ -166,10 +155,9 @@ def _bands(v, band_runs, ref):
     for run in band_runs:
         add(band_assumption(run), _flat(_model_results([run], ref, None)))
     rod_ref = ref["cases"][RIG]["rod_band_m"]
-    rod_run = v["runs"].get(f"{RIG} {_key(rod_ref['tilt_angle_deg'])}")
+    rod_run = find_run(points, RIG, rod_ref["tilt_angle_deg"])
     if rod_run is not None:
-        for band in _rod_band(next(r for r in v["_runs"] if r.folder == rod_run), rod_ref,
-                              band_rods=True):
+        for band in _rod_band(rod_run, rod_ref, band_rods=True):
             add(ROD_HEIGHT, {("rod_band_47_4_m", None, k): x for k, x in enumerate(band)})
     measured_flat = _measured_flat(v["measured"])
     bands, dominant, inside = {}, {}, {}
@@ -189,7 +177,7 @@ def _model_results(runs, ref, reference_out):
     rig = ref["cases"][RIG]
     nagoya = ref["cases"][NAGOYA]
     v_ref, w_ref, rod_ref = rig["discharge_velocity_m_per_s"], rig["flow_width_m"], rig["rod_band_m"]
-    out = {"runs": {}, "missing": [], "_runs": runs}
+    out = {"runs": {}, "missing": []}
     measured = reference_out["measured"] if reference_out else {}
     report_dem = reference_out["report_dem"] if reference_out else {}
 
@@ -373,7 +361,7 @@ def _band_section(v):
                      f"[{fmt(lo, digits, scale)}, {fmt(hi, digits, scale)}]",
                      fmt(measured.get(k), digits, scale), fmt(report_dem.get(k), digits, scale),
                      "–" if flag is None else "yes" if flag else "**no**",
-                     dominant[k] or "– (no assumption moves it)"])
+                     dominant.get(k) or "– (no assumption moves it)"])
     return head + [table(["quantity", "prediction", "band", "measured", "report's DEM",
                           "measured inside", "dominant assumption"], rows), ""]
 

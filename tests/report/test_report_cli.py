@@ -213,6 +213,25 @@ class ValidationModels(unittest.TestCase):
         self.assertEqual(sorted(v["band_runs"].values()),
                          ["chute length", "chute length", "entry speed (feeder drop)"])
 
+    def test_a_band_no_assumption_widens_is_named_so(self):
+        # Band rods that cross exactly where the rod does: the rod-height span is zero.
+        d = os.path.join(self.tmp.name, "flat")
+        run = synthetic.make_run(os.path.join(d, "lin-47.4"), tilt=47.4, surface_v=3.25,
+                                 overrides=["contact.normal=linear"], case_toml=self.FULL_CASE,
+                                 with_vtp=False,
+                                 extra_rods=[("rod0_band_lo", (0.30, 0.45, 0.60)),
+                                             ("rod0_band_hi", (0.30, 0.45, 0.60))])
+        vmd = os.path.join(d, "v.md")
+        result = run_script("report", run, "--out", os.path.join(d, "report"),
+                            "--validation", os.path.join(d, "v.json"), "--validation-md", vmd)
+        self.assertEqual(result.returncode, 0, result.stderr)
+        with open(vmd) as f:
+            md = f.read()
+        for percentile, mm in (("2.275 %", 300), ("50 %", 450), ("97.725 %", 600)):
+            row = table_row(md, f"rod 0°, 47.4° {percentile} [mm]")
+            self.assertEqual(row[2], f"[{mm}, {mm}]")
+            self.assertEqual(row[-1], "– (no assumption moves it)")
+
     def test_reduced_sizes_or_a_part_rotation_are_not_the_full_set(self):
         for name, text in (("sizes", self.FULL_CASE.replace("5.0, 7.5, 9.5, ", "")),
                            ("rotation", self.FULL_CASE.replace("rotations = 1.0",
