@@ -14,6 +14,14 @@ void check(int code, const char* what) {
   if (code != MPI_SUCCESS) throw std::runtime_error(fmt::format("{} failed (MPI error {})", what, code));
 }
 
+/// A buffer's size as one MPI message's count (an int).
+int message_count(std::uint64_t bytes, int rank, const char* direction, int other) {
+  if (bytes > static_cast<std::uint64_t>(std::numeric_limits<int>::max()))
+    throw std::runtime_error(fmt::format("rank {}: a buffer of {} bytes {} rank {} is beyond one "
+                                         "MPI message", rank, bytes, direction, other));
+  return static_cast<int>(bytes);
+}
+
 }  // namespace
 
 MpiCommunicator::MpiCommunicator(MPI_Comm comm) : comm_(comm) {
@@ -46,22 +54,18 @@ std::vector<std::string> MpiCommunicator::exchange(const std::vector<std::string
   constexpr int kTag = 7401;
   for (int r = 0; r < size_; ++r) {
     if (r == rank_ || in_bytes[r] == 0) continue;
-    if (in_bytes[r] > static_cast<std::uint64_t>(std::numeric_limits<int>::max()))
-      throw std::runtime_error(fmt::format("rank {}: a buffer of {} bytes from rank {} is beyond "
-                                           "one MPI message", rank_, in_bytes[r], r));
+    const int count = message_count(in_bytes[r], rank_, "from", r);
     received[r].resize(in_bytes[r]);
     requests.emplace_back();
-    check(MPI_Irecv(received[r].data(), static_cast<int>(in_bytes[r]), MPI_BYTE, r, kTag, comm_,
-                    &requests.back()), "MPI_Irecv");
+    check(MPI_Irecv(received[r].data(), count, MPI_BYTE, r, kTag, comm_, &requests.back()),
+          "MPI_Irecv");
   }
   for (int r = 0; r < size_; ++r) {
     if (r == rank_ || send[r].empty()) continue;
-    if (send[r].size() > static_cast<std::size_t>(std::numeric_limits<int>::max()))
-      throw std::runtime_error(fmt::format("rank {}: a buffer of {} bytes for rank {} is beyond "
-                                           "one MPI message", rank_, send[r].size(), r));
+    const int count = message_count(send[r].size(), rank_, "for", r);
     requests.emplace_back();
-    check(MPI_Isend(send[r].data(), static_cast<int>(send[r].size()), MPI_BYTE, r, kTag, comm_,
-                    &requests.back()), "MPI_Isend");
+    check(MPI_Isend(send[r].data(), count, MPI_BYTE, r, kTag, comm_, &requests.back()),
+          "MPI_Isend");
   }
   check(MPI_Waitall(static_cast<int>(requests.size()), requests.data(), MPI_STATUSES_IGNORE),
         "MPI_Waitall");
