@@ -1,5 +1,7 @@
 #include "dem/particles/particle_store.hpp"
 
+#include "dem/core/capacity.hpp"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -18,6 +20,8 @@ ParticleId ParticleStore::add(const NewParticle& p) {
     throw InputError(fmt::format("rolling-friction coefficient must be >= 0, got {}",
                                  p.rolling_friction));
   const double m = p.density_kg_per_m3 * 4.0 / 3.0 * kPi * p.radius_m * p.radius_m * p.radius_m;
+  // Full: grow every array by an eighth at once (push_back would double each, for good).
+  if (x.size() == x.capacity()) reserve(x.size() + x.size() / 8 + 64);
   x.push_back(p.position);
   v.push_back(p.velocity);
   omega.push_back(p.angular_velocity);
@@ -57,7 +61,12 @@ void ParticleStore::permute(const std::vector<Index>& order) {
   const auto m = static_cast<std::int64_t>(order.size());
   for_each_array([&](auto& a) {
     if (a.size() != n) return;  // an unused (empty) coupling array
-    std::remove_reference_t<decltype(a)> b(order.size());
+    // Room for the feed batches appended before the next build (an eighth more): an exact
+    // size made the first batch after every build re-allocate and copy every array,
+    // serially, in the feeder's push_backs (5.5 % of the rig's wall time at 2 threads).
+    std::remove_reference_t<decltype(a)> b;
+    grow_by_little(b, order.size());
+    b.resize(order.size());
 #pragma omp parallel for schedule(static) if (m >= 4096)
     for (std::int64_t k = 0; k < m; ++k) b[k] = a[order[k]];
     a.swap(b);

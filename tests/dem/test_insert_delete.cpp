@@ -124,5 +124,32 @@ TEST(InsertDelete, RollingTorqueStaysWithItsParticle) {
   EXPECT_EQ(compared, 20u);
 }
 
+// The store after a build's re-sort keeps room for the feed batches that follow (an eighth of
+// its size): an exact-size permutation made the first batch after every build re-allocate and
+// copy every array, on one thread (5.5 % of the rig's wall time at 2 threads). A full store
+// grows by an eighth, not by doubling.
+TEST(InsertDelete, FeedBatchAfterABuildDoesNotReallocateTheStore) {
+  ParticleStore p;
+  constexpr int kN = 800;
+  for (int i = 0; i < kN; ++i) p.add(sphere(Vec3(3 * kR * i, 0, kR), kR));
+  std::vector<Index> order(kN);
+  for (int i = 0; i < kN; ++i) order[i] = Index(kN - 1 - i);
+  p.permute(order);
+  const Vec3* x = p.x.data();
+  const double* r = p.radius.data();
+  for (int i = 0; i < kN / 10; ++i) p.add(sphere(Vec3(3 * kR * i, 1, kR), kR));
+  EXPECT_EQ(p.x.data(), x) << "a batch of a tenth re-allocated the positions";
+  EXPECT_EQ(p.radius.data(), r);
+  EXPECT_EQ(p.id[0], ParticleId(kN - 1));  // the permutation itself
+  // Full: one re-allocation gives an eighth more room to every array, not twice the size.
+  while (p.size() < p.x.capacity()) p.add(sphere(Vec3(0, 2, kR), kR));
+  p.add(sphere(Vec3(0, 3, kR), kR));
+  const std::size_t n = p.size();
+  EXPECT_GE(p.x.capacity(), n);
+  EXPECT_LE(p.x.capacity(), n + n / 8 + 64);
+  EXPECT_EQ(p.v.capacity(), p.x.capacity());
+  EXPECT_EQ(p.mass.capacity(), p.x.capacity());
+}
+
 }  // namespace
 }  // namespace burden::dem
