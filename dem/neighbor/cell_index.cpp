@@ -11,11 +11,11 @@
 namespace burden::dem {
 namespace {
 
-// Dense (y, z) rows allowed per binned particle (and at least kMinRowCap): 4 bytes each.
+// Dense rows allowed per binned particle (and at least kMinRowCap): 4 bytes each.
 constexpr double kMaxRowsPerParticle = 8.0;
 constexpr double kMinRowCap = 4096.0;
-// Cells along x are numbered by an int32.
-constexpr double kMaxCellsAlongX = 2.0e9;
+// Cells along a row are numbered by an int32.
+constexpr double kMaxCellsAlongRow = 2.0e9;
 // Extra growth per try when the cap forces larger cells, so rounding cannot stall it.
 constexpr double kCellGrowthMargin = 1.001;
 // Fraction of the particles, per side and direction, that may lie outside the grid's box
@@ -30,11 +30,12 @@ constexpr int kRadixBits = 11;
 constexpr std::size_t kParallelMin = 4096;  // particles: below this one thread
 
 /// Cells of edges h per direction that a box lo..hi needs, counted in double so that a huge
-/// box cannot overflow before it is compared with the caps; true when both caps hold.
+/// box cannot overflow before it is compared with the caps; true when both caps hold (rows
+/// along axis `row`).
 bool fits(const Vec3& lo, const Vec3& hi, const std::array<double, 3>& h, double row_cap,
-          std::array<double, 3>& dims) {
+          int row, std::array<double, 3>& dims) {
   for (int d = 0; d < 3; ++d) dims[d] = std::floor((hi[d] - lo[d]) / h[d]) + 1.0;
-  return dims[1] * dims[2] <= row_cap && dims[0] <= kMaxCellsAlongX;
+  return dims[0] * dims[1] * dims[2] / dims[row] <= row_cap && dims[row] <= kMaxCellsAlongRow;
 }
 
 }  // namespace
@@ -57,7 +58,8 @@ void CellIndex::place_grid(const ParticleStore& p, double cell_x_m, double cell_
     ++n;
   }
   const auto edge = [](double h) { return h > 0 && std::isfinite(h) ? h : 1.0; };
-  h_ = {edge(cell_x_m), edge(cell_yz_m), edge(cell_yz_m)};
+  h_ = {edge(cell_yz_m), edge(cell_yz_m), edge(cell_yz_m)};
+  h_[row_] = edge(cell_x_m);
   const auto set_inverse = [&] {
     for (int d = 0; d < 3; ++d) inv_h_[d] = 1.0 / h_[d];
   };
@@ -67,7 +69,7 @@ void CellIndex::place_grid(const ParticleStore& p, double cell_x_m, double cell_
   if (n == 0) return;
   const double row_cap = std::max(kMinRowCap, kMaxRowsPerParticle * double(n));
   std::array<double, 3> dims{};
-  if (!fits(lo, hi, h_, row_cap, dims)) {
+  if (!fits(lo, hi, h_, row_cap, row_, dims)) {
     // A few strays far out must not coarsen the grid for the bulk: span it over the bulk
     // (quantiles per direction); the strays fall into the edge cells, which coord() clamps
     // to and gap() treats as unbounded.
@@ -85,13 +87,13 @@ void CellIndex::place_grid(const ParticleStore& p, double cell_x_m, double cell_
     }
   }
   // Still too many (a sparse cloud): grow the cells until the caps hold.
-  while (!fits(lo, hi, h_, row_cap, dims)) {
-    const double rows = dims[1] * dims[2];
-    if (!std::isfinite(rows) || !std::isfinite(dims[0])) {  // wider than a double can hold
+  while (!fits(lo, hi, h_, row_cap, row_, dims)) {
+    const double rows = dims[0] * dims[1] * dims[2] / dims[row_];
+    if (!std::isfinite(rows) || !std::isfinite(dims[row_])) {  // wider than a double holds
       dims = {1.0, 1.0, 1.0};
       break;
     }
-    const double grow = std::max(std::sqrt(rows / row_cap), dims[0] / kMaxCellsAlongX);
+    const double grow = std::max(std::sqrt(rows / row_cap), dims[row_] / kMaxCellsAlongRow);
     for (double& h : h_) h *= std::max(grow, 1.0) * kCellGrowthMargin;
   }
   lo_ = lo;
@@ -99,45 +101,64 @@ void CellIndex::place_grid(const ParticleStore& p, double cell_x_m, double cell_
   for (int d = 0; d < 3; ++d) dims_[d] = static_cast<std::int64_t>(dims[d]);
 }
 
-void CellIndex::choose_slow_axis(const ParticleStore& p, const std::vector<char>* remove) {
-  // Particles per layer along y and along z; the axis of the smaller Σ count² (the mean
-  // share of the particles that a layer picked by particle holds) varies slowest, so the
-  // boundary between two threads' blocks runs through a thin layer (ForceScratch::cross_lo).
-  // A function of the positions alone: a restart orders the store alike.
+void CellIndex::choose_axes(const ParticleStore& p, const std::vector<char>* remove) {
+  // Particles per layer of the cross edge along each axis; the axis of the smallest Σ count²
+  // (the mean share of the particles that a layer picked by particle holds) varies slowest,
+  // so the boundary between two threads' blocks runs through a thin layer
+  // (ForceScratch::cross_lo). Counted on the grid placed with rows along x: along x in layers
+  // of the cross edge over the same box. A function of the positions alone: a restart orders
+  // the store alike.
+  const double h_c = h_[1];
+  constexpr double kMaxLayers = 1.0e6;  // a sparse cloud: its far layers merge (a choice only)
+  const auto lx = static_cast<std::size_t>(
+      std::min(std::floor(double(dims_[0]) * h_[0] / h_c) + 1.0, kMaxLayers));
   const auto ny = static_cast<std::size_t>(dims_[1]), nz = static_cast<std::size_t>(dims_[2]);
-  std::vector<std::uint32_t> layers(ny + nz, 0);  // y layers, then z layers
+  std::vector<std::uint32_t> layers(lx + ny + nz, 0);  // x layers, then y, then z
   const auto n = static_cast<std::int64_t>(p.size());
+  const double inv_c = 1.0 / h_c;
 #pragma omp parallel if (n >= std::int64_t(kParallelMin))
   {
-    std::vector<std::uint32_t> mine(ny + nz, 0);
+    std::vector<std::uint32_t> mine(lx + ny + nz, 0);
 #pragma omp for schedule(static) nowait
     for (std::int64_t i = 0; i < n; ++i) {
       if (remove && (*remove)[i]) continue;
-      ++mine[static_cast<std::size_t>(coord(p.x[i][1], 1))];
-      ++mine[ny + static_cast<std::size_t>(coord(p.x[i][2], 2))];
+      const double cx = std::floor((p.x[i][0] - lo_[0]) * inv_c);
+      ++mine[cx > 0.0 ? std::min(lx - 1, static_cast<std::size_t>(cx)) : 0];
+      ++mine[lx + static_cast<std::size_t>(coord(p.x[i][1], 1))];
+      ++mine[lx + ny + static_cast<std::size_t>(coord(p.x[i][2], 2))];
     }
 #pragma omp critical(burden_cell_layers)
-    for (std::size_t k = 0; k < ny + nz; ++k) layers[k] += mine[k];
+    for (std::size_t k = 0; k < layers.size(); ++k) layers[k] += mine[k];
   }
-  double sq_y = 0.0, sq_z = 0.0;
-  for (std::size_t k = 0; k < ny; ++k) sq_y += double(layers[k]) * double(layers[k]);
-  for (std::size_t k = ny; k < ny + nz; ++k) sq_z += double(layers[k]) * double(layers[k]);
+  const auto sum_sq = [&](std::size_t a, std::size_t b) {
+    double q = 0.0;
+    for (std::size_t k = a; k < b; ++k) q += double(layers[k]) * double(layers[k]);
+    return q;
+  };
+  const double sq_x = sum_sq(0, lx), sq_y = sum_sq(lx, lx + ny), sq_z = sum_sq(lx + ny, lx + ny + nz);
+  row_ = 0;
   slow_ = sq_y < sq_z ? 1 : 2;
+  if (sq_x < std::min(sq_y, sq_z)) {
+    // Rows along the longer of y and z: fewer rows in the dense table.
+    slow_ = 0;
+    row_ = double(dims_[1]) * h_[1] >= double(dims_[2]) * h_[2] ? 1 : 2;
+  }
 }
 
 void CellIndex::sort_by_key(const ParticleStore& p, const std::vector<char>* remove) {
-  // Keys (row, x cell) of the kept particles, in store order.
+  // Keys (row, cell along it) of the kept particles, in store order.
   order_.clear();
   for (std::size_t i = 0; i < p.size(); ++i)
     if (!remove || !(*remove)[i]) order_.push_back(static_cast<Index>(i));
   const std::size_t n = order_.size();
   keys_.resize(n);
   const auto n_signed = static_cast<std::int64_t>(n);
-  const auto dx = static_cast<std::uint64_t>(dims_[0]);
+  const auto dx = static_cast<std::uint64_t>(dims_[row_]);
+  const int r = row_;
 #pragma omp parallel for schedule(static) if (n >= kParallelMin)
   for (std::int64_t k = 0; k < n_signed; ++k) {
     const Vec3& x = p.x[order_[k]];
-    keys_[k] = row_of(x) * dx + static_cast<std::uint64_t>(coord(x[0], 0));
+    keys_[k] = row_of(x) * dx + static_cast<std::uint64_t>(coord(x[r], r));
   }
   // LSD radix sort, stable: equal keys keep store order. Only the passes the largest key
   // needs are made.
@@ -168,8 +189,8 @@ void CellIndex::sort_by_key(const ParticleStore& p, const std::vector<char>* rem
 
 void CellIndex::fill_rows() {
   const std::size_t n = keys_.size();
-  const auto dx = static_cast<std::uint64_t>(dims_[0]);
-  const auto rows = static_cast<std::size_t>(dims_[1] * dims_[2]);
+  const auto dx = static_cast<std::uint64_t>(dims_[row_]);
+  const auto rows = static_cast<std::size_t>(dims_[fast_axis()] * dims_[slow_]);
   row_start_.assign(rows + 1, 0);
   cell_x_.clear();
   cell_begin_.clear();
@@ -212,8 +233,10 @@ void CellIndex::fill_rows() {
 void CellIndex::build(const ParticleStore& p, double cell_x_m, double cell_yz_m,
                       const std::vector<char>* remove) {
   identity_ = false;
+  row_ = 0;
   place_grid(p, cell_x_m, cell_yz_m, remove);
-  choose_slow_axis(p, remove);
+  choose_axes(p, remove);
+  if (row_ != 0) place_grid(p, cell_x_m, cell_yz_m, remove);  // the fine edge along the row
   sort_by_key(p, remove);
   fill_rows();
   // The keys are needed only while the table is filled: not kept (memory per particle).

@@ -1,21 +1,23 @@
 #pragma once
-// Particles binned on a uniform grid of box cells (one edge along x, another across), stored
-// as rows along x: a dense array over the (y, z) rows of the particles' bounding box, and in
-// each row its occupied cells (sorted by x; a row dense enough also holds the empty cells
-// between them, so that a search indexes it). The memory therefore follows the particle count
+// Particles binned on a uniform grid of box cells (one edge along the row axis, another
+// across), stored as rows along the row axis (x, unless x is the slow axis below): a dense
+// array over the rows of the particles' bounding box, and in each row its occupied cells
+// (sorted along the row; a row dense enough also holds the empty cells between them, so that
+// a search indexes it). The memory therefore follows the particle count
 // and the box's cross-section, not its volume: a charging case's stream — a feeder pipe, a
 // chute and a jet spread over a furnace top of several cubic metres — keeps cells as fine as
 // the search wants (NeighborList chooses the edges) instead of the ~3-4× coarser ones a dense
 // array of cells capped at a few cells per particle had to take.
 //
-// Order: the binned particles sorted by (row, x cell) — an LSD radix sort, stable, so a cell
-// keeps its particles in store order and nothing depends on the thread count. The cells of a
-// row segment are then one contiguous run of that order, and consecutive particles search the
-// same few rows, which stay in cache. The rows are numbered along the cross axis (y or z) that
-// spreads the particles over more layers last (slow_axis()): a thread's contiguous block of
-// the store then meets its neighbour's in one thin layer, not in a thick one (a trough's flow
-// lies in few z-layers and many y-layers). The choice depends on the positions alone, so the
-// order is the same for any thread count.
+// Order: the binned particles sorted by (row, cell along the row) — an LSD radix sort,
+// stable, so a cell keeps its particles in store order and nothing depends on the thread
+// count. The cells of a row segment are then one contiguous run of that order, and
+// consecutive particles search the same few rows, which stay in cache. The rows are numbered
+// along the axis that spreads the particles over the most layers last (slow_axis()): a
+// thread's contiguous block of the store then meets its neighbour's in one thin layer, not in
+// a thick one. That axis may be x (a trough's flow is 30 layers long, 7 wide and a few deep):
+// the rows then run along the longer of y and z. The choice depends on the positions alone,
+// so the order is the same for any thread count.
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -30,19 +32,21 @@ namespace burden::dem {
 class CellIndex {
  public:
   /// Bins the particles not flagged in `remove` (may be null) into cells of edge `cell_x_m`
-  /// along x (the rows) and `cell_yz_m` across
+  /// along the row axis and `cell_yz_m` across
   /// over their bounding box. The cells grow only if the box would need more rows than a few
   /// per particle; a few strays far out then fall into the edge cells instead (see gap()).
   /// Throws InputError for a non-finite position.
   void build(const ParticleStore& p, double cell_x_m, double cell_yz_m,
              const std::vector<char>* remove);
 
-  /// Edges of the cells along x, y and z [m] (y and z equal).
+  /// Edges of the cells along x, y and z [m] (the two across the rows equal).
   const std::array<double, 3>& cell_edges() const { return h_; }
-  /// The cross axis (1: y, 2: z) whose cell index varies slowest along the order; the other
-  /// (fast_axis()) numbers the rows within one of its layers.
+  /// The axis the rows run along (0: x, 1: y, 2: z): x unless x is the slow axis.
+  int row_axis() const { return row_; }
+  /// The axis whose cell index varies slowest along the order; the third (fast_axis())
+  /// numbers the rows within one of its layers.
   int slow_axis() const { return slow_; }
-  int fast_axis() const { return 3 - slow_; }
+  int fast_axis() const { return 3 - row_ - slow_; }
   /// Store indices of the binned particles in cell order.
   const std::vector<Index>& order() const { return order_; }
   /// The store was permuted by order(): from now on position k of the order is index k.
@@ -62,14 +66,15 @@ class CellIndex {
   std::array<double, 3> h_{1.0, 1.0, 1.0};
   std::array<double, 3> inv_h_{1.0, 1.0, 1.0};  // 1 / h_: a multiply instead of a division
   std::array<std::int64_t, 3> dims_{1, 1, 1};  // cells per direction
+  int row_ = 0;                                 // see row_axis()
   int slow_ = 2;                                // see slow_axis()
   bool identity_ = false;                       // order_[k] == k for every k
   std::vector<Index> order_;
-  // Per (y, z) row: its first cell in cell_x_/cell_begin_; + end sentinel. A row holds its
-  // occupied cells in x order, and where that costs little memory also the empty cells
-  // between them (then its x indices are consecutive and a search indexes it directly).
+  // Per row: its first cell in cell_x_/cell_begin_; + end sentinel. A row holds its
+  // occupied cells in order along it, and where that costs little memory also the empty
+  // cells between them (then its indices are consecutive and a search indexes it directly).
   std::vector<Index> row_start_;
-  std::vector<std::int32_t> cell_x_;  // per stored cell: its x index
+  std::vector<std::int32_t> cell_x_;  // per stored cell: its index along the row
   std::vector<Index> cell_begin_;   // per stored cell: its first position in order_; + end
   // Scratch of the sort (released after each build).
   std::vector<std::uint64_t> keys_, keys_tmp_;
@@ -79,8 +84,8 @@ class CellIndex {
 
   void place_grid(const ParticleStore& p, double cell_x_m, double cell_yz_m,
                   const std::vector<char>* remove);
-  void choose_slow_axis(const ParticleStore& p, const std::vector<char>* remove);
-  template <int S, class Visit>
+  void choose_axes(const ParticleStore& p, const std::vector<char>* remove);
+  template <int R, int S, class Visit>
   void visit_rows(const Vec3& x, double reach, Visit& visit) const;
   std::uint64_t row_of(const Vec3& x) const {
     const int f = fast_axis();
@@ -106,15 +111,19 @@ class CellIndex {
 template <class Visit>
 void CellIndex::for_each_cell_near(const Vec3& x, double reach, Visit&& visit) const {
   // The axes as constants: with a run-time axis the row loop indexed every array by it.
-  if (slow_ == 2)
-    visit_rows<2>(x, reach, visit);
-  else
-    visit_rows<1>(x, reach, visit);
+  switch (3 * row_ + slow_) {
+    case 1: return visit_rows<0, 1>(x, reach, visit);
+    case 2: return visit_rows<0, 2>(x, reach, visit);
+    case 3: return visit_rows<1, 0>(x, reach, visit);
+    case 5: return visit_rows<1, 2>(x, reach, visit);
+    case 6: return visit_rows<2, 0>(x, reach, visit);
+    default: return visit_rows<2, 1>(x, reach, visit);
+  }
 }
 
-template <int S, class Visit>
+template <int R, int S, class Visit>
 void CellIndex::visit_rows(const Vec3& x, double reach, Visit& visit) const {
-  constexpr int F = 3 - S;
+  constexpr int F = 3 - R - S;
   if (row_start_.empty()) return;
   std::array<std::int64_t, 3> c0{}, c1{};
   for (int d = 0; d < 3; ++d) {
@@ -136,16 +145,16 @@ void CellIndex::visit_rows(const Vec3& x, double reach, Visit& visit) const {
       const std::int32_t x_first = cx[u0];
       if (std::int64_t(cx[u1 - 1]) - x_first == std::int64_t(u1 - u0) - 1) {
         const std::int64_t n_cells = u1 - u0;
-        const std::int64_t a = std::clamp<std::int64_t>(c0[0] - x_first, 0, n_cells);
-        const std::int64_t b = std::clamp<std::int64_t>(c1[0] - x_first + 1, 0, n_cells);
+        const std::int64_t a = std::clamp<std::int64_t>(c0[R] - x_first, 0, n_cells);
+        const std::int64_t b = std::clamp<std::int64_t>(c1[R] - x_first + 1, 0, n_cells);
         u1 = u0 + Index(b);
         u0 = u0 + Index(a);
       } else if (constexpr Index kLinear = 8; u1 - u0 <= kLinear) {
-        while (u0 < u1 && cx[u0] < c0[0]) ++u0;
-        while (u1 > u0 && cx[u1 - 1] > c1[0]) --u1;
+        while (u0 < u1 && cx[u0] < c0[R]) ++u0;
+        while (u1 > u0 && cx[u1 - 1] > c1[R]) --u1;
       } else {
-        u0 = Index(std::lower_bound(cx + u0, cx + u1, std::int32_t(c0[0])) - cx);
-        u1 = Index(std::upper_bound(cx + u0, cx + u1, std::int32_t(c1[0])) - cx);
+        u0 = Index(std::lower_bound(cx + u0, cx + u1, std::int32_t(c0[R])) - cx);
+        u1 = Index(std::upper_bound(cx + u0, cx + u1, std::int32_t(c1[R])) - cx);
       }
       if (u0 < u1) visit(cell_begin_[u0], cell_begin_[u1]);
     }

@@ -138,9 +138,9 @@ class NeighborList {
   /// Candidate pairs looked at (distance or ownership tested) by the last build: the search
   /// cost, which must grow linearly with the particle count at fixed density.
   std::uint64_t last_build_checks() const { return last_build_checks_; }
-  /// Edges of the last build's cells [m]: along x (2 r_min + skin) and across (y, z).
-  double cell_size() const { return built_ ? cells_.cell_edges()[0] : 0.0; }
-  double row_cell_size() const { return built_ ? cells_.cell_edges()[1] : 0.0; }
+  /// Edges of the last build's cells [m]: along the rows (2 r_min + skin) and across.
+  double cell_size() const { return built_ ? cells_.cell_edges()[cells_.row_axis()] : 0.0; }
+  double row_cell_size() const { return built_ ? cells_.cell_edges()[cells_.slow_axis()] : 0.0; }
 
   // CSR access: partners of owner i are partner()[offsets()[i] .. offsets()[i+1]).
   const std::vector<Index>& offsets() const { return offsets_; }

@@ -487,37 +487,45 @@ TEST(Neighbor, RowCellsFollowTheDensityNotTheStoreOrder) {
   EXPECT_NEAR(s.row_cell_size(), 2.0 * (2 * 0.010 + kSkin_m), 1e-12);
 }
 
-TEST(Neighbor, StoreOrderVariesSlowestAcrossTheThinLayer) {
-  // A layer of particles 1 m long in x, 0.3 m wide in y and 30 mm deep in z (a trough's flow):
-  // two threads' halves of the store must meet in a thin y-layer, not in a z-layer that
-  // holds a third of them. Then the other way round (thin in y).
-  for (const int thin : {2, 1}) {
+TEST(Neighbor, StoreOrderVariesSlowestAlongTheLongestAxis) {
+  // A layer of particles 1 m long, 0.3 m wide and 30 mm deep (a trough's flow), its long side
+  // along x, y and z in turn, its thin side on another axis: two threads' halves of the store
+  // must meet in one thin layer across the long side (7 % of a thread's particles in the
+  // trough before the rows could run along y or z, a third of them in a layer along the thin
+  // side), and the rows run along x unless x is the long side.
+  for (const auto& [longest, thin] : {std::pair{0, 2}, {0, 1}, {1, 2}, {2, 0}}) {
     std::mt19937_64 rng(21);
     std::uniform_real_distribution<double> along(0.0, 1.0), across(0.0, 0.3), depth(0.0, 0.03);
     ParticleStore p;
+    const int wide = 3 - longest - thin;
     for (int i = 0; i < 6000; ++i) {
-      const double a = across(rng), d = depth(rng);
-      add_particle(p, Vec3(along(rng), thin == 2 ? a : d, thin == 2 ? d : a), 0.004);
+      Vec3 x;
+      x[longest] = along(rng);
+      x[wide] = across(rng);
+      x[thin] = depth(rng);
+      add_particle(p, x, 0.004);
     }
     NeighborList list(kSkin_m);
     list.build(p, true);
     EXPECT_EQ(listed_pairs(list, p), reference_pairs(p, kSkin_m));
-    const int wide = 3 - thin;
     double first_half_max = -1.0, second_half_min = 2.0;
     for (std::size_t i = 0; i < p.size(); ++i) {
       if (i < p.size() / 2)
-        first_half_max = std::max(first_half_max, p.x[i][wide]);
+        first_half_max = std::max(first_half_max, p.x[i][longest]);
       else
-        second_half_min = std::min(second_half_min, p.x[i][wide]);
+        second_half_min = std::min(second_half_min, p.x[i][longest]);
     }
-    // Sorted by layers of the wide axis: the halves overlap by at most one layer.
-    EXPECT_LT(first_half_max - second_half_min, list.row_cell_size() + 1e-12) << "thin " << thin;
-    // And the halves' pairs reach across the middle only near it: few partners on the other side.
+    // Sorted by layers of the long axis: the halves overlap by at most one layer.
+    EXPECT_LT(first_half_max - second_half_min, list.row_cell_size() + 1e-12)
+        << "long " << longest << ", thin " << thin;
+    // And the halves' pairs reach across the middle only near it: few partners on the other
+    // side (a layer of the cross edge, ~40 mm, of 500 mm).
     std::size_t crossing = 0;
     for (std::size_t i = 0; i < p.size() / 2; ++i)
       for (Index e = list.offsets()[i]; e < list.offsets()[i + 1]; ++e)
         crossing += list.partner()[e] >= p.size() / 2;
-    EXPECT_LT(double(crossing), 0.05 * double(list.pairs())) << "thin " << thin;
+    EXPECT_LT(double(crossing), 0.02 * double(list.pairs()))
+        << "long " << longest << ", thin " << thin;
   }
 }
 
