@@ -56,7 +56,7 @@ int main(int argc, char* argv[]) {
   // The DEM's OpenMP threads spin only briefly at barriers unless the user chose
   // (dem/app/wait_policy.hpp): long-spinning workers would take the cores the gas solve needs.
   // May execute the program again.
-  burden::app::choose_omp_wait_policy(argv);
+  burden::app::choose_omp_wait_policy(argv, /*long_spin_when_idle=*/false);
   argList::addNote("Transient incompressible volume-averaged gas solver two-way coupled to the "
                    "burden DEM (constant/couplingProperties).");
 #include "setRootCase.H"

@@ -108,9 +108,11 @@ void fill_summary(RunSummary& s, AssembledCase& a, const Progress& progress,
   // How the threads waited (dem/app/wait_policy.hpp): a slow run on a busy machine starts here.
   const char* policy = std::getenv("OMP_WAIT_POLICY");
   const char* spins = std::getenv("GOMP_SPINCOUNT");
+  const char* choice = std::getenv("BURDEN_SPIN_CHOICE");
   s.set("openmp", {{"threads", omp_get_max_threads()},
                    {"wait_policy", policy ? policy : "runtime default"},
-                   {"spin_count", spins ? spins : "runtime default"}});
+                   {"spin_count", spins ? spins : "runtime default"},
+                   {"spin_choice", choice ? choice : "set by the user"}});
   s.save();
 }
 

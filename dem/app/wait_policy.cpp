@@ -2,17 +2,50 @@
 
 #include <unistd.h>
 
+#include <algorithm>
+#include <cstdio>
 #include <cstdlib>
+#include <string>
 
 namespace burden::app {
 
-void choose_omp_wait_policy(char** argv) {
+const char* default_spin_count(int other_runnable, bool long_spin_when_idle) {
+  return long_spin_when_idle && other_runnable == 0 ? kIdleSpinCount : kShortSpinCount;
+}
+
+int other_runnable_threads() {
+  constexpr int kReads = 5;
+  int others[kReads];
+  for (int k = 0; k < kReads; ++k) {
+    std::FILE* f = std::fopen("/proc/loadavg", "r");
+    if (!f) return -1;
+    double load1 = 0, load5 = 0, load15 = 0;
+    int running = 0, total = 0;
+    const int got = std::fscanf(f, "%lf %lf %lf %d/%d", &load1, &load5, &load15, &running, &total);
+    std::fclose(f);
+    if (got != 5 || running < 1) return -1;
+    others[k] = running - 1;  // the count includes the reader
+    if (k + 1 < kReads) usleep(2000);
+  }
+  std::sort(others, others + kReads);
+  return others[kReads / 2];
+}
+
+void choose_omp_wait_policy(char** argv, bool long_spin_when_idle) {
   if (std::getenv("OMP_WAIT_POLICY") || std::getenv("GOMP_SPINCOUNT")) return;
-  if (setenv("GOMP_SPINCOUNT", kDefaultSpinCount, 1) != 0) return;
+  const int others = long_spin_when_idle ? other_runnable_threads() : -1;
+  const char* spins = default_spin_count(others, long_spin_when_idle);
+  const std::string why = !long_spin_when_idle ? "short spin (shares the cores with the gas solve)"
+                          : others < 0         ? "short spin (machine load unknown)"
+                          : others == 0        ? "long spin (no other runnable thread at start)"
+                                               : "short spin (" + std::to_string(others) +
+                                              " other runnable thread(s) at start)";
+  if (setenv("GOMP_SPINCOUNT", spins, 1) != 0) return;
+  setenv("BURDEN_SPIN_CHOICE", why.c_str(), 1);
   // The same binary, whatever argv[0] says (a relative path, a symlink, PATH lookup).
   execv("/proc/self/exe", argv);
   // Only reached if the exec failed (no /proc): run on with the runtime's default. The
-  // variable stays set for any child process, which then starts with the short spin.
+  // variable stays set for any child process, which then starts with the chosen spin.
 }
 
 }  // namespace burden::app

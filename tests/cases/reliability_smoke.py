@@ -14,8 +14,9 @@ lock          a second `burden run --force` into a running run's folder is refus
 rerun         a rerun in place leaves no stale VTK files or checkpoints; a run folder inside the case
               folder is not copied into the next run
 cli           bad command lines exit 2, --help 0
-wait_policy   with no OMP_WAIT_POLICY / GOMP_SPINCOUNT the run's threads spin briefly, then sleep
-              (GOMP_SPINCOUNT=300, summary "openmp"); a policy the user set is kept
+wait_policy   with no OMP_WAIT_POLICY / GOMP_SPINCOUNT the run's threads spin long on an idle
+              machine (GOMP_SPINCOUNT=30000), briefly (300) when other work is runnable at
+              the start (summary "openmp", with the reason); a policy the user set is kept
 stl           degenerate STL triangles are counted in a warning
 """
 import glob
@@ -241,8 +242,11 @@ def mode_cli(burden, pour, demo, work):
 
 
 def mode_wait_policy(burden, pour, demo, work):
-    cases = [({}, "runtime default", "300"), ({"OMP_WAIT_POLICY": "ACTIVE"}, "ACTIVE", "runtime default"),
-             ({"GOMP_SPINCOUNT": "1000"}, "runtime default", "1000")]
+    # Nothing set: the long spin when nothing else was runnable at the start, else the short
+    # one, and the summary says which and why (the suite may run beside other tests).
+    cases = [({}, "runtime default", ("300", "30000")),
+             ({"OMP_WAIT_POLICY": "ACTIVE"}, "ACTIVE", ("runtime default",)),
+             ({"GOMP_SPINCOUNT": "1000"}, "runtime default", ("1000",))]
     for extra, policy, spins in cases:
         env = {k: v for k, v in os.environ.items() if k not in ("OMP_WAIT_POLICY", "GOMP_SPINCOUNT")}
         env.update(extra)
@@ -252,8 +256,14 @@ def mode_wait_policy(burden, pour, demo, work):
         check(p.returncode == 0, f"run with {extra} exited {p.returncode}:\n{p.stderr}")
         with open(os.path.join(out, "summary.json")) as f:
             omp = json.load(f)["openmp"]
-        check(omp["wait_policy"] == policy and omp["spin_count"] == spins,
+        check(omp["wait_policy"] == policy and omp["spin_count"] in spins,
               f"with {extra or 'nothing set'}: openmp {omp}, expected {policy} / {spins}")
+        if not extra:
+            long_spin = omp["spin_count"] == "30000"
+            check(omp["spin_choice"].startswith("long spin" if long_spin else "short spin"),
+                  f"spin {omp['spin_count']} but the reason given is '{omp['spin_choice']}'")
+        else:
+            check(omp["spin_choice"] == "set by the user", f"openmp {omp}")
 
 
 def mode_stl(burden, pour, demo, work):

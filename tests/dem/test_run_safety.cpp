@@ -13,6 +13,7 @@
 #include "dem/app/run_folder.hpp"
 #include "dem/app/run_limits.hpp"
 #include "dem/app/stop_signals.hpp"
+#include "dem/app/wait_policy.hpp"
 #include "dem/io/atomic_file.hpp"
 #include "dem/io/csv.hpp"
 
@@ -260,3 +261,16 @@ TEST(FatalErrors, BadAllocInsideAParallelRegionIsRecordedAndExitsWithThree) {
   EXPECT_EXIT(bad_alloc_in_parallel_region(), ::testing::ExitedWithCode(3),
               "recorded 3: out of memory");
 }
+
+// The wait policy `burden` starts with (dem/app/wait_policy.hpp): the long spin only when
+// nothing else was runnable, never for burdenFoam, the short one when the load is unknown;
+// the load read from /proc/loadavg is a count (this test itself is not counted).
+namespace burden::app {
+TEST(WaitPolicy, LongSpinOnlyOnAnIdleMachine) {
+  EXPECT_STREQ(default_spin_count(0, true), kIdleSpinCount);
+  EXPECT_STREQ(default_spin_count(1, true), kShortSpinCount);
+  EXPECT_STREQ(default_spin_count(-1, true), kShortSpinCount);
+  EXPECT_STREQ(default_spin_count(0, false), kShortSpinCount);
+  EXPECT_GE(other_runnable_threads(), 0);
+}
+}  // namespace burden::app
