@@ -122,8 +122,9 @@ void CellIndex::choose_axes(const ParticleStore& p, const std::vector<char>* rem
 #pragma omp for schedule(static) nowait
     for (std::int64_t i = 0; i < n; ++i) {
       if (remove && (*remove)[i]) continue;
+      // Clamped in double first: a stray far out may give a layer beyond any integer.
       const double cx = std::floor((p.x[i][0] - lo_[0]) * inv_c);
-      ++mine[cx > 0.0 ? std::min(lx - 1, static_cast<std::size_t>(cx)) : 0];
+      ++mine[!(cx > 0.0) ? 0 : cx >= double(lx - 1) ? lx - 1 : static_cast<std::size_t>(cx)];
       ++mine[lx + static_cast<std::size_t>(coord(p.x[i][1], 1))];
       ++mine[lx + ny + static_cast<std::size_t>(coord(p.x[i][2], 2))];
     }
