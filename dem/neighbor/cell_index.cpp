@@ -29,34 +29,46 @@ constexpr double kMaxPaddingPerOccupiedCell = 4.0;
 constexpr int kRadixBits = 11;
 constexpr std::size_t kParallelMin = 4096;  // particles: below this one thread
 
+/// Rows of a grid of `dims` cells with rows along axis `row`: the product of the other two.
+double cross_cells(const std::array<double, 3>& dims, int row) {
+  return dims[(row + 1) % 3] * dims[(row + 2) % 3];
+}
+
 /// Cells of edges h per direction that a box lo..hi needs, counted in double so that a huge
 /// box cannot overflow before it is compared with the caps; true when both caps hold (rows
 /// along axis `row`).
 bool fits(const Vec3& lo, const Vec3& hi, const std::array<double, 3>& h, double row_cap,
           int row, std::array<double, 3>& dims) {
   for (int d = 0; d < 3; ++d) dims[d] = std::floor((hi[d] - lo[d]) / h[d]) + 1.0;
-  return dims[0] * dims[1] * dims[2] / dims[row] <= row_cap && dims[row] <= kMaxCellsAlongRow;
+  return cross_cells(dims, row) <= row_cap && dims[row] <= kMaxCellsAlongRow;
 }
 
 }  // namespace
 
-void CellIndex::place_grid(const ParticleStore& p, double cell_x_m, double cell_yz_m,
-                           const std::vector<char>* remove) {
-  const std::size_t n_all = p.size();
-  const auto kept = [&](std::size_t i) { return !remove || !(*remove)[i]; };
-  std::size_t n = 0;
-  Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
-  for (std::size_t i = 0; i < n_all; ++i) {
-    if (!kept(i)) continue;
+CellIndex::Box CellIndex::particle_box(const ParticleStore& p, const std::vector<char>* remove) {
+  Box b;
+  b.lo = Vec3::Constant(std::numeric_limits<double>::infinity());
+  b.hi = -b.lo;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (remove && (*remove)[i]) continue;
     if (!p.x[i].allFinite())
       throw InputError(fmt::format(
           "particle {} has a non-finite position ({}, {}, {}); the time step is probably too "
           "large for the contact stiffness",
           p.id[i], p.x[i].x(), p.x[i].y(), p.x[i].z()));
-    lo = lo.cwiseMin(p.x[i]);
-    hi = hi.cwiseMax(p.x[i]);
-    ++n;
+    b.lo = b.lo.cwiseMin(p.x[i]);
+    b.hi = b.hi.cwiseMax(p.x[i]);
+    ++b.n;
   }
+  return b;
+}
+
+void CellIndex::place_grid(const ParticleStore& p, const Box& box, double cell_x_m,
+                           double cell_yz_m, const std::vector<char>* remove) {
+  const std::size_t n_all = p.size();
+  const auto kept = [&](std::size_t i) { return !remove || !(*remove)[i]; };
+  const std::size_t n = box.n;
+  Vec3 lo = box.lo, hi = box.hi;
   const auto edge = [](double h) { return h > 0 && std::isfinite(h) ? h : 1.0; };
   h_ = {edge(cell_yz_m), edge(cell_yz_m), edge(cell_yz_m)};
   h_[row_] = edge(cell_x_m);
@@ -88,7 +100,7 @@ void CellIndex::place_grid(const ParticleStore& p, double cell_x_m, double cell_
   }
   // Still too many (a sparse cloud): grow the cells until the caps hold.
   while (!fits(lo, hi, h_, row_cap, row_, dims)) {
-    const double rows = dims[0] * dims[1] * dims[2] / dims[row_];
+    const double rows = cross_cells(dims, row_);
     if (!std::isfinite(rows) || !std::isfinite(dims[row_])) {  // wider than a double holds
       dims = {1.0, 1.0, 1.0};
       break;
@@ -235,9 +247,10 @@ void CellIndex::build(const ParticleStore& p, double cell_x_m, double cell_yz_m,
                       const std::vector<char>* remove) {
   identity_ = false;
   row_ = 0;
-  place_grid(p, cell_x_m, cell_yz_m, remove);
+  const Box box = particle_box(p, remove);
+  place_grid(p, box, cell_x_m, cell_yz_m, remove);
   choose_axes(p, remove);
-  if (row_ != 0) place_grid(p, cell_x_m, cell_yz_m, remove);  // the fine edge along the row
+  if (row_ != 0) place_grid(p, box, cell_x_m, cell_yz_m, remove);  // the fine edge along the row
   sort_by_key(p, remove);
   fill_rows();
   // The keys are needed only while the table is filled: not kept (memory per particle).

@@ -82,7 +82,14 @@ class CellIndex {
   std::vector<std::int32_t> row_x_;  // one row's occupied cells while it is laid out densely
   std::vector<Index> row_begin_;
 
-  void place_grid(const ParticleStore& p, double cell_x_m, double cell_yz_m,
+  /// The bounding box of the particles not flagged in `remove`, and their count; throws
+  /// InputError for a non-finite position.
+  struct Box {
+    Vec3 lo, hi;
+    std::size_t n = 0;
+  };
+  static Box particle_box(const ParticleStore& p, const std::vector<char>* remove);
+  void place_grid(const ParticleStore& p, const Box& box, double cell_x_m, double cell_yz_m,
                   const std::vector<char>* remove);
   void choose_axes(const ParticleStore& p, const std::vector<char>* remove);
   template <int R, int S, class Visit>
