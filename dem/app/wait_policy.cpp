@@ -9,8 +9,12 @@
 
 namespace burden::app {
 
-const char* default_spin_count(int other_runnable, bool long_spin_when_idle) {
-  return long_spin_when_idle && other_runnable == 0 ? kIdleSpinCount : kShortSpinCount;
+SpinChoice choose_spin(int other_runnable, bool long_spin_when_idle) {
+  if (!long_spin_when_idle) return {kShortSpinCount, "short spin (shares the cores with the gas solve)"};
+  if (other_runnable < 0) return {kShortSpinCount, "short spin (machine load unknown)"};
+  if (other_runnable == 0) return {kIdleSpinCount, "long spin (no other runnable thread at start)"};
+  return {kShortSpinCount,
+          "short spin (" + std::to_string(other_runnable) + " other runnable thread(s) at start)"};
 }
 
 int other_runnable_threads() {
@@ -33,15 +37,10 @@ int other_runnable_threads() {
 
 void choose_omp_wait_policy(char** argv, bool long_spin_when_idle) {
   if (std::getenv("OMP_WAIT_POLICY") || std::getenv("GOMP_SPINCOUNT")) return;
-  const int others = long_spin_when_idle ? other_runnable_threads() : -1;
-  const char* spins = default_spin_count(others, long_spin_when_idle);
-  const std::string why = !long_spin_when_idle ? "short spin (shares the cores with the gas solve)"
-                          : others < 0         ? "short spin (machine load unknown)"
-                          : others == 0        ? "long spin (no other runnable thread at start)"
-                                               : "short spin (" + std::to_string(others) +
-                                              " other runnable thread(s) at start)";
-  if (setenv("GOMP_SPINCOUNT", spins, 1) != 0) return;
-  setenv("BURDEN_SPIN_CHOICE", why.c_str(), 1);
+  const SpinChoice choice =
+      choose_spin(long_spin_when_idle ? other_runnable_threads() : -1, long_spin_when_idle);
+  if (setenv("GOMP_SPINCOUNT", choice.spin_count, 1) != 0) return;
+  setenv("BURDEN_SPIN_CHOICE", choice.why.c_str(), 1);
   // The same binary, whatever argv[0] says (a relative path, a symlink, PATH lookup).
   execv("/proc/self/exe", argv);
   // Only reached if the exec failed (no /proc): run on with the runtime's default. The

@@ -1,4 +1,6 @@
 #pragma once
+#include <string>
+
 // How the OpenMP threads of `burden` wait at a barrier, chosen before the runtime starts.
 //
 // GNU OpenMP spins by default (up to GOMP_SPINCOUNT = 300 000 iterations) before it sleeps.
@@ -29,16 +31,20 @@ inline constexpr const char* kShortSpinCount = "300";
 inline constexpr const char* kIdleSpinCount = "30000";
 
 /// The spin count for a machine with `other_runnable` threads runnable besides this process
-/// (negative: unknown) when long spins are allowed.
-const char* default_spin_count(int other_runnable, bool long_spin_when_idle);
+/// (negative: unknown), and why, for the summary's openmp.spin_choice.
+struct SpinChoice {
+  const char* spin_count;
+  std::string why;
+};
+SpinChoice choose_spin(int other_runnable, bool long_spin_when_idle);
 
 /// Threads runnable on the machine now besides the caller: the median of five reads of
 /// /proc/loadavg ("running/total", the caller included) 2 ms apart; -1 when unreadable.
 int other_runnable_threads();
 
 /// From main, before anything else: re-executes the program with GOMP_SPINCOUNT =
-/// default_spin_count(other_runnable_threads(), long_spin_when_idle) and BURDEN_SPIN_CHOICE
-/// saying why, when neither OMP_WAIT_POLICY nor GOMP_SPINCOUNT is set. Returns (and the
+/// choose_spin(other_runnable_threads(), long_spin_when_idle) and BURDEN_SPIN_CHOICE saying
+/// why, when neither OMP_WAIT_POLICY nor GOMP_SPINCOUNT is set. Returns (and the
 /// program runs with the runtime's default) when the user set either, or when re-executing
 /// fails.
 void choose_omp_wait_policy(char** argv, bool long_spin_when_idle = true);

@@ -490,9 +490,9 @@ TEST(Neighbor, RowCellsFollowTheDensityNotTheStoreOrder) {
 TEST(Neighbor, StoreOrderVariesSlowestAlongTheLongestAxis) {
   // A layer of particles 1 m long, 0.3 m wide and 30 mm deep (a trough's flow), its long side
   // along x, y and z in turn, its thin side on another axis: two threads' halves of the store
-  // must meet in one thin layer across the long side (7 % of a thread's particles in the
-  // trough before the rows could run along y or z, a third of them in a layer along the thin
-  // side), and the rows run along x unless x is the long side.
+  // must meet in one thin layer across the long side, whichever axis it is (before x could be
+  // the slowest axis, the trough's halves met across its width, in a layer that held 36 % of
+  // a thread's particles).
   for (const auto& [longest, thin] : {std::pair{0, 2}, {0, 1}, {1, 2}, {2, 0}}) {
     std::mt19937_64 rng(21);
     std::uniform_real_distribution<double> along(0.0, 1.0), across(0.0, 0.3), depth(0.0, 0.03);

@@ -267,10 +267,13 @@ TEST(FatalErrors, BadAllocInsideAParallelRegionIsRecordedAndExitsWithThree) {
 // the load read from /proc/loadavg is a count (this test itself is not counted).
 namespace burden::app {
 TEST(WaitPolicy, LongSpinOnlyOnAnIdleMachine) {
-  EXPECT_STREQ(default_spin_count(0, true), kIdleSpinCount);
-  EXPECT_STREQ(default_spin_count(1, true), kShortSpinCount);
-  EXPECT_STREQ(default_spin_count(-1, true), kShortSpinCount);
-  EXPECT_STREQ(default_spin_count(0, false), kShortSpinCount);
+  EXPECT_STREQ(choose_spin(0, true).spin_count, kIdleSpinCount);
+  EXPECT_STREQ(choose_spin(1, true).spin_count, kShortSpinCount);
+  EXPECT_STREQ(choose_spin(-1, true).spin_count, kShortSpinCount);
+  EXPECT_STREQ(choose_spin(0, false).spin_count, kShortSpinCount);
+  // The reason agrees with the count (the smoke test checks the summary by its first words).
+  EXPECT_EQ(choose_spin(0, true).why.rfind("long spin", 0), 0u);
+  EXPECT_EQ(choose_spin(2, true).why, "short spin (2 other runnable thread(s) at start)");
   EXPECT_GE(other_runnable_threads(), 0);
 }
 }  // namespace burden::app
