@@ -116,8 +116,8 @@ void CellIndex::place_grid(const ParticleStore& p, const Box& box, double cell_x
 void CellIndex::choose_axes(const ParticleStore& p, const std::vector<char>* remove) {
   // Particles per layer of the cross edge along each axis; the axis of the smallest Σ count²
   // (the mean share of the particles that a layer picked by particle holds) varies slowest,
-  // so the boundary between two threads' blocks runs through a thin layer
-  // (ForceScratch::cross_lo). Counted on the grid placed with rows along x: along x in layers
+  // so the borders between the force loop's chunks run through thin layers and few contacts
+  // cross them (ForceScratch::spill). Counted on the grid placed with rows along x: along x in layers
   // of the cross edge over the same box. A function of the positions alone: a restart orders
   // the store alike.
   const double h_c = h_[1];

@@ -15,14 +15,48 @@ namespace burden::dem {
 
 std::size_t ForceScratch::bytes() const {
   std::size_t b = 0;
-  for (const auto& v : force) b += v.capacity() * sizeof(Vec3);
-  for (const auto& v : torque) b += v.capacity() * sizeof(Vec3);
-  for (const auto& v : rolling) b += v.capacity() * sizeof(double);
   for (const auto& c : batch) b += c.bytes();
+  for (const auto& v : spill) b += v.capacity() * sizeof(Spill);
+  for (const auto& v : unsorted) b += v.capacity() * sizeof(Spill);
+  for (const auto& v : spill_to) b += v.capacity() * sizeof(Index);
   for (const auto& v : begun) b += v.capacity() * sizeof(NeighborList::NewContact);
   for (const auto& v : parted) b += v.capacity() * sizeof(Index);
-  return b + row_cost.capacity() * sizeof(double) + split.capacity() * sizeof(std::size_t) +
+  return b + row_cost.capacity() * sizeof(double) +
+         chunk.capacity() * sizeof(std::size_t) +
          owner.capacity() * sizeof(Index);
+}
+
+void ChunkQueue::reset(int threads, std::size_t chunks) {
+  const auto team = static_cast<std::size_t>(threads);
+  const std::size_t pairs = (team + 1) / 2;
+  if (size_ < pairs) {
+    ranges_ = std::make_unique<Range[]>(pairs);
+    size_ = pairs;
+  }
+  threads_ = threads;
+  for (std::size_t q = 0; q < pairs; ++q) {
+    const std::uint64_t lo = chunks * std::min(2 * q, team) / team;
+    const std::uint64_t hi = chunks * std::min(2 * q + 2, team) / team;
+    ranges_[q].lo_hi.store((lo << 32) | hi, std::memory_order_relaxed);
+  }
+}
+
+bool ChunkQueue::claim(int t, std::size_t& lo, std::size_t& hi) {
+  std::atomic<std::uint64_t>& range = ranges_[static_cast<std::size_t>(t / 2)].lo_hi;
+  const bool alone = t + 1 == threads_ && t % 2 == 0;
+  const bool from_top = t % 2 == 1;
+  std::uint64_t r = range.load(std::memory_order_relaxed);
+  for (;;) {
+    const std::uint64_t a = r >> 32, z = r & 0xffffffffu;
+    if (a >= z) return false;
+    const std::uint64_t take = alone ? z - a : (z - a + 2) / 3;
+    const std::uint64_t next = from_top ? (a << 32) | (z - take) : ((a + take) << 32) | z;
+    if (range.compare_exchange_weak(r, next, std::memory_order_relaxed)) {
+      lo = from_top ? z - take : a;
+      hi = from_top ? z : a + take;
+      return true;
+    }
+  }
 }
 
 namespace {
@@ -30,10 +64,14 @@ namespace {
 constexpr int kMaxWallTouches = 16;
 
 // Relative cost of a row in the contact loop: a base for the row (its loads, the wall call),
-// per listed pair, per pair in contact (model, history, accumulation), per wall candidate (a
-// closest-point test on a triangle). Fitted on the rig's plateau (docs/performance.md): with
-// the row at 1 and no contact term the second of two threads did 37 % more than the first.
-constexpr double kRowCost = 8.0, kPairCost = 1.0, kContactCost = 10.0, kWallCandidateCost = 3.0;
+// per listed pair (the distance test), per pair in contact (model, history, accumulation),
+// per wall candidate: a plane, cylinder or cone test, or a closest point on a triangle with
+// its vertex loads. Fitted to the contact loop's time per thread and step on both bench
+// cases (the trough's planes, the rig's mesh chute; docs/performance.md, "Threads of unequal
+// speed"). It places the chunks' borders and the threads' first chunks; the threads balance
+// the rest as they go (ChunkQueue).
+constexpr double kRowCost = 0.5, kPairCost = 1.0, kContactCost = 13.0;
+constexpr double kPrimitiveCandidateCost = 4.0, kTriangleCandidateCost = 10.0;
 
 /// Estimated work of rows [first, last): the contacts counted at the positions of the list's
 /// build (each row's insertion position for an appended one), so that the blocks are a
@@ -57,7 +95,11 @@ void estimate_row_costs(const NeighborList& list, const WallSet& walls, const Pa
       touching += (X[i] - X[j]).squaredNorm() < sum_r * sum_r;
     }
     double c = kRowCost + kPairCost * double(off[i + 1] - off[i]) + kContactCost * touching;
-    if (have_walls) c += kWallCandidateCost * double(wall_off[i + 1] - wall_off[i]);
+    if (have_walls && wall_off[i + 1] != wall_off[i]) {
+      const auto triangles = static_cast<double>(walls.triangle_candidates(static_cast<Index>(i)));
+      c += kPrimitiveCandidateCost * (double(wall_off[i + 1] - wall_off[i]) - triangles) +
+           kTriangleCandidateCost * triangles;
+    }
     cost[i] = c;
   }
 }
@@ -72,48 +114,39 @@ void list_owners(const NeighborList& list, std::size_t n, std::vector<Index>& ow
     for (Index e = off[i]; e < off[i + 1]; ++e) owner[e] = static_cast<Index>(i);
 }
 
-/// Per thread, the partners of its rows' pairs that lie outside its rows: [cross_lo, cross_hi).
-void cross_ranges(const NeighborList& list, int threads, ForceScratch& s) {
-  const auto& off = list.offsets();
-  const auto& partner = list.partner();
-  s.cross_lo.assign(threads, 0);
-  s.cross_hi.assign(threads, 0);
-#pragma omp parallel for schedule(static) num_threads(threads)
-  for (int t = 0; t < threads; ++t) {
-    const std::size_t own_lo = s.split[t], own_hi = s.split[t + 1];
-    std::size_t lo = std::numeric_limits<std::size_t>::max(), hi = 0;
-    for (Index e = off[own_lo]; e < off[own_hi]; ++e) {
-      const std::size_t j = partner[e];
-      if (j >= own_lo && j < own_hi) continue;
-      lo = std::min(lo, j);
-      hi = std::max(hi, j + 1);
-    }
-    s.cross_lo[t] = hi > 0 ? lo : 0;
-    s.cross_hi[t] = hi;
-  }
-}
+// Chunks per thread: enough that the last claims are small beside a thread's share (the
+// threads' speeds differ by up to 2x on this host, docs/performance.md), few enough that the
+// pairs across chunk borders (spills) stay a small part of the contacts.
+constexpr std::size_t kChunksPerThread = 8;
+// A chunk holds at least this many rows: below it most of its contacts would spill.
+constexpr std::size_t kMinRowsPerChunk = 512;
 
-/// Splits the rows into `threads` contiguous blocks of about equal work (see ForceScratch).
+/// Cuts the rows into chunks of about equal work and gives each pair of threads its share
+/// of them (see ChunkQueue); recomputed only when the list changed.
 void balance_rows(const NeighborList& list, const WallSet& walls, const ParticleStore& p,
                   std::size_t n, int threads, ForceScratch& s) {
   const bool same_build = s.split_builds == list.builds();
-  if (s.split.size() == static_cast<std::size_t>(threads) + 1 && s.split_rows == n &&
-      same_build && s.split_appends == list.appends())
+  if (!s.chunk.empty() && s.chunk.back() == n && s.split_rows == n && same_build &&
+      s.split_appends == list.appends() && s.chunk_threads == threads)
     return;
   s.split_rows = n;
   s.split_builds = list.builds();
   s.split_appends = list.appends();
+  s.chunk_threads = threads;
   list_owners(list, n, s.owner);
-  if (threads == 1) {
-    s.split = {0, n};
+  const auto team = static_cast<std::size_t>(threads);
+  const std::size_t chunks =
+      threads == 1 ? 1 : std::max(team, std::min(kChunksPerThread * team, n / kMinRowsPerChunk));
+  if (chunks == 1) {
+    s.chunk = {0, n};
     s.row_cost.clear();
     return;
   }
   // After appends only, the rows before them keep their costs.
   const std::size_t first = same_build && s.row_cost.size() <= n ? s.row_cost.size() : 0;
   estimate_row_costs(list, walls, p, first, n, s.row_cost);
-  split_by_cost(n, threads, [&](std::size_t i) { return s.row_cost[i]; }, s.split);
-  cross_ranges(list, threads, s);
+  split_by_cost(n, static_cast<int>(chunks), [&](std::size_t i) { return s.row_cost[i]; },
+                s.chunk);
 }
 
 /// The Vec3 array as plain doubles, three per entry (no padding): an index 3 i + d is what a
@@ -271,38 +304,35 @@ void collect_pairs(const Vec3* X, const double* Rad, const Index* Owner, const I
   m = count;
 }
 
-/// Where a thread adds forces, torques and rolling magnitudes: the store for its own rows
-/// [lo, hi), its block for the particles beyond them (ForceScratch::cross_lo/hi), which
-/// holds particle k at k − first.
+/// Where a chunk's pairs add forces, torques and rolling magnitudes: the store for the
+/// chunk's rows [lo, hi), a spill entry for any other particle.
 struct Accumulators {
   Vec3* F;
   Vec3* T;
   double* R;
   std::size_t lo, hi;
-  std::size_t first = 0;
+  std::vector<Spill>* spills;
   bool holds(std::size_t k) const { return k - lo < hi - lo; }  // lo <= k < hi
-  Vec3& f(std::size_t k) const { return F[k - first]; }
-  Vec3& t(std::size_t k) const { return T[k - first]; }
-  double& r(std::size_t k) const { return R[k - first]; }
 };
 
-/// Adds the batch's results to the thread's accumulators, in batch order, and stores the
+/// Adds the batch's results to the chunk's accumulators, in batch order, and stores the
 /// updated histories.
 template <class Tangential, class Rolling>
-void add_batch(const ContactBatch& b, std::size_t m, const Accumulators& own,
-               const Accumulators& other, Vec3* Hist,
+void add_batch(const ContactBatch& b, std::size_t m, const Accumulators& own, Vec3* Hist,
                std::vector<NeighborList::NewContact>& begun) {
   for (std::size_t c = 0; c < m; ++c) {
-    const Index i = b.i[c], j = b.j[c];  // i is always one of the thread's own rows
-    const Accumulators& to_j = own.holds(j) ? own : other;
+    const Index i = b.i[c], j = b.j[c];  // i is always one of the chunk's rows
     const Vec3 Fij(b.fx[c], b.fy[c], b.fz[c]);
-    own.f(i) += Fij;
-    to_j.f(j) -= Fij;
-    own.t(i) += Vec3(b.tix[c], b.tiy[c], b.tiz[c]);
-    to_j.t(j) += Vec3(b.tjx[c], b.tjy[c], b.tjz[c]);
-    if constexpr (Rolling::enabled) {
-      own.r(i) += b.rolling_i[c];
-      to_j.r(j) += b.rolling_j[c];
+    const Vec3 Tj(b.tjx[c], b.tjy[c], b.tjz[c]);
+    own.F[i] += Fij;
+    own.T[i] += Vec3(b.tix[c], b.tiy[c], b.tiz[c]);
+    if constexpr (Rolling::enabled) own.R[i] += b.rolling_i[c];
+    if (own.holds(j)) {
+      own.F[j] -= Fij;
+      own.T[j] += Tj;
+      if constexpr (Rolling::enabled) own.R[j] += b.rolling_j[c];
+    } else {
+      own.spills->push_back({-Fij, Tj, Rolling::enabled ? b.rolling_j[c] : 0.0, j});
     }
     if constexpr (Tangential::has_history) {
       const Vec3 h(b.hx[c], b.hy[c], b.hz[c]);
@@ -312,6 +342,24 @@ void add_batch(const ContactBatch& b, std::size_t m, const Accumulators& own,
         begun.push_back({b.e[c], h});
     }
   }
+}
+
+/// A chunk's spills ordered by the chunk they go to, in the order they came within each
+/// (a counting sort: spill_to gives each target chunk's range).
+void sort_spills(const std::vector<Spill>& unsorted, const std::vector<std::size_t>& chunk,
+                 std::vector<Spill>& sorted, std::vector<Index>& to) {
+  const std::size_t chunks = chunk.size() - 1;
+  to.assign(chunks + 1, 0);
+  const auto target = [&](Index j) {
+    return static_cast<std::size_t>(std::upper_bound(chunk.begin() + 1, chunk.end(), j) -
+                                    chunk.begin() - 1);
+  };
+  for (const Spill& e : unsorted) ++to[target(e.j) + 1];
+  for (std::size_t d = 0; d < chunks; ++d) to[d + 1] += to[d];
+  resize_by_little(sorted, unsorted.size());
+  for (const Spill& e : unsorted) sorted[to[target(e.j)]++] = e;  // to[d]: end of d now
+  for (std::size_t d = chunks; d > 0; --d) to[d] = to[d - 1];
+  to[0] = 0;
 }
 
 /// The wall contacts of one particle (they touch only it), one at a time.
@@ -342,12 +390,8 @@ void force_loop(ForceLoopInput& in, ForceScratch& s) {
   // Small systems run on one thread: starting threads would cost more than the loop.
   constexpr std::size_t kMinParticlesForThreads = 256;
   const int threads = n < kMinParticlesForThreads ? 1 : omp_get_max_threads();
-  s.force.resize(threads);
-  s.torque.resize(threads);
-  s.rolling.resize(threads);
   s.batch.resize(threads);
-  s.begun.resize(threads);
-  s.parted.resize(threads);
+  s.unsorted.resize(threads);
   const auto& off = in.neighbors.offsets();
   const auto& partner = in.neighbors.partner();
   const NeighborList::ContactHistory history = in.neighbors.contact_history();
@@ -359,115 +403,103 @@ void force_loop(ForceLoopInput& in, ForceScratch& s) {
   if (in.neighbors.rows() != n)
     throw std::logic_error("force loop: the neighbor list does not match the store");
   balance_rows(in.neighbors, in.walls, p, n, threads, s);
-  if (threads == 1) {  // one thread: everything goes to the store
-    s.cross_lo.assign(1, 0);
-    s.cross_hi.assign(1, 0);
-  }
-  // A thread's block spans only the particles beyond its rows that its pairs reach: a band
-  // of a few rows of cells at each end of its block, not the whole store.
-  for (int u = 0; u < threads && threads > 1; ++u) {
-    const std::size_t band = s.cross_hi[u] - s.cross_lo[u];
-    resize_by_little(s.force[u], band);
-    resize_by_little(s.torque[u], band);
-    if constexpr (Rolling::enabled) resize_by_little(s.rolling[u], band);
-  }
+  const std::size_t chunks = s.chunk.size() - 1;
+  s.spill.resize(chunks);
+  s.spill_to.resize(chunks);
+  s.begun.resize(chunks);
+  s.parted.resize(chunks);
+  s.queue.reset(threads, chunks);
+  s.reduce_queue.reset(threads, chunks);
 
 #pragma omp parallel num_threads(threads)
   {
     const int t = omp_get_thread_num();
-    const std::size_t row_begin = s.split[t], row_end = s.split[t + 1];
-    const std::size_t cross_lo = s.cross_lo[t], cross_hi = s.cross_hi[t];
-    const Accumulators own{p.force.data(), p.torque.data(), p.rolling_torque.data(), row_begin,
-                           row_end};
-    const Accumulators other =
-        threads > 1 ? Accumulators{s.force[t].data(), s.torque[t].data(),
-                                   Rolling::enabled ? s.rolling[t].data() : nullptr, 0, 0,
-                                   cross_lo}
-                    : own;
-    // Each thread clears the store over its own rows (unless the first half kick did), the
-    // only entries of the store it writes before the barrier below (so no barrier is needed
-    // here), and its block only over the range its pairs reach beyond its rows.
-    for (std::size_t i = row_begin; i < row_end && !in.forces_cleared; ++i) {
-      p.force[i].setZero();
-      p.torque[i].setZero();
-      p.rolling_torque[i] = 0.0;
-    }
-    if (threads > 1)
-      for (std::size_t i = cross_lo; i < cross_hi; ++i) {
-        other.f(i).setZero();
-        other.t(i).setZero();
-        if constexpr (Rolling::enabled) other.r(i) = 0.0;
-      }
-    // The thread's block of rows of equal work, in chunks: the chunk's pairs in contact are
-    // gathered into a batch (the distance test for every listed pair, branch-free), the batch
-    // is evaluated in one loop the compiler vectorises (the contact law across contacts, see
-    // ContactBatch), the results are added to the accumulators in batch order, then the
-    // chunk's walls (which touch only their row's particle). Each thread writes only its own
-    // accumulators; the order of the sums depends on the rows alone (deterministic).
-    WallTouch touch[kMaxWallTouches];
     // Raw pointers: the stores into F, T, R and the history would otherwise make the
     // compiler reload every array's data pointer for each pair.
     const Vec3* X = p.x.data();
     const double* Rad = p.radius.data();
     const Index* Partner = partner.data();
     const Index* Off = off.data();
+    const Index* Owner = s.owner.data();
     const Index* WallOff = in.walls.candidate_offsets().data();
     const std::size_t wall_rows = in.walls.candidate_offsets().size();
     Vec3* Hist = history.history;
     Index* Slot = history.slot;
-    std::vector<NeighborList::NewContact>& begun = s.begun[t];
-    std::vector<Index>& parted = s.parted[t];
-    begun.clear();
-    parted.clear();
     ContactBatch& b = s.batch[t];
+    std::vector<Spill>& unsorted = s.unsorted[t];
     const ContactInputs c_in{as_doubles(p.x), as_doubles(p.v), as_doubles(p.omega), Rad,
                              p.mass.data(), p.alpha.data(), p.material.data(), &in.pairs,
                              Hist ? Hist->data() : nullptr, dt};
-    const auto walls_of = [&](std::size_t first, std::size_t last) {
-      if (walls)
-        for (std::size_t row = first; row < last; ++row)
-          if (row + 1 < wall_rows && WallOff[row] != WallOff[row + 1])  // else no call at all
-            wall_contacts<Normal, Tangential, Rolling>(in, row, touch, own.F, own.T, own.R);
-    };
-    // The block's pairs a batch at a time; after each, the walls of the rows it completed.
-    const Index* Owner = s.owner.data();
-    const Index e_end = Off[row_end];
-    std::size_t walls_done = row_begin;
-    for (Index e = Off[row_begin]; e < e_end;) {
-      const Index e_next = std::min<Index>(e_end, e + Index(ContactBatch::kSize));
-      std::size_t m = 0;
-      collect_pairs<Tangential>(X, Rad, Owner, Partner, Slot, e, e_next, b, m, parted);
-      evaluate_contacts<Normal, Tangential, Rolling>(c_in, b, m);
-      add_batch<Tangential, Rolling>(b, m, own, other, Hist, begun);
-      const std::size_t rows_done = e_next < e_end ? Owner[e_next] : row_end;
-      walls_of(walls_done, rows_done);
-      walls_done = rows_done;
-      e = e_next;
-    }
-    walls_of(walls_done, row_end);
-    // Reduction of the per-thread blocks in thread order (deterministic for fixed threads),
-    // then the second half kick of the particle, once every block is complete.
-#pragma omp barrier
-    // Each thread its own rows: the other blocks' entries for them added in thread order
-    // (the sums do not depend on which thread adds them), then their half kick
-    // (half_kick_range). Its own rows, not an equal slice of the store: the cross bands lie
-    // about the blocks' borders, and an equal slice could hold both of them (on the rig's
-    // plateau, 17.2 against 12.5 s of reduction and kick; 13.5 and 14.7 on the own rows).
-    const std::size_t lo = row_begin, hi = row_end;
-    for (int u = 0; u < threads && threads > 1; ++u) {
-      const std::size_t a = std::max(lo, s.cross_lo[u]), z = std::min(hi, s.cross_hi[u]);
-      for (std::size_t i = a; i < z; ++i) {
-        const std::size_t k = i - s.cross_lo[u];
-        p.force[i] += s.force[u][k];
-        p.torque[i] += s.torque[u][k];
-        if constexpr (Rolling::enabled) p.rolling_torque[i] += s.rolling[u][k];
+    WallTouch touch[kMaxWallTouches];
+    // One chunk: clear the store over its rows (unless the first half kick did; no other
+    // chunk writes them before the barrier below), then its pairs a batch at a time: the
+    // batch's pairs in contact gathered (the distance test for every listed pair,
+    // branch-free), evaluated in one loop the compiler vectorises (the contact law across
+    // contacts, see ContactBatch), added in batch order; after each batch the walls of the
+    // rows it completed (a wall touches only its row's particle). The order of the sums
+    // depends on the rows and chunks alone (deterministic).
+    const auto run_chunk = [&](std::size_t c) {
+      const std::size_t row_begin = s.chunk[c], row_end = s.chunk[c + 1];
+      unsorted.clear();
+      const Accumulators own{p.force.data(), p.torque.data(), p.rolling_torque.data(),
+                             row_begin, row_end, &unsorted};
+      for (std::size_t i = row_begin; i < row_end && !in.forces_cleared; ++i) {
+        p.force[i].setZero();
+        p.torque[i].setZero();
+        p.rolling_torque[i] = 0.0;
       }
-    }
-    if (kick) half_kick_range(p, lo, hi, *kick, 0.0);
+      std::vector<NeighborList::NewContact>& begun = s.begun[c];
+      std::vector<Index>& parted = s.parted[c];
+      begun.clear();
+      parted.clear();
+      const auto walls_of = [&](std::size_t first, std::size_t last) {
+        if (walls)
+          for (std::size_t row = first; row < last; ++row)
+            if (row + 1 < wall_rows && WallOff[row] != WallOff[row + 1])  // else no call at all
+              wall_contacts<Normal, Tangential, Rolling>(in, row, touch, own.F, own.T, own.R);
+      };
+      const Index e_end = Off[row_end];
+      std::size_t walls_done = row_begin;
+      for (Index e = Off[row_begin]; e < e_end;) {
+        const Index e_next = std::min<Index>(e_end, e + Index(ContactBatch::kSize));
+        std::size_t m = 0;
+        collect_pairs<Tangential>(X, Rad, Owner, Partner, Slot, e, e_next, b, m, parted);
+        evaluate_contacts<Normal, Tangential, Rolling>(c_in, b, m);
+        add_batch<Tangential, Rolling>(b, m, own, Hist, begun);
+        const std::size_t rows_done = e_next < e_end ? Owner[e_next] : row_end;
+        walls_of(walls_done, rows_done);
+        walls_done = rows_done;
+        e = e_next;
+      }
+      walls_of(walls_done, row_end);
+      sort_spills(unsorted, s.chunk, s.spill[c], s.spill_to[c]);
+    };
+    std::size_t lo = 0, hi = 0;
+    while (s.queue.claim(t, lo, hi))
+      for (std::size_t c = lo; c < hi; ++c) run_chunk(c);
+#pragma omp barrier
+    // The chunks claimed again, as above (each thread about where it ran its chunks, so over
+    // rows it holds in its cache): the other chunks' spills for each chunk's rows, in chunk
+    // order (the sums do not depend on which thread adds them), then their half kick
+    // (half_kick_range).
+    while (s.reduce_queue.claim(t, lo, hi))
+      for (std::size_t d = lo; d < hi; ++d) {
+        for (std::size_t c = 0; c < chunks; ++c) {
+          const std::vector<Spill>& from = s.spill[c];
+          const Index* to = s.spill_to[c].data();
+          for (Index k = to[d]; k < to[d + 1]; ++k) {
+            const Spill& e = from[k];
+            p.force[e.j] += e.force;
+            p.torque[e.j] += e.torque;
+            if constexpr (Rolling::enabled) p.rolling_torque[e.j] += e.rolling;
+          }
+        }
+        if (kick) half_kick_range(p, s.chunk[d], s.chunk[d + 1], *kick, 0.0);
+      }
   }
-  // The contacts that began and parted, in thread order (their slots' numbers follow the
-  // thread count; the histories do not).
-  for (int t = 0; t < threads; ++t) in.neighbors.give_slots(s.begun[t], s.parted[t]);
+  // The contacts that began and parted, in chunk order (their slots' numbers follow the
+  // chunks; the histories do not).
+  for (std::size_t c = 0; c < chunks; ++c) in.neighbors.give_slots(s.begun[c], s.parted[c]);
 }
 
 template <class Normal, class Tangential>

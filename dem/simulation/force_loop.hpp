@@ -1,7 +1,10 @@
 #pragma once
 // The contact force loops, instantiated once per combination of sub-models.
 #include <algorithm>
+#include <atomic>
 #include <cstddef>
+#include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "dem/contact/contact_models.hpp"
@@ -13,12 +16,15 @@
 
 namespace burden::dem {
 
-/// Per-thread accumulators: a thread writes straight into the store for the particles of its
-/// own rows, and into its own block for the others its pairs reach; the blocks are summed in
-/// thread order afterwards (no atomics). With T threads the sum of a
-/// particle's contact forces is grouped differently than with 1 thread, so trajectories agree
-/// to round-off (not bitwise) across thread counts; for a fixed thread count they are
-/// reproducible run to run (static schedule).
+/// How the contact forces are summed with several threads: the rows are cut into chunks
+/// (ForceScratch::chunk), and a chunk's pairs add straight into the store for the particles
+/// of its own rows and leave a spill entry for any other; after one barrier each chunk's rows
+/// take the spills meant for them, chunk by chunk in chunk order. A particle's sum is thus
+/// grouped by the chunks alone, not by which thread ran them, so the threads may share the
+/// chunks out as they go (ChunkQueue): a thread on a slower core, or one the host holds up,
+/// takes fewer. With T threads the grouping differs from one thread's (one chunk), so
+/// trajectories agree to round-off (not bitwise) across thread counts; for a fixed thread
+/// count they are reproducible run to run.
 /// The pairs in contact of a chunk of rows, in row order, and what the contact law gives for
 /// each (structure of arrays, so that the evaluation is one vector loop).
 struct ContactBatch {
@@ -40,26 +46,55 @@ struct ContactBatch {
   std::size_t bytes() const { return i.capacity() * (4 * sizeof(Index) + 14 * sizeof(double)); }
 };
 
+/// What a chunk's pair adds to a particle outside the chunk's rows (see above).
+struct Spill {
+  Vec3 force, torque;
+  double rolling;  // Σ 3/8 α b |F_n| of eq. (6)
+  Index j;         // the particle
+};
+
+/// Chunks handed out to the threads at run time. Threads go in pairs over a contiguous range
+/// of chunks, the first of a pair from its low end up and the second from its high end down,
+/// each claiming a third of what is left at a time (so few claims, few cache lines crossing
+/// between the cores), until they meet; a thread without a partner runs its range alone.
+/// Each thread's chunks stay about where they were the step before, and with them its cache.
+class ChunkQueue {
+ public:
+  /// Chunks [0, chunks) for `threads` threads: pair q (threads 2q, 2q + 1) gets the chunks of
+  /// its two threads' equal shares, chunks × 2q / threads up to chunks × (2q + 2) / threads.
+  void reset(int threads, std::size_t chunks);
+  /// The next chunks [lo, hi) for thread t; false when its pair's range is used up.
+  bool claim(int t, std::size_t& lo, std::size_t& hi);
+
+ private:
+  struct alignas(64) Range {
+    std::atomic<std::uint64_t> lo_hi{0};  // lo in the high 32 bits, hi in the low 32
+  };
+  std::unique_ptr<Range[]> ranges_;
+  std::size_t size_ = 0;
+  int threads_ = 0;
+};
+
 struct ForceScratch {
-  std::vector<std::vector<Vec3>> force, torque;
-  std::vector<std::vector<double>> rolling;  // Σ 3/8 α b |F_n| of eq. (6) per particle
-  // Rows of each thread in the contact loop: contiguous blocks of equal estimated work
-  // (pairs, contacts at the list's build, wall candidates), recomputed when the lists change.
-  // Deterministic for a given thread count, unlike a dynamic schedule, so runs stay
-  // reproducible.
-  std::vector<std::size_t> split;
+  // The chunks of rows (borders chunk[c], chunk[c + 1]): contiguous blocks of equal estimated
+  // work (pairs, contacts at the list's build, wall candidates), kChunksPerThread per thread,
+  // recomputed when the lists change; a function of the run's state and the thread count.
+  std::vector<std::size_t> chunk;
   std::vector<double> row_cost;  // estimated work per row
+  int chunk_threads = 0;  // the thread count the chunks are for
   std::vector<ContactBatch> batch;  // one per thread
   std::size_t split_builds = 0, split_appends = 0, split_rows = 0;
-  // The owner row of every listed pair, taken with the split: the contact loop runs over the
+  // The owner row of every listed pair, taken with the chunks: the contact loop runs over the
   // pairs as one flat array (a loop per row of a few pairs paid a mispredicted exit per row).
   std::vector<Index> owner;
-  // Per thread, the range of particles outside its own rows that its pairs reach: only those
-  // go to its block (force, torque, rolling) — its own rows are written in the store directly
-  // — so only that range of the block is cleared and summed each step.
-  std::vector<std::size_t> cross_lo, cross_hi;
-  // Per thread, the contacts that began this step and the slots of those that parted
-  // (NeighborList::give_slots after the loop).
+  // Per chunk, its spills ordered by the chunk they go to: those for chunk d are
+  // spill[c][spill_to[c][d] .. spill_to[c][d + 1]).
+  std::vector<std::vector<Spill>> spill;
+  std::vector<std::vector<Index>> spill_to;
+  std::vector<std::vector<Spill>> unsorted;  // per thread, a chunk's spills as they come
+  ChunkQueue queue, reduce_queue;  // the contacts, the spills and the second half kick
+  // Per chunk, the contacts that began this step and the slots of those that parted
+  // (NeighborList::give_slots after the loop, in chunk order).
   std::vector<std::vector<NeighborList::NewContact>> begun;
   std::vector<std::vector<Index>> parted;
   std::size_t bytes() const;
@@ -81,8 +116,8 @@ struct ForceLoopInput {
 
 /// Computes all contact forces/torques into p.force/p.torque (zeroed first) and the
 /// rolling-torque magnitudes into p.rolling_torque, then applies `kick` when given. One
-/// parallel region: zero (each thread its own rows), contacts (pairs and walls of a row
-/// together), one barrier, reduction + kick.
+/// parallel region: the chunks as the threads claim them (zero the chunk's rows, its pairs
+/// and walls row by row), one barrier, then per chunk the spills for it and the kick.
 /// Dispatch by name happens in make_force_loop.
 using ForceLoopFn = void (*)(ForceLoopInput&, ForceScratch&);
 

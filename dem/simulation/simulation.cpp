@@ -171,13 +171,31 @@ double Simulation::kick_and_drift() {
   // The largest speed per skin, not the displacement since the build: that would stream the
   // positions at the build through the cache every step (see rebuild_if_needed).
   double max_v2 = 0.0;
-  // Contiguous blocks, one per thread (half_kick_range: a vector loop where it can be).
+  // Threaded over the force loop's chunks as they are claimed (ChunkQueue: each thread
+  // about where it was in the force loop, so over the particles it holds in its cache, and
+  // the faster core takes more), the particles appended since going with the last chunk;
+  // equal contiguous blocks before the first force loop. half_kick_range: a vector loop
+  // where it can be.
   const int threads = n >= kMinParticlesPerThreadedLoop ? omp_get_max_threads() : 1;
+  ForceScratch& s = kernel_->scratch;
+  const bool chunked =
+      threads > 1 && s.chunk_threads == threads && s.chunk.size() > 1 && s.chunk.back() <= n;
+  const std::size_t chunks = chunked ? s.chunk.size() - 1 : 0;
+  if (chunked) s.queue.reset(threads, chunks);
 #pragma omp parallel num_threads(threads) reduction(max : max_v2)
   {
-    const auto t = static_cast<std::size_t>(omp_get_thread_num());
-    const auto team = static_cast<std::size_t>(omp_get_num_threads());
-    max_v2 = half_kick_range(p, n * t / team, n * (t + 1) / team, kick, dt);
+    const int t = omp_get_thread_num();
+    if (chunked) {
+      std::size_t lo = 0, hi = 0;
+      while (s.queue.claim(t, lo, hi)) {
+        const std::size_t end = hi == chunks ? n : s.chunk[hi];
+        max_v2 = std::max(max_v2, half_kick_range(p, s.chunk[lo], end, kick, dt));
+      }
+    } else {
+      const auto team = static_cast<std::size_t>(omp_get_num_threads());
+      const auto u = static_cast<std::size_t>(t);
+      max_v2 = half_kick_range(p, n * u / team, n * (u + 1) / team, kick, dt);
+    }
   }
   return std::sqrt(max_v2);
 }

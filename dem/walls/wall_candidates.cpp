@@ -279,4 +279,13 @@ std::vector<std::pair<int, int>> WallSet::candidates_of(Index i) const {
 
 std::size_t WallSet::candidate_count() const { return impl().candidates.size(); }
 
+std::size_t WallSet::triangle_candidates(Index i) const {
+  const Impl& s = impl();
+  if (!s.built || i + 1 >= s.offsets.size()) return 0;
+  std::size_t n = 0;
+  for (Index k = s.offsets[i]; k < s.offsets[i + 1]; ++k)
+    n += s.walls[s.candidates[k].wall].kind == WallKind::Mesh;
+  return n;
+}
+
 }  // namespace burden::dem

@@ -88,6 +88,9 @@ class WallSet {
   /// Candidates of row i: [candidate_offsets()[i], candidate_offsets()[i + 1]) (empty before
   /// the first build); the force loop weighs its rows by them.
   const std::vector<Index>& candidate_offsets() const;
+  /// Of row i's candidates, how many are mesh triangles (a closest-point test on a triangle
+  /// and its mesh's vertex loads, several times the cost of a plane, cylinder or cone test).
+  std::size_t triangle_candidates(Index i) const;
   /// Largest particle radius the case can insert: the mesh grids are binned for it, so that
   /// a particle appended between builds finds its triangles [m].
   void set_radius_bound(double r_max_m);
