@@ -192,27 +192,36 @@ void NeighborList::search(const ParticleStore& p) {
   partner_.clear();
   const int threads = std::max(1, omp_get_max_threads());
   thread_partner_.resize(threads);
-  // Blocks of rows of about equal work, estimated by the pairs each particle had in the list
-  // before this build (the stream is very uneven: a dense chute, a sparse jet).
-  split_by_cost(n, threads, [&](std::size_t i) {
+  thread_segments_.resize(threads);
+  // Chunks of rows of about equal work, estimated by the pairs each particle had in the list
+  // before this build (the stream is very uneven: a dense chute, a sparse jet), claimed by
+  // the threads as they go (ChunkQueue: a slower core takes fewer). A row's partners do not
+  // depend on who searched it, and the chunks are put together in row order, so the list
+  // depends on neither the schedule nor the thread count.
+  constexpr std::size_t kChunksPerThread = 8, kMinRowsPerChunk = 256;
+  const auto team = static_cast<std::size_t>(threads);
+  const std::size_t chunks =
+      threads == 1 ? 1 : std::max(team, std::min(kChunksPerThread * team, n / kMinRowsPerChunk));
+  split_by_cost(n, static_cast<int>(chunks), [&](std::size_t i) {
     const Index r = previous_row_[i];
     constexpr double kRowCost = 2.0, kNewRowCost = 6.0;
     return r == kNoRow || r + 1 >= old_offsets_.size()
                ? kNewRowCost
                : kRowCost + double(old_offsets_[r + 1] - old_offsets_[r]);
   }, search_split_);
+  search_queue_.reset(threads, chunks);
   std::uint64_t checks = 0;
   bool overflow = false;  // more pairs than the 32-bit CSR offsets can count
 #pragma omp parallel num_threads(threads) reduction(+ : checks)
   {
-    // Each thread owns one contiguous block of rows; blocks are concatenated in row order,
-    // so the list does not depend on the thread count.
+    // Thread 0 climbs from row 0 (ChunkQueue), so its rows are the list's prefix and go
+    // straight into it; the others fill a buffer, a segment per claim, copied into place.
     const auto t = static_cast<std::size_t>(omp_get_thread_num());
     const bool all = omp_get_num_threads() != threads;  // a team smaller than asked for
-    const std::size_t begin = all ? (t == 0 ? 0 : n) : search_split_[t];
-    const std::size_t end = all ? n : search_split_[t + 1];
     std::vector<Index>& out = t == 0 ? partner_ : thread_partner_[t];
+    std::vector<std::pair<std::size_t, std::size_t>>& segments = thread_segments_[t];
     out.clear();
+    segments.clear();
     std::size_t m = 0;  // entries of `out` in use: the vector serves as a buffer grown ahead
     // Raw pointers: the writes into `out` would otherwise make the compiler reload the
     // arrays' data pointers for every candidate.
@@ -222,36 +231,46 @@ void NeighborList::search(const ParticleStore& p) {
     const ParticleId* ids = p.id.data();
     const Index* sorted = cells_.order().data();
     const bool in_store_order = cells_.order_is_identity();
-    for (std::size_t i = begin; i < end; ++i) {
-      const Vec3 xi = X[i];
-      const double ri = R[i], rho_i = Rho[i];
-      const ParticleId idi = ids[i];
-      // Partners are no larger than i, so none lies beyond rho_i + r_i + the widest skin / 2.
-      const double reach = (rho_i + ri + half_widest) * (1.0 + kReachPad);
-      const std::size_t before = m;
-      cells_.for_each_cell_near(xi, reach, [&](Index k0, Index k1) {
-        checks += k1 - k0;
-        constexpr std::size_t kVectorSlack = 8;  // take_partners stores eight at a time
-        if (out.size() < m + (k1 - k0) + kVectorSlack) {
-          const std::size_t need =
-              std::max(out.size() + out.size() / 8, m + (k1 - k0) + kVectorSlack);
-          resize_by_little(out, need);
-        }
-        Index* o = out.data();
-        if (in_store_order) {  // the cells' runs are runs of the store: vector loads
-          m = take_partners(X->data(), R, Rho, ids, k0, k1, xi, ri, rho_i, idi, o, m);
-          return;
-        }
-        // Without branches (whether a candidate is taken is unpredictable): every candidate
-        // is written, and the count advances over the taken ones only.
-        for (Index k = k0; k < k1; ++k) {
-          const Index j = sorted[k];
-          const double rj = R[j];
-          o[m] = j;
-          m += owns(ri, idi, rj, ids[j]) & within_reach(xi, X[j], rho_i, Rho[j]);
-        }
-      });
-      offsets_[i + 1] = static_cast<Index>(m - before);
+    const auto search_rows = [&](std::size_t begin, std::size_t end) {
+      segments.push_back({begin, m});
+      for (std::size_t i = begin; i < end; ++i) {
+        const Vec3 xi = X[i];
+        const double ri = R[i], rho_i = Rho[i];
+        const ParticleId idi = ids[i];
+        // Partners are no larger than i, so none lies beyond rho_i + r_i + the widest skin / 2.
+        const double reach = (rho_i + ri + half_widest) * (1.0 + kReachPad);
+        const std::size_t before = m;
+        cells_.for_each_cell_near(xi, reach, [&](Index k0, Index k1) {
+          checks += k1 - k0;
+          constexpr std::size_t kVectorSlack = 8;  // take_partners stores eight at a time
+          if (out.size() < m + (k1 - k0) + kVectorSlack) {
+            const std::size_t need =
+                std::max(out.size() + out.size() / 8, m + (k1 - k0) + kVectorSlack);
+            resize_by_little(out, need);
+          }
+          Index* o = out.data();
+          if (in_store_order) {  // the cells' runs are runs of the store: vector loads
+            m = take_partners(X->data(), R, Rho, ids, k0, k1, xi, ri, rho_i, idi, o, m);
+            return;
+          }
+          // Without branches (whether a candidate is taken is unpredictable): every candidate
+          // is written, and the count advances over the taken ones only.
+          for (Index k = k0; k < k1; ++k) {
+            const Index j = sorted[k];
+            const double rj = R[j];
+            o[m] = j;
+            m += owns(ri, idi, rj, ids[j]) & within_reach(xi, X[j], rho_i, Rho[j]);
+          }
+        });
+        offsets_[i + 1] = static_cast<Index>(m - before);
+      }
+    };
+    if (all) {
+      if (t == 0) search_rows(0, n);
+    } else {
+      std::size_t lo = 0, hi = 0;
+      while (search_queue_.claim(static_cast<int>(t), lo, hi))
+        search_rows(search_split_[lo], search_split_[hi]);
     }
     out.resize(m);
 #pragma omp barrier
@@ -262,12 +281,17 @@ void NeighborList::search(const ParticleStore& p) {
       overflow = total > std::numeric_limits<Index>::max();
       if (!overflow) {
         std::partial_sum(offsets_.begin(), offsets_.end(), offsets_.begin());
-        partner_.resize(offsets_[n]);  // keeps thread 0's block, which is the prefix
+        partner_.resize(offsets_[n]);  // keeps thread 0's rows, which are the prefix
         trim_slack(partner_);
       }
     }
-    if (t != 0 && !overflow)
-      std::copy(out.begin(), out.end(), partner_.begin() + offsets_[begin]);
+    // Each segment: the rows from its first one to the next segment's (in the buffer's order).
+    for (std::size_t k = 0; t != 0 && !overflow && k < segments.size(); ++k) {
+      const std::size_t from = segments[k].second;
+      const std::size_t to = k + 1 < segments.size() ? segments[k + 1].second : m;
+      std::copy(out.begin() + from, out.begin() + to,
+                partner_.begin() + offsets_[segments[k].first]);
+    }
   }
   last_build_checks_ = checks;
   if (overflow)

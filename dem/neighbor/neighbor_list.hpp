@@ -35,6 +35,7 @@
 #include <vector>
 
 #include "dem/core/types.hpp"
+#include "dem/core/work_split.hpp"
 #include "dem/neighbor/cell_index.hpp"
 #include "dem/particles/particle_skin.hpp"
 #include "dem/particles/particle_store.hpp"
@@ -209,7 +210,10 @@ class NeighborList {
   std::vector<Index> kept_offsets_, kept_partner_, kept_slot_;
   // Per-thread partner buffers of the search (thread 0 writes straight into partner_).
   std::vector<std::vector<Index>> thread_partner_;
-  std::vector<std::size_t> search_split_;  // the search's blocks of rows (split_by_cost)
+  std::vector<std::size_t> search_split_;  // the search's chunks of rows (split_by_cost)
+  // Per thread, its claims' first rows and where each begins in its buffer.
+  std::vector<std::vector<std::pair<std::size_t, std::size_t>>> thread_segments_;
+  ChunkQueue search_queue_;
 
   void map_previous_rows(const ParticleStore& p, const std::vector<Index>& old_index,
                          std::size_t old_rows, bool layout_known);

@@ -26,39 +26,6 @@ std::size_t ForceScratch::bytes() const {
          owner.capacity() * sizeof(Index);
 }
 
-void ChunkQueue::reset(int threads, std::size_t chunks) {
-  const auto team = static_cast<std::size_t>(threads);
-  const std::size_t pairs = (team + 1) / 2;
-  if (size_ < pairs) {
-    ranges_ = std::make_unique<Range[]>(pairs);
-    size_ = pairs;
-  }
-  threads_ = threads;
-  for (std::size_t q = 0; q < pairs; ++q) {
-    const std::uint64_t lo = chunks * std::min(2 * q, team) / team;
-    const std::uint64_t hi = chunks * std::min(2 * q + 2, team) / team;
-    ranges_[q].lo_hi.store((lo << 32) | hi, std::memory_order_relaxed);
-  }
-}
-
-bool ChunkQueue::claim(int t, std::size_t& lo, std::size_t& hi) {
-  std::atomic<std::uint64_t>& range = ranges_[static_cast<std::size_t>(t / 2)].lo_hi;
-  const bool alone = t + 1 == threads_ && t % 2 == 0;
-  const bool from_top = t % 2 == 1;
-  std::uint64_t r = range.load(std::memory_order_relaxed);
-  for (;;) {
-    const std::uint64_t a = r >> 32, z = r & 0xffffffffu;
-    if (a >= z) return false;
-    const std::uint64_t take = alone ? z - a : (z - a + 2) / 3;
-    const std::uint64_t next = from_top ? (a << 32) | (z - take) : ((a + take) << 32) | z;
-    if (range.compare_exchange_weak(r, next, std::memory_order_relaxed)) {
-      lo = from_top ? z - take : a;
-      hi = from_top ? z : a + take;
-      return true;
-    }
-  }
-}
-
 namespace {
 
 constexpr int kMaxWallTouches = 16;

@@ -1,13 +1,11 @@
 #pragma once
 // The contact force loops, instantiated once per combination of sub-models.
 #include <algorithm>
-#include <atomic>
 #include <cstddef>
-#include <cstdint>
-#include <memory>
 #include <vector>
 
 #include "dem/contact/contact_models.hpp"
+#include "dem/core/work_split.hpp"
 #include "dem/neighbor/neighbor_list.hpp"
 #include "dem/particles/particle_store.hpp"
 #include "dem/simulation/integrator.hpp"
@@ -51,28 +49,6 @@ struct Spill {
   Vec3 force, torque;
   double rolling;  // Σ 3/8 α b |F_n| of eq. (6)
   Index j;         // the particle
-};
-
-/// Chunks handed out to the threads at run time. Threads go in pairs over a contiguous range
-/// of chunks, the first of a pair from its low end up and the second from its high end down,
-/// each claiming a third of what is left at a time (so few claims, few cache lines crossing
-/// between the cores), until they meet; a thread without a partner runs its range alone.
-/// Each thread's chunks stay about where they were the step before, and with them its cache.
-class ChunkQueue {
- public:
-  /// Chunks [0, chunks) for `threads` threads: pair q (threads 2q, 2q + 1) gets the chunks of
-  /// its two threads' equal shares, chunks × 2q / threads up to chunks × (2q + 2) / threads.
-  void reset(int threads, std::size_t chunks);
-  /// The next chunks [lo, hi) for thread t; false when its pair's range is used up.
-  bool claim(int t, std::size_t& lo, std::size_t& hi);
-
- private:
-  struct alignas(64) Range {
-    std::atomic<std::uint64_t> lo_hi{0};  // lo in the high 32 bits, hi in the low 32
-  };
-  std::unique_ptr<Range[]> ranges_;
-  std::size_t size_ = 0;
-  int threads_ = 0;
 };
 
 struct ForceScratch {
