@@ -71,10 +71,10 @@ def performance_at(rows, t):
                      f"{rows[-1]['time_s']} s)")
 
 
-def burden(folder, threads, repeats, fill, end):
+def burden(folder, threads, repeats, fill, end, variant=""):
     cpu, wall, rss, atoms = [], [], [], []
     for r in range(1, repeats + 1):
-        run = folder / f"burden_{threads}t_{r}"
+        run = folder / f"burden_{threads}t{variant}_{r}"
         with open(run / "postProcessing" / "burden" / "performance" / "0" / "performance.csv") as f:
             rows = [{k: float(v) for k, v in row.items()} for row in csv.DictReader(f)]
         ps0, w0, c0 = performance_at(rows, fill)
@@ -97,17 +97,28 @@ def main():
         repeats = int(repeats)
         lig = liggghts(folder, repeats)
         b = {t: burden(folder, t, repeats, float(fill), float(end)) for t in (1, 2)}
+        # The one-thread run on the second vCPU (absent on a one-CPU machine): the 2-thread
+        # efficiency is the 2-thread rate over the two one-thread rates together.
+        on_cpu1 = (folder / f"burden_1t_cpu1_1").is_dir()
+        b1 = burden(folder, 1, repeats, float(fill), float(end), "_cpu1") if on_cpu1 else b[1]
         print(f"{name}: window {fill} ... {end} s, {repeats} repeat(s); particles at the end: "
               f"LIGGGHTS {lig['n']:.0f}, burden {b[1]['n']:.0f} (1 thread), {b[2]['n']:.0f} (2)")
         print(f"  {'':26s}{'Mpart-steps/CPU-s':>19s}{'per wall-s':>12s}{'peak RSS MB':>13s}")
-        rows = [("LIGGGHTS 3.8, 1 process", lig)] + [(f"burden, {t} thread(s)", b[t]) for t in (1, 2)]
+        rows = [("LIGGGHTS 3.8, 1 process", lig), ("burden, 1 thread", b[1])]
+        if on_cpu1:
+            rows[0] = ("LIGGGHTS 3.8, 1 proc, cpu 0", lig)
+            rows[1] = ("burden, 1 thread, cpu 0", b[1])
+            rows.append(("burden, 1 thread, cpu 1", b1))
+        rows.append(("burden, 2 threads", b[2]))
         for label, d in rows:
             print(f"  {label:26s}{d['cpu'] / 1e6:19.3f}{d['wall'] / 1e6:12.3f}{d['rss'] / 1e6:13.1f}")
-        print(f"  burden 2-thread efficiency (wall clock): {b[2]['wall'] / (2 * b[1]['wall']):.2f}")
+        print(f"  burden 2-thread efficiency (wall clock, against the one-thread runs on both "
+              f"vCPUs): {b[2]['wall'] / (b[1]['wall'] + b1['wall']):.2f}")
         # A repeat's three runs follow each other (bench/cases_vs_liggghts.sh): their ratios
         # show how much of the spread is the host's.
         each = [f"{c / l:.2f}" for c, l in zip(b[1]["each_cpu"], lig["each_cpu"])]
-        eff = [f"{w2 / (2 * w1):.2f}" for w1, w2 in zip(b[1]["each_wall"], b[2]["each_wall"])]
+        eff = [f"{w2 / (w1 + w1b):.2f}"
+               for w1, w1b, w2 in zip(b[1]["each_wall"], b1["each_wall"], b[2]["each_wall"])]
         print(f"  per repeat: ratio {', '.join(each)}; 2-thread efficiency {', '.join(eff)}")
         ratio = b[1]["cpu"] / lig["cpu"]
         ratios.append(ratio)

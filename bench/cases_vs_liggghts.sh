@@ -14,6 +14,9 @@
 #  - burden: one run to END; the window is read from the run's own performance record
 #    (postProcessing/burden/performance/0/performance.csv: simulated time, particle-steps,
 #    wall and CPU seconds every 2 s of wall time), interpolated at FILL and END.
+# LIGGGHTS and burden's first one-thread run are pinned to cpu 0, burden's second one-thread
+# run to cpu 1 (taskset), the 2-thread run is not: the 2-thread efficiency is its rate over the
+# two one-thread rates together, R is burden's cpu-0 rate over LIGGGHTS'.
 # Peak RSS from /usr/bin/time -v of the run to END. REPEATS runs each, medians; the summary is
 # bench/cases_report.py's: `case NAME: burden X, liggghts Y, ratio R` (Mpart-steps per CPU-s,
 # one core each) and last `throughput ratio burden/liggghts per core: R`, R the smallest.
@@ -43,6 +46,9 @@ declare -A END=([trough]=$trough_end [rig]=$rig_end)
 [[ -x "$BURDEN" ]] || { echo "no burden binary at $BURDEN (build first, or set BURDEN)" >&2; exit 2; }
 [[ -n "$LIGGGHTS" ]] || { echo "LIGGGHTS not found (Debian package liggghts)" >&2; exit 2; }
 scaled() { python3 -c "print(f'{$1 * $TIME_SCALE:.9g}')"; }
+# LIGGGHTS and burden's first one-thread run on cpu 0, where there are two CPUs and taskset.
+PIN0=""
+if [[ $(nproc) -ge 2 ]] && command -v taskset > /dev/null; then PIN0="taskset -c 0"; fi
 
 echo "machine: $(lscpu | sed -n 's/^Model name: *//p'), $(nproc) cores; load $(cut -d' ' -f1-3 /proc/loadavg)"
 for name in $CASES; do
@@ -72,13 +78,22 @@ for name in $CASES; do
     cp "$ROOT/bench/cpustamp.sh" "$run/"
     echo "  LIGGGHTS run $r: $fill_steps + $window_steps timed steps ..."
     # exec keeps the PID, so the deck's cpustamp calls read this very process's CPU time.
-    (cd "$run" && /usr/bin/time -v -o liggghts.time bash -c \
+    (cd "$run" && $PIN0 /usr/bin/time -v -o liggghts.time bash -c \
       'exec "$0" -var lpid $$ -var stamps 1 -var fill_steps "$1" -var windows 1 -var window_steps "$2" -in in.burden -echo none -log log.liggghts' \
       "$LIGGGHTS" "$fill_steps" "$window_steps" > screen.liggghts 2>&1)
-    for t in 1 2; do
-      out=$dir/burden_${t}t_$r
-      echo "  burden, $t thread(s), run $r to $end s ..."
-      OMP_NUM_THREADS=$t /usr/bin/time -v -o "$out.time" "$BURDEN" run "$case_dir" --out "$out" \
+    # burden at one thread on each vCPU in turn (burden_1t_R on cpu 0, the one LIGGGHTS ran
+    # on, burden_1t_cpu1_R on cpu 1), then at two threads, unpinned: a shared host's vCPUs
+    # need not be equal (docs/performance.md, "Threads of unequal speed"), so the 2-thread
+    # efficiency is taken against the two one-thread runs together.
+    for spec in 1t:0 1t_cpu1:1 2t:; do
+      name=${spec%%:*} cpu=${spec#*:}
+      t=${name%%t*}
+      out=$dir/burden_${name}_$r
+      pin=""
+      [[ -n "$cpu" && -n "$PIN0" ]] && pin="taskset -c $cpu"
+      [[ "$name" == 1t_cpu1 && -z "$PIN0" ]] && continue  # one CPU, or no taskset
+      echo "  burden, $t thread(s)${pin:+ on cpu $cpu}, run $r to $end s ..."
+      OMP_NUM_THREADS=$t $pin /usr/bin/time -v -o "$out.time" "$BURDEN" run "$case_dir" --out "$out" \
         --force --set "simulation.end_time_s=$end" --set "simulation.threads=$t" \
         --set simulation.write_interval_s=0 > "$out.log" 2>&1
     done
