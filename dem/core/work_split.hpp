@@ -31,14 +31,15 @@ void split_by_cost(std::size_t n, int parts, Cost&& cost, std::vector<std::size_
 /// Chunks handed out to the threads at run time. Threads go in pairs over a contiguous range
 /// of chunks, the first of a pair from its low end up and the second from its high end down,
 /// each claiming a third of what is left at a time (so few claims, few cache lines crossing
-/// between the cores), until they meet; a thread without a partner runs its range alone.
+/// between the cores), until they meet; a thread without a partner runs its range alone. A
+/// thread whose pair's range is used up helps the other pairs from their low ends.
 /// Each thread's chunks stay about where they were the step before, and with them its cache.
 class ChunkQueue {
  public:
   /// Chunks [0, chunks) for `threads` threads: pair q (threads 2q, 2q + 1) gets the chunks of
   /// its two threads' equal shares, chunks × 2q / threads up to chunks × (2q + 2) / threads.
   void reset(int threads, std::size_t chunks);
-  /// The next chunks [lo, hi) for thread t; false when its pair's range is used up.
+  /// The next chunks [lo, hi) for thread t; false when every range is used up.
   bool claim(int t, std::size_t& lo, std::size_t& hi);
 
  private:
@@ -66,21 +67,28 @@ inline void ChunkQueue::reset(int threads, std::size_t chunks) {
 }
 
 inline bool ChunkQueue::claim(int t, std::size_t& lo, std::size_t& hi) {
-  std::atomic<std::uint64_t>& range = ranges_[static_cast<std::size_t>(t / 2)].lo_hi;
-  const bool alone = t + 1 == threads_ && t % 2 == 0;
-  const bool from_top = t % 2 == 1;
-  std::uint64_t r = range.load(std::memory_order_relaxed);
-  for (;;) {
-    const std::uint64_t a = r >> 32, z = r & 0xffffffffu;
-    if (a >= z) return false;
-    const std::uint64_t take = alone ? z - a : (z - a + 2) / 3;
-    const std::uint64_t next = from_top ? (a << 32) | (z - take) : ((a + take) << 32) | z;
-    if (range.compare_exchange_weak(r, next, std::memory_order_relaxed)) {
-      lo = from_top ? z - take : a;
-      hi = from_top ? z : a + take;
-      return true;
+  const std::size_t pairs = static_cast<std::size_t>(threads_ + 1) / 2;
+  const auto own = static_cast<std::size_t>(t / 2);
+  for (std::size_t k = 0; k < pairs; ++k) {
+    // Its own pair's range first; then the others' from their low ends (so that a team
+    // smaller than the one the queue was reset for still runs every chunk).
+    std::atomic<std::uint64_t>& range = ranges_[(own + k) % pairs].lo_hi;
+    const bool alone = k == 0 && t + 1 == threads_ && t % 2 == 0;
+    const bool from_top = k == 0 && t % 2 == 1;
+    std::uint64_t r = range.load(std::memory_order_relaxed);
+    for (;;) {
+      const std::uint64_t a = r >> 32, z = r & 0xffffffffu;
+      if (a >= z) break;
+      const std::uint64_t take = alone ? z - a : (z - a + 2) / 3;
+      const std::uint64_t next = from_top ? (a << 32) | (z - take) : ((a + take) << 32) | z;
+      if (range.compare_exchange_weak(r, next, std::memory_order_relaxed)) {
+        lo = from_top ? z - take : a;
+        hi = from_top ? z : a + take;
+        return true;
+      }
     }
   }
+  return false;
 }
 
 }  // namespace burden::dem

@@ -359,6 +359,7 @@ void force_loop(ForceLoopInput& in, ForceScratch& s) {
   const int threads = n < kMinParticlesForThreads ? 1 : omp_get_max_threads();
   s.batch.resize(threads);
   s.unsorted.resize(threads);
+  s.kicked.resize(threads);
   const auto& off = in.neighbors.offsets();
   const auto& partner = in.neighbors.partner();
   const NeighborList::ContactHistory history = in.neighbors.contact_history();
@@ -449,7 +450,10 @@ void force_loop(ForceLoopInput& in, ForceScratch& s) {
     // rows it holds in its cache): the other chunks' spills for each chunk's rows, in chunk
     // order (the sums do not depend on which thread adds them), then their half kick
     // (half_kick_range).
-    while (s.reduce_queue.claim(t, lo, hi))
+    std::vector<std::pair<std::size_t, std::size_t>>& kicked = s.kicked[t];
+    kicked.clear();
+    while (s.reduce_queue.claim(t, lo, hi)) {
+      kicked.push_back({lo, hi});
       for (std::size_t d = lo; d < hi; ++d) {
         for (std::size_t c = 0; c < chunks; ++c) {
           const std::vector<Spill>& from = s.spill[c];
@@ -463,6 +467,7 @@ void force_loop(ForceLoopInput& in, ForceScratch& s) {
         }
         if (kick) half_kick_range(p, s.chunk[d], s.chunk[d + 1], *kick, 0.0);
       }
+    }
   }
   // The contacts that began and parted, in chunk order (their slots' numbers follow the
   // chunks; the histories do not).

@@ -2,6 +2,7 @@
 // The contact force loops, instantiated once per combination of sub-models.
 #include <algorithm>
 #include <cstddef>
+#include <utility>
 #include <vector>
 
 #include "dem/contact/contact_models.hpp"
@@ -69,6 +70,10 @@ struct ForceScratch {
   std::vector<std::vector<Index>> spill_to;
   std::vector<std::vector<Spill>> unsorted;  // per thread, a chunk's spills as they come
   ChunkQueue queue, reduce_queue;  // the contacts, the spills and the second half kick
+  // Per thread, the chunks [lo, hi) it took for the spills and the second half kick in the
+  // last call: the next step's first half kick gives each thread the same (Simulation), so
+  // that it streams the rows it has just written.
+  std::vector<std::vector<std::pair<std::size_t, std::size_t>>> kicked;
   // Per chunk, the contacts that began this step and the slots of those that parted
   // (NeighborList::give_slots after the loop, in chunk order).
   std::vector<std::vector<NeighborList::NewContact>> begun;

@@ -171,23 +171,21 @@ double Simulation::kick_and_drift() {
   // The largest speed per skin, not the displacement since the build: that would stream the
   // positions at the build through the cache every step (see rebuild_if_needed).
   double max_v2 = 0.0;
-  // Threaded over the force loop's chunks as they are claimed (ChunkQueue: each thread
-  // about where it was in the force loop, so over the particles it holds in its cache, and
-  // the faster core takes more), the particles appended since going with the last chunk;
-  // equal contiguous blocks before the first force loop. half_kick_range: a vector loop
-  // where it can be.
+  // Each thread the chunks it took for the second half kick in the last force loop (the
+  // threads claimed them as they went, ForceScratch::kicked), so over the particles it has
+  // just written and holds in its cache, the particles appended since going with the last
+  // chunk; equal contiguous blocks before the first force loop. half_kick_range: a vector
+  // loop where it can be.
   const int threads = n >= kMinParticlesPerThreadedLoop ? omp_get_max_threads() : 1;
-  ForceScratch& s = kernel_->scratch;
-  const bool chunked =
-      threads > 1 && s.chunk_threads == threads && s.chunk.size() > 1 && s.chunk.back() <= n;
+  const ForceScratch& s = kernel_->scratch;
+  const bool chunked = threads > 1 && s.chunk_threads == threads && s.chunk.size() > 1 &&
+                       s.chunk.back() <= n && s.kicked.size() == std::size_t(threads);
   const std::size_t chunks = chunked ? s.chunk.size() - 1 : 0;
-  if (chunked) s.queue.reset(threads, chunks);
 #pragma omp parallel num_threads(threads) reduction(max : max_v2)
   {
     const int t = omp_get_thread_num();
     if (chunked) {
-      std::size_t lo = 0, hi = 0;
-      while (s.queue.claim(t, lo, hi)) {
+      for (const auto& [lo, hi] : s.kicked[static_cast<std::size_t>(t)]) {
         const std::size_t end = hi == chunks ? n : s.chunk[hi];
         max_v2 = std::max(max_v2, half_kick_range(p, s.chunk[lo], end, kick, dt));
       }

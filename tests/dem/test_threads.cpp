@@ -104,38 +104,43 @@ TEST(Threads, ResultsDoNotDependOnWhichThreadRanAChunk) {
 }
 
 // Every chunk is handed out exactly once per reset, whatever the thread count, while the
-// threads claim at the same time; the first thread of a pair climbs from its range's low end,
-// the second comes down from its high end.
+// threads claim at the same time, and also when fewer threads run than the queue was reset
+// for; within its own pair's range the first thread of a pair climbs from the low end, the
+// second comes down from the high end.
 TEST(Threads, ChunkQueueHandsOutEveryChunkOnce) {
   for (int threads = 1; threads <= 5; ++threads)
-    for (std::size_t chunks : {std::size_t(1), std::size_t(5), std::size_t(16), std::size_t(97)}) {
-      if (chunks < static_cast<std::size_t>(threads)) continue;
-      ChunkQueue q;
-      for (int round = 0; round < 20; ++round) {
-        q.reset(threads, chunks);
-        std::vector<std::atomic<int>> taken(chunks);
-        std::vector<std::vector<std::size_t>> order(threads);
-#pragma omp parallel num_threads(threads)
-        {
-          const int t = omp_get_thread_num();
-          std::size_t lo = 0, hi = 0;
-          while (q.claim(t, lo, hi)) {
-            if (lo >= hi) ++taken[0];  // an empty claim: counted as a double hand-out
-            for (std::size_t c = lo; c < hi; ++c) ++taken[c];
-            order[t].push_back(t % 2 == 0 ? lo : hi - 1);
+    for (int team = 1; team <= threads; ++team)
+      for (std::size_t chunks : {std::size_t(1), std::size_t(5), std::size_t(16), std::size_t(97)}) {
+        if (chunks < static_cast<std::size_t>(threads)) continue;
+        ChunkQueue q;
+        for (int round = 0; round < 10; ++round) {
+          q.reset(threads, chunks);
+          std::vector<std::atomic<int>> taken(chunks);
+          std::vector<std::vector<std::size_t>> order(team);
+#pragma omp parallel num_threads(team)
+          {
+            const int t = omp_get_thread_num();
+            const std::size_t pair_lo = chunks * std::min(2 * (t / 2), threads) / threads;
+            const std::size_t pair_hi = chunks * std::min(2 * (t / 2) + 2, threads) / threads;
+            std::size_t lo = 0, hi = 0;
+            while (q.claim(t, lo, hi)) {
+              if (lo >= hi) ++taken[0];  // an empty claim: counted as a double hand-out
+              for (std::size_t c = lo; c < hi; ++c) ++taken[c];
+              if (lo >= pair_lo && hi <= pair_hi) order[t].push_back(t % 2 == 0 ? lo : hi - 1);
+            }
           }
+          for (std::size_t c = 0; c < chunks; ++c)
+            ASSERT_EQ(taken[c].load(), 1)
+                << threads << " threads (team " << team << "), " << chunks << " chunks, chunk " << c;
+          for (int t = 0; t < team; ++t)
+            for (std::size_t k = 1; k < order[t].size(); ++k) {
+              if (t % 2 == 0)
+                EXPECT_GT(order[t][k], order[t][k - 1]);
+              else
+                EXPECT_LT(order[t][k], order[t][k - 1]);
+            }
         }
-        for (std::size_t c = 0; c < chunks; ++c)
-          ASSERT_EQ(taken[c].load(), 1) << threads << " threads, " << chunks << " chunks, chunk " << c;
-        for (int t = 0; t < threads; ++t)
-          for (std::size_t k = 1; k < order[t].size(); ++k) {
-            if (t % 2 == 0)
-              EXPECT_GT(order[t][k], order[t][k - 1]);
-            else
-              EXPECT_LT(order[t][k], order[t][k - 1]);
-          }
       }
-    }
   omp_set_num_threads(1);
 }
 
