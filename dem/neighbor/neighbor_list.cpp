@@ -214,15 +214,19 @@ void NeighborList::search(const ParticleStore& p) {
   bool overflow = false;  // more pairs than the 32-bit CSR offsets can count
 #pragma omp parallel num_threads(threads) reduction(+ : checks)
   {
-    // Thread 0 climbs from row 0 (ChunkQueue), so its rows are the list's prefix and go
-    // straight into it; the others fill a buffer, a segment per claim, copied into place.
+    // Thread 0 climbs from row 0 (ChunkQueue), so its first rows are the list's prefix and go
+    // straight into it; any other claim (the other threads', and thread 0's once it helps
+    // another pair) fills the thread's buffer, a segment per claim, copied into place.
     const auto t = static_cast<std::size_t>(omp_get_thread_num());
     const bool all = omp_get_num_threads() != threads;  // a team smaller than asked for
-    std::vector<Index>& out = t == 0 ? partner_ : thread_partner_[t];
+    std::vector<Index>* out = t == 0 ? &partner_ : &thread_partner_[t];
     std::vector<std::pair<std::size_t, std::size_t>>& segments = thread_segments_[t];
-    out.clear();
+    out->clear();
+    thread_partner_[t].clear();
     segments.clear();
-    std::size_t m = 0;  // entries of `out` in use: the vector serves as a buffer grown ahead
+    std::size_t m = 0;  // entries of `*out` in use: the vector serves as a buffer grown ahead
+    std::size_t prefix_rows = t == 0 ? 0 : n + 1;  // rows of the prefix so far (thread 0)
+    std::size_t prefix_m = 0;                        // and its entries
     // Raw pointers: the writes into `out` would otherwise make the compiler reload the
     // arrays' data pointers for every candidate.
     const Vec3* X = p.x.data();
@@ -232,7 +236,17 @@ void NeighborList::search(const ParticleStore& p) {
     const Index* sorted = cells_.order().data();
     const bool in_store_order = cells_.order_is_identity();
     const auto search_rows = [&](std::size_t begin, std::size_t end) {
-      segments.push_back({begin, m});
+      if (begin == prefix_rows) {
+        prefix_rows = end;  // goes on with the prefix, in place
+      } else {
+        if (out == &partner_) {  // thread 0 leaves the prefix: its buffer from here on
+          prefix_m = m;
+          prefix_rows = n + 1;
+          out = &thread_partner_[t];
+          m = 0;
+        }
+        segments.push_back({begin, m});
+      }
       for (std::size_t i = begin; i < end; ++i) {
         const Vec3 xi = X[i];
         const double ri = R[i], rho_i = Rho[i];
@@ -243,12 +257,12 @@ void NeighborList::search(const ParticleStore& p) {
         cells_.for_each_cell_near(xi, reach, [&](Index k0, Index k1) {
           checks += k1 - k0;
           constexpr std::size_t kVectorSlack = 8;  // take_partners stores eight at a time
-          if (out.size() < m + (k1 - k0) + kVectorSlack) {
+          if (out->size() < m + (k1 - k0) + kVectorSlack) {
             const std::size_t need =
-                std::max(out.size() + out.size() / 8, m + (k1 - k0) + kVectorSlack);
-            resize_by_little(out, need);
+                std::max(out->size() + out->size() / 8, m + (k1 - k0) + kVectorSlack);
+            resize_by_little(*out, need);
           }
-          Index* o = out.data();
+          Index* o = out->data();
           if (in_store_order) {  // the cells' runs are runs of the store: vector loads
             m = take_partners(X->data(), R, Rho, ids, k0, k1, xi, ri, rho_i, idi, o, m);
             return;
@@ -272,7 +286,8 @@ void NeighborList::search(const ParticleStore& p) {
       while (search_queue_.claim(static_cast<int>(t), lo, hi))
         search_rows(search_split_[lo], search_split_[hi]);
     }
-    out.resize(m);
+    out->resize(m);
+    if (out != &partner_ && t == 0) partner_.resize(prefix_m);
 #pragma omp barrier
 #pragma omp single
     {
@@ -286,10 +301,11 @@ void NeighborList::search(const ParticleStore& p) {
       }
     }
     // Each segment: the rows from its first one to the next segment's (in the buffer's order).
-    for (std::size_t k = 0; t != 0 && !overflow && k < segments.size(); ++k) {
+    const std::vector<Index>& buffer = thread_partner_[t];
+    for (std::size_t k = 0; !overflow && k < segments.size(); ++k) {
       const std::size_t from = segments[k].second;
-      const std::size_t to = k + 1 < segments.size() ? segments[k + 1].second : m;
-      std::copy(out.begin() + from, out.begin() + to,
+      const std::size_t to = k + 1 < segments.size() ? segments[k + 1].second : buffer.size();
+      std::copy(buffer.begin() + from, buffer.begin() + to,
                 partner_.begin() + offsets_[segments[k].first]);
     }
   }

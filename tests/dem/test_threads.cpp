@@ -117,9 +117,8 @@ TEST(Threads, ChunkQueueHandsOutEveryChunkOnce) {
           q.reset(threads, chunks);
           std::vector<std::atomic<int>> taken(chunks);
           std::vector<std::vector<std::size_t>> order(team);
-#pragma omp parallel num_threads(team)
-          {
-            const int t = omp_get_thread_num();
+          // Plain threads, not an OpenMP team: the queue does not need one.
+          const auto claimer = [&](int t) {
             const std::size_t pair_lo = chunks * std::min(2 * (t / 2), threads) / threads;
             const std::size_t pair_hi = chunks * std::min(2 * (t / 2) + 2, threads) / threads;
             std::size_t lo = 0, hi = 0;
@@ -128,7 +127,10 @@ TEST(Threads, ChunkQueueHandsOutEveryChunkOnce) {
               for (std::size_t c = lo; c < hi; ++c) ++taken[c];
               if (lo >= pair_lo && hi <= pair_hi) order[t].push_back(t % 2 == 0 ? lo : hi - 1);
             }
-          }
+          };
+          std::vector<std::thread> pool;
+          for (int t = 0; t < team; ++t) pool.emplace_back(claimer, t);
+          for (auto& th : pool) th.join();
           for (std::size_t c = 0; c < chunks; ++c)
             ASSERT_EQ(taken[c].load(), 1)
                 << threads << " threads (team " << team << "), " << chunks << " chunks, chunk " << c;
@@ -141,7 +143,6 @@ TEST(Threads, ChunkQueueHandsOutEveryChunkOnce) {
             }
         }
       }
-  omp_set_num_threads(1);
 }
 
 }  // namespace
