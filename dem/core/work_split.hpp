@@ -28,6 +28,15 @@ void split_by_cost(std::size_t n, int parts, Cost&& cost, std::vector<std::size_
   }
 }
 
+/// How many chunks to cut `rows` rows into for `threads` threads claiming them (ChunkQueue):
+/// one for one thread; else eight per thread, so that the last claims are small beside a
+/// thread's share, but no fewer than `min_rows` rows a chunk (and at least one per thread).
+inline std::size_t chunk_count(int threads, std::size_t rows, std::size_t min_rows) {
+  constexpr std::size_t kChunksPerThread = 8;
+  const auto team = static_cast<std::size_t>(threads);
+  return threads <= 1 ? 1 : std::max(team, std::min(kChunksPerThread * team, rows / min_rows));
+}
+
 /// Chunks handed out to the threads at run time. Threads go in pairs over a contiguous range
 /// of chunks, the first of a pair from its low end up and the second from its high end down,
 /// each claiming a third of what is left at a time (so few claims, few cache lines crossing

@@ -198,10 +198,8 @@ void NeighborList::search(const ParticleStore& p) {
   // the threads as they go (ChunkQueue: a slower core takes fewer). A row's partners do not
   // depend on who searched it, and the chunks are put together in row order, so the list
   // depends on neither the schedule nor the thread count.
-  constexpr std::size_t kChunksPerThread = 8, kMinRowsPerChunk = 256;
-  const auto team = static_cast<std::size_t>(threads);
-  const std::size_t chunks =
-      threads == 1 ? 1 : std::max(team, std::min(kChunksPerThread * team, n / kMinRowsPerChunk));
+  constexpr std::size_t kMinRowsPerChunk = 256;
+  const std::size_t chunks = chunk_count(threads, n, kMinRowsPerChunk);
   split_by_cost(n, static_cast<int>(chunks), [&](std::size_t i) {
     const Index r = previous_row_[i];
     constexpr double kRowCost = 2.0, kNewRowCost = 6.0;
@@ -216,13 +214,12 @@ void NeighborList::search(const ParticleStore& p) {
   {
     // Thread 0 climbs from row 0 (ChunkQueue), so its first rows are the list's prefix and go
     // straight into it; any other claim (the other threads', and thread 0's once it helps
-    // another pair) fills the thread's buffer, a segment per claim, copied into place.
+    // another pair) fills the thread's buffer, a segment per claim, copied into place. A team
+    // smaller than asked for still runs every chunk (ChunkQueue::claim).
     const auto t = static_cast<std::size_t>(omp_get_thread_num());
-    const bool all = omp_get_num_threads() != threads;  // a team smaller than asked for
     std::vector<Index>* out = t == 0 ? &partner_ : &thread_partner_[t];
     std::vector<std::pair<std::size_t, std::size_t>>& segments = thread_segments_[t];
-    out->clear();
-    thread_partner_[t].clear();
+    thread_partner_[t].clear();  // partner_ was cleared above
     segments.clear();
     std::size_t m = 0;  // entries of `*out` in use: the vector serves as a buffer grown ahead
     std::size_t prefix_rows = t == 0 ? 0 : n + 1;  // rows of the prefix so far (thread 0)
@@ -279,13 +276,9 @@ void NeighborList::search(const ParticleStore& p) {
         offsets_[i + 1] = static_cast<Index>(m - before);
       }
     };
-    if (all) {
-      if (t == 0) search_rows(0, n);
-    } else {
-      std::size_t lo = 0, hi = 0;
-      while (search_queue_.claim(static_cast<int>(t), lo, hi))
-        search_rows(search_split_[lo], search_split_[hi]);
-    }
+    std::size_t lo = 0, hi = 0;
+    while (search_queue_.claim(static_cast<int>(t), lo, hi))
+      search_rows(search_split_[lo], search_split_[hi]);
     out->resize(m);
     if (out != &partner_ && t == 0) partner_.resize(prefix_m);
 #pragma omp barrier

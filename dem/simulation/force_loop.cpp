@@ -81,29 +81,24 @@ void list_owners(const NeighborList& list, std::size_t n, std::vector<Index>& ow
     for (Index e = off[i]; e < off[i + 1]; ++e) owner[e] = static_cast<Index>(i);
 }
 
-// Chunks per thread: enough that the last claims are small beside a thread's share (the
-// threads' speeds differ by up to 2x on this host, docs/performance.md), few enough that the
-// pairs across chunk borders (spills) stay a small part of the contacts.
-constexpr std::size_t kChunksPerThread = 8;
-// A chunk holds at least this many rows: below it most of its contacts would spill.
+// A chunk holds at least this many rows: below it most of its contacts would spill (the
+// pairs across chunk borders must stay a small part of the contacts).
 constexpr std::size_t kMinRowsPerChunk = 512;
 
 /// Cuts the rows into chunks of about equal work and gives each pair of threads its share
 /// of them (see ChunkQueue); recomputed only when the list changed.
 void balance_rows(const NeighborList& list, const WallSet& walls, const ParticleStore& p,
                   std::size_t n, int threads, ForceScratch& s) {
-  const bool same_build = s.split_builds == list.builds();
-  if (!s.chunk.empty() && s.chunk.back() == n && s.split_rows == n && same_build &&
-      s.split_appends == list.appends() && s.chunk_threads == threads)
+  const bool same_build = s.chunk_builds == list.builds();
+  if (!s.chunk.empty() && s.chunk.back() == n && s.chunk_rows == n && same_build &&
+      s.chunk_appends == list.appends() && s.chunk_threads == threads)
     return;
-  s.split_rows = n;
-  s.split_builds = list.builds();
-  s.split_appends = list.appends();
+  s.chunk_rows = n;
+  s.chunk_builds = list.builds();
+  s.chunk_appends = list.appends();
   s.chunk_threads = threads;
   list_owners(list, n, s.owner);
-  const auto team = static_cast<std::size_t>(threads);
-  const std::size_t chunks =
-      threads == 1 ? 1 : std::max(team, std::min(kChunksPerThread * team, n / kMinRowsPerChunk));
+  const std::size_t chunks = chunk_count(threads, n, kMinRowsPerChunk);
   if (chunks == 1) {
     s.chunk = {0, n};
     s.row_cost.clear();

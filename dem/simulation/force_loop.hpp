@@ -54,13 +54,13 @@ struct Spill {
 
 struct ForceScratch {
   // The chunks of rows (borders chunk[c], chunk[c + 1]): contiguous blocks of equal estimated
-  // work (pairs, contacts at the list's build, wall candidates), kChunksPerThread per thread,
+  // work (pairs, contacts at the list's build, wall candidates), chunk_count of them,
   // recomputed when the lists change; a function of the run's state and the thread count.
   std::vector<std::size_t> chunk;
   std::vector<double> row_cost;  // estimated work per row
   int chunk_threads = 0;  // the thread count the chunks are for
   std::vector<ContactBatch> batch;  // one per thread
-  std::size_t split_builds = 0, split_appends = 0, split_rows = 0;
+  std::size_t chunk_builds = 0, chunk_appends = 0, chunk_rows = 0;  // what they were cut for
   // The owner row of every listed pair, taken with the chunks: the contact loop runs over the
   // pairs as one flat array (a loop per row of a few pairs paid a mispredicted exit per row).
   std::vector<Index> owner;

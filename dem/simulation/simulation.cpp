@@ -178,8 +178,8 @@ double Simulation::kick_and_drift() {
   // loop where it can be.
   const int threads = n >= kMinParticlesPerThreadedLoop ? omp_get_max_threads() : 1;
   const ForceScratch& s = kernel_->scratch;
-  const bool chunked = threads > 1 && s.chunk_threads == threads && s.chunk.size() > 1 &&
-                       s.chunk.back() <= n && s.kicked.size() == std::size_t(threads);
+  // (chunk_threads is set with the chunks and the per-thread lists, by the force loop.)
+  const bool chunked = threads > 1 && s.chunk_threads == threads && s.chunk.back() <= n;
   const std::size_t chunks = chunked ? s.chunk.size() - 1 : 0;
 #pragma omp parallel num_threads(threads) reduction(max : max_v2)
   {
