@@ -37,6 +37,98 @@ inline std::size_t chunk_count(int threads, std::size_t rows, std::size_t min_ro
   return threads <= 1 ? 1 : std::max(team, std::min(kChunksPerThread * team, rows / min_rows));
 }
 
+/// Which thread runs which chunks, when each thread should keep its rows from step to step
+/// (their data then stays in its core's cache: moving a block's rows to another core costs more
+/// than the imbalance it would cure where the cores are far apart, docs/performance.md): thread
+/// t runs the contiguous chunks [first(t), first(t + 1)). The shares start equal; every
+/// kWindow steps each thread gets chunks in proportion to its measured rate (chunks per busy
+/// second, smoothed over the windows), so that a thread on a slower or shared core takes fewer.
+/// Only which thread runs a chunk depends on timing, never the chunks' borders.
+class BlockShares {
+ public:
+  static constexpr int kWindow = 16;  // steps between adjustments
+  /// For `threads` threads over `chunks` chunks; keeps the current proportions when only the
+  /// chunk count changed.
+  void fit(int threads, std::size_t chunks);
+  /// Thread t's busy seconds in this step (each thread its own cache line).
+  void add_busy(int t, double seconds) { busy_[static_cast<std::size_t>(t)].seconds += seconds; }
+  /// Once per step, outside the parallel region: counts the step and every kWindow steps
+  /// re-shares the chunks by the rates measured.
+  void end_step();
+  std::size_t first(int t) const { return first_[static_cast<std::size_t>(t)]; }
+  int threads() const { return static_cast<int>(share_.size()); }
+
+ private:
+  struct alignas(64) Busy {
+    double seconds = 0.0;
+  };
+  void assign(const std::vector<double>& weight, std::size_t chunks);
+  std::vector<std::size_t> share_, first_;
+  std::vector<double> rate_;  // smoothed chunks per busy second, per thread
+  std::vector<Busy> busy_;
+  std::size_t chunks_ = 0;
+  int steps_ = 0;
+};
+
+inline void BlockShares::assign(const std::vector<double>& weight, std::size_t chunks) {
+  // Largest remainders of chunks × weight / Σ weight, at least one chunk each where there are
+  // enough; then the first of each thread's block.
+  const std::size_t team = weight.size();
+  double total = 0.0;
+  for (double w : weight) total += w;
+  share_.assign(team, 0);
+  std::vector<std::pair<double, std::size_t>> rest(team);
+  std::size_t given = 0;
+  const std::size_t floor = chunks >= team ? 1 : 0;
+  for (std::size_t t = 0; t < team; ++t) {
+    const double want = double(chunks) * weight[t] / total;
+    share_[t] = std::max(floor, static_cast<std::size_t>(want));
+    given += share_[t];
+    rest[t] = {want - double(share_[t]), t};
+  }
+  std::stable_sort(rest.begin(), rest.end(),
+                   [](const auto& x, const auto& y) { return x.first > y.first; });
+  for (std::size_t k = 0; given < chunks; k = (k + 1) % team, ++given) ++share_[rest[k].second];
+  for (std::size_t k = 0; given > chunks; k = (k + 1) % team)  // the floors overshot
+    if (share_[rest[team - 1 - k].second] > floor) {
+      --share_[rest[team - 1 - k].second];
+      --given;
+    }
+  first_.assign(team + 1, 0);
+  for (std::size_t t = 0; t < team; ++t) first_[t + 1] = first_[t] + share_[t];
+  chunks_ = chunks;
+}
+
+inline void BlockShares::fit(int threads, std::size_t chunks) {
+  const auto team = static_cast<std::size_t>(std::max(threads, 1));
+  if (share_.size() == team && chunks_ == chunks) return;
+  std::vector<double> weight(team, 1.0);
+  if (share_.size() == team && chunks_ > 0) {
+    for (std::size_t t = 0; t < team; ++t) weight[t] = double(share_[t]);
+  } else {
+    rate_.assign(team, 0.0);
+    busy_.assign(team, Busy{});
+    steps_ = 0;
+  }
+  assign(weight, chunks);
+}
+
+inline void BlockShares::end_step() {
+  if (++steps_ < kWindow) return;
+  steps_ = 0;
+  const std::size_t team = share_.size();
+  bool measured = team > 1;
+  for (std::size_t t = 0; t < team; ++t) measured = measured && busy_[t].seconds > 0.0;
+  if (measured) {
+    for (std::size_t t = 0; t < team; ++t) {
+      const double rate = double(share_[t]) / busy_[t].seconds;
+      rate_[t] = rate_[t] > 0.0 ? 0.5 * (rate_[t] + rate) : rate;
+    }
+    assign(rate_, chunks_);
+  }
+  for (auto& b : busy_) b.seconds = 0.0;
+}
+
 /// Chunks handed out to the threads at run time. Threads go in pairs over a contiguous range
 /// of chunks, the first of a pair from its low end up and the second from its high end down,
 /// each claiming a third of what is left at a time (so few claims, few cache lines crossing

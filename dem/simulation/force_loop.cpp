@@ -4,8 +4,11 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <cmath>
+#include <exception>
 #include <limits>
 #include <stdexcept>
+#include <thread>
 
 #include "dem/contact/contact_settings.hpp"
 #include "dem/core/capacity.hpp"
@@ -35,9 +38,12 @@ constexpr int kMaxWallTouches = 16;
 // per wall candidate: a plane, cylinder or cone test, or a closest point on a triangle with
 // its vertex loads. Fitted to the contact loop's time per thread and step on both bench
 // cases (the trough's planes, the rig's mesh chute; docs/performance.md, "Threads of unequal
-// speed"). It places the chunks' borders and the threads' first chunks; the threads balance
-// the rest as they go (ChunkQueue).
-constexpr double kRowCost = 0.5, kPairCost = 1.0, kContactCost = 13.0;
+// speed"). It places the chunks' borders; the threads' blocks of chunks then follow their
+// measured rates (BlockShares). The two half kicks of a row (the step's first, in this loop's
+// region or in Simulation::kick_and_drift, and this loop's second, on the same blocks) stream
+// its arrays twice, ~20 units: on the trough the kicks took more of a step than the contacts
+// (perf: 31 against 27 thousand samples).
+constexpr double kRowCost = 0.5 + 20.0, kPairCost = 1.0, kContactCost = 13.0;
 constexpr double kPrimitiveCandidateCost = 4.0, kTriangleCandidateCost = 10.0;
 
 /// Estimated work of rows [first, last): the contacts counted at the positions of the list's
@@ -85,8 +91,38 @@ void list_owners(const NeighborList& list, std::size_t n, std::vector<Index>& ow
 // pairs across chunk borders must stay a small part of the contacts).
 constexpr std::size_t kMinRowsPerChunk = 512;
 
-/// Cuts the rows into chunks of about equal work and gives each pair of threads its share
-/// of them (see ChunkQueue); recomputed only when the list changed.
+/// ForceScratch::wait_lo/wait_hi for the chunks just cut: the chunks each chunk's rows have
+/// listed partners in, then widened by the chunks that have partners in it.
+void chunk_reach(const NeighborList& list, ForceScratch& s) {
+  const std::size_t chunks = s.chunk.size() - 1;
+  const auto& off = list.offsets();
+  const auto& partner = list.partner();
+  std::vector<std::size_t> lo(chunks), hi(chunks);
+  const auto n_chunks = static_cast<std::int64_t>(chunks);
+#pragma omp parallel for schedule(static) if (off.back() >= 16384)
+  for (std::int64_t c = 0; c < n_chunks; ++c) {
+    const auto first = s.chunk.begin() + 1, last = s.chunk.end();
+    const auto own = static_cast<std::size_t>(c);
+    std::size_t a = own, z = own;
+    for (Index e = off[s.chunk[own]]; e < off[s.chunk[own + 1]]; ++e) {
+      const auto d = static_cast<std::size_t>(std::upper_bound(first, last, partner[e]) - first);
+      a = std::min(a, d);
+      z = std::max(z, d);
+    }
+    lo[c] = a;
+    hi[c] = z;
+  }
+  s.wait_lo = lo;
+  s.wait_hi = hi;
+  for (std::size_t c = 0; c < chunks; ++c)
+    for (std::size_t d = lo[c]; d <= hi[c]; ++d) {  // c may touch d: d waits for c too
+      s.wait_lo[d] = std::min(s.wait_lo[d], c);
+      s.wait_hi[d] = std::max(s.wait_hi[d], c);
+    }
+}
+
+/// Cuts the rows into chunks of about equal work, with the chunks each one shares pairs with
+/// (chunk_reach); recomputed only when the list changed.
 void balance_rows(const NeighborList& list, const WallSet& walls, const ParticleStore& p,
                   std::size_t n, int threads, ForceScratch& s) {
   const bool same_build = s.chunk_builds == list.builds();
@@ -102,6 +138,8 @@ void balance_rows(const NeighborList& list, const WallSet& walls, const Particle
   if (chunks == 1) {
     s.chunk = {0, n};
     s.row_cost.clear();
+    s.wait_lo.assign(1, 0);
+    s.wait_hi.assign(1, 0);
     return;
   }
   // After appends only, the rows before them keep their costs.
@@ -109,6 +147,7 @@ void balance_rows(const NeighborList& list, const WallSet& walls, const Particle
   estimate_row_costs(list, walls, p, first, n, s.row_cost);
   split_by_cost(n, static_cast<int>(chunks), [&](std::size_t i) { return s.row_cost[i]; },
                 s.chunk);
+  chunk_reach(list, s);
 }
 
 /// The Vec3 array as plain doubles, three per entry (no padding): an index 3 i + d is what a
@@ -345,8 +384,35 @@ void wall_contacts(ForceLoopInput& in, std::size_t i, WallTouch* touch, Vec3* F,
   }
 }
 
+/// Waits until chunk c's contacts of call `stamp` are done (spins briefly, then yields: the
+/// other thread may be off its core).
+inline void wait_for(const ChunkDone& c, std::uint64_t stamp) {
+  for (int spins = 0; c.step.load(std::memory_order_acquire) != stamp; ++spins) {
+    if (spins < 4096) {
+#if defined(__x86_64__) || defined(__i386__)
+      __builtin_ia32_pause();
+#endif
+    } else {
+      std::this_thread::yield();
+    }
+  }
+}
+
+/// Thread t's chunks [first, last) of a team of `team` in the order its contacts run: those
+/// next to another thread's block first (that thread's chunks wait for them), so that the
+/// spills and kicks, which run in the reverse order, seldom wait.
+void contact_order(std::size_t t, std::size_t team, std::size_t first, std::size_t last,
+                   std::vector<std::size_t>& order) {
+  order.clear();
+  std::size_t a = first, z = last;
+  const bool low_border = t > 0, high_border = t + 1 < team;
+  for (bool from_top = high_border; a < z; from_top = low_border && high_border ? !from_top
+                                                                                 : from_top)
+    order.push_back(from_top ? --z : a++);
+}
+
 template <class Normal, class Tangential, class Rolling>
-void force_loop(ForceLoopInput& in, ForceScratch& s) {
+bool force_loop(ForceLoopInput& in, ForceScratch& s) {
   ParticleStore& p = in.p;
   const std::size_t n = p.size();
   // Small systems run on one thread: starting threads would cost more than the loop.
@@ -354,7 +420,6 @@ void force_loop(ForceLoopInput& in, ForceScratch& s) {
   const int threads = n < kMinParticlesForThreads ? 1 : omp_get_max_threads();
   s.batch.resize(threads);
   s.unsorted.resize(threads);
-  s.kicked.resize(threads);
   const auto& off = in.neighbors.offsets();
   const auto& partner = in.neighbors.partner();
   const NeighborList::ContactHistory history = in.neighbors.contact_history();
@@ -367,16 +432,51 @@ void force_loop(ForceLoopInput& in, ForceScratch& s) {
     throw std::logic_error("force loop: the neighbor list does not match the store");
   balance_rows(in.neighbors, in.walls, p, n, threads, s);
   const std::size_t chunks = s.chunk.size() - 1;
+  s.blocks.fit(threads, chunks);
   s.spill.resize(chunks);
   s.spill_to.resize(chunks);
   s.begun.resize(chunks);
   s.parted.resize(chunks);
-  s.queue.reset(threads, chunks);
-  s.reduce_queue.reset(threads, chunks);
+  if (s.done_size < chunks) {
+    s.done = std::make_unique<ChunkDone[]>(chunks);
+    s.done_size = chunks;
+  }
+  const std::uint64_t stamp = ++s.calls;
+  s.order.resize(threads);
+  s.speed.resize(threads);
+  const HalfKick* first_kick = in.first_kick;
+  bool go = true;
+  std::exception_ptr failed;  // from go_on: rethrown outside the region
 
 #pragma omp parallel num_threads(threads)
   {
     const int t = omp_get_thread_num();
+    const auto team = static_cast<std::size_t>(omp_get_num_threads());
+    const std::size_t first = s.blocks.first(t), last = s.blocks.first(t + 1);
+    double busy_from = omp_get_wtime();
+    if (first_kick) {
+      // The step's first half kick and drift over the rows this thread holds (it gave them
+      // their second half kick in the last call), then the rebuild test on one thread.
+      const double region_from = busy_from;
+      s.speed[t].value = half_kick_range(p, s.chunk[first], s.chunk[last], *first_kick,
+                                         in.drift_dt);
+      s.blocks.add_busy(t, omp_get_wtime() - busy_from);
+#pragma omp barrier
+#pragma omp single
+      {
+        double max_v2 = 0.0;
+        for (std::size_t u = 0; u < team; ++u) max_v2 = std::max(max_v2, s.speed[u].value);
+        try {
+          go = in.go_on(std::sqrt(max_v2));
+        } catch (...) {
+          failed = std::current_exception();
+          go = false;
+        }
+        s.first_kick_seconds = omp_get_wtime() - region_from;
+      }
+      busy_from = omp_get_wtime();
+    }
+    if (go) {
     // Raw pointers: the stores into F, T, R and the history would otherwise make the
     // compiler reload every array's data pointer for each pair.
     const Vec3* X = p.x.data();
@@ -437,20 +537,20 @@ void force_loop(ForceLoopInput& in, ForceScratch& s) {
       walls_of(walls_done, row_end);
       sort_spills(unsorted, s.chunk, s.spill[c], s.spill_to[c]);
     };
-    std::size_t lo = 0, hi = 0;
-    while (s.queue.claim(t, lo, hi))
-      for (std::size_t c = lo; c < hi; ++c) run_chunk(c);
-#pragma omp barrier
-    // The chunks claimed again, as above (each thread about where it ran its chunks, so over
-    // rows it holds in its cache): the other chunks' spills for each chunk's rows, in chunk
-    // order (the sums do not depend on which thread adds them), then their half kick
-    // (half_kick_range).
-    std::vector<std::pair<std::size_t, std::size_t>>& kicked = s.kicked[t];
-    kicked.clear();
-    while (s.reduce_queue.claim(t, lo, hi)) {
-      kicked.push_back({lo, hi});
-      for (std::size_t d = lo; d < hi; ++d) {
-        for (std::size_t c = 0; c < chunks; ++c) {
+    std::vector<std::size_t>& order = s.order[t];
+    contact_order(static_cast<std::size_t>(t), team, first, last, order);
+    for (const std::size_t c : order) {
+      run_chunk(c);
+      s.done[c].step.store(stamp, std::memory_order_release);
+    }
+    // Then, in the reverse order, each chunk once the chunks it shares pairs with are done:
+    // the other chunks' spills for its rows, in chunk order (the sums do not depend on which
+    // thread adds them), then their half kick (half_kick_range).
+    {
+      for (auto it = order.rbegin(); it != order.rend(); ++it) {
+        const std::size_t d = *it;
+        for (std::size_t c = s.wait_lo[d]; c <= s.wait_hi[d]; ++c) wait_for(s.done[c], stamp);
+        for (std::size_t c = s.wait_lo[d]; c <= s.wait_hi[d]; ++c) {
           const std::vector<Spill>& from = s.spill[c];
           const Index* to = s.spill_to[c].data();
           for (Index k = to[d]; k < to[d + 1]; ++k) {
@@ -463,10 +563,16 @@ void force_loop(ForceLoopInput& in, ForceScratch& s) {
         if (kick) half_kick_range(p, s.chunk[d], s.chunk[d + 1], *kick, 0.0);
       }
     }
+    s.blocks.add_busy(t, omp_get_wtime() - busy_from);
+    }  // go
   }
+  if (failed) std::rethrow_exception(failed);
+  if (!go) return false;
+  s.blocks.end_step();
   // The contacts that began and parted, in chunk order (their slots' numbers follow the
   // chunks; the histories do not).
   for (std::size_t c = 0; c < chunks; ++c) in.neighbors.give_slots(s.begun[c], s.parted[c]);
+  return true;
 }
 
 template <class Normal, class Tangential>

@@ -1,7 +1,11 @@
 #pragma once
 // The contact force loops, instantiated once per combination of sub-models.
 #include <algorithm>
+#include <atomic>
 #include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <memory>
 #include <utility>
 #include <vector>
 
@@ -17,13 +21,13 @@ namespace burden::dem {
 
 /// How the contact forces are summed with several threads: the rows are cut into chunks
 /// (ForceScratch::chunk), and a chunk's pairs add straight into the store for the particles
-/// of its own rows and leave a spill entry for any other; after one barrier each chunk's rows
-/// take the spills meant for them, chunk by chunk in chunk order. A particle's sum is thus
-/// grouped by the chunks alone, not by which thread ran them, so the threads may share the
-/// chunks out as they go (ChunkQueue): a thread on a slower core, or one the host holds up,
-/// takes fewer. With T threads the grouping differs from one thread's (one chunk), so
-/// trajectories agree to round-off (not bitwise) across thread counts; for a fixed thread
-/// count they are reproducible run to run.
+/// of its own rows and leave a spill entry for any other; once the chunks it shares pairs with
+/// are done, each chunk's rows take the spills meant for them, chunk by chunk in chunk order.
+/// A particle's sum is thus grouped by the chunks alone, not by which thread ran them, so the
+/// blocks of chunks the threads run may follow their measured speed (BlockShares): a thread on
+/// a slower core, or one the host holds up, takes fewer. With T threads the grouping differs
+/// from one thread's (one chunk), so trajectories agree to round-off (not bitwise) across
+/// thread counts; for a fixed thread count they are reproducible run to run.
 /// The pairs in contact of a chunk of rows, in row order, and what the contact law gives for
 /// each (structure of arrays, so that the evaluation is one vector loop).
 struct ContactBatch {
@@ -52,6 +56,17 @@ struct Spill {
   Index j;         // the particle
 };
 
+/// A chunk's contacts done in the force loop's call `step` (one cache line each: the threads
+/// wait on their neighbours' chunks, not on one another's).
+struct alignas(64) ChunkDone {
+  std::atomic<std::uint64_t> step{0};
+};
+
+/// A thread's figure on a cache line of its own.
+struct alignas(64) PaddedDouble {
+  double value = 0.0;
+};
+
 struct ForceScratch {
   // The chunks of rows (borders chunk[c], chunk[c + 1]): contiguous blocks of equal estimated
   // work (pairs, contacts at the list's build, wall candidates), chunk_count of them,
@@ -69,15 +84,27 @@ struct ForceScratch {
   std::vector<std::vector<Spill>> spill;
   std::vector<std::vector<Index>> spill_to;
   std::vector<std::vector<Spill>> unsorted;  // per thread, a chunk's spills as they come
-  ChunkQueue queue, reduce_queue;  // the contacts, the spills and the second half kick
-  // Per thread, the chunks [lo, hi) it took for the spills and the second half kick in the
-  // last call: the next step's first half kick gives each thread the same (Simulation), so
-  // that it streams the rows it has just written.
-  std::vector<std::vector<std::pair<std::size_t, std::size_t>>> kicked;
+  // Which thread runs which chunks: thread t the block [blocks.first(t), blocks.first(t + 1)),
+  // the same for the contacts, the spills, the second half kick and the next step's first
+  // half kick (Simulation::kick_and_drift), so that each thread streams the rows it has just
+  // written and a particle's data stays in one core's cache from step to step. The blocks
+  // follow the threads' measured rates (BlockShares); the sums do not depend on them.
+  BlockShares blocks;
   // Per chunk, the contacts that began this step and the slots of those that parted
   // (NeighborList::give_slots after the loop, in chunk order).
   std::vector<std::vector<NeighborList::NewContact>> begun;
   std::vector<std::vector<Index>> parted;
+  // Per chunk d, the chunks [wait_lo[d], wait_hi[d]] that share a listed pair with it either
+  // way (set with the chunks): d's spills and second half kick wait until their contacts are
+  // done (they read d's positions and velocities and leave spills for its rows), not for a
+  // barrier, so a thread goes on with the rows it alone touches.
+  std::vector<std::size_t> wait_lo, wait_hi;
+  std::unique_ptr<ChunkDone[]> done;  // per chunk
+  std::size_t done_size = 0;
+  std::uint64_t calls = 0;  // the loop's calls, the stamp in `done`
+  std::vector<std::vector<std::size_t>> order;  // per thread, its chunks in contact order
+  std::vector<PaddedDouble> speed;  // per thread, its largest speed per skin (first kick)
+  double first_kick_seconds = 0.0;  // the last call's first half kick and drift (thread 0)
   std::size_t bytes() const;
 };
 
@@ -93,14 +120,23 @@ struct ForceLoopInput {
   /// The store's forces, torques and rolling magnitudes are zero already (the step's first
   /// half kick cleared them): the loop then clears only the threads' blocks.
   bool forces_cleared = false;
+  /// The step's first half kick and the drift over `drift_dt`, in the same parallel region
+  /// before the contacts (each thread its block, ForceScratch::blocks; it clears the forces);
+  /// then `go_on(largest speed per skin)` on one thread: false leaves the loop before any
+  /// contact, for the caller to rebuild the lists and call it again without a first kick.
+  const HalfKick* first_kick = nullptr;
+  double drift_dt = 0.0;
+  std::function<bool(double)> go_on = nullptr;
 };
 
 /// Computes all contact forces/torques into p.force/p.torque (zeroed first) and the
 /// rolling-torque magnitudes into p.rolling_torque, then applies `kick` when given. One
-/// parallel region: the chunks as the threads claim them (zero the chunk's rows, its pairs
-/// and walls row by row), one barrier, then per chunk the spills for it and the kick.
+/// parallel region: with `first_kick`, the first half kick and drift of each thread's block,
+/// a barrier and `go_on`; then each thread's chunks (zero the chunk's rows, its pairs and
+/// walls row by row), then per chunk, once the chunks it shares pairs with are done, the
+/// spills for it and the kick. Returns false where `go_on` said so (no forces computed).
 /// Dispatch by name happens in make_force_loop.
-using ForceLoopFn = void (*)(ForceLoopInput&, ForceScratch&);
+using ForceLoopFn = bool (*)(ForceLoopInput&, ForceScratch&);
 
 /// Throws InputError (with the valid names) on unknown model names.
 ForceLoopFn make_force_loop(const std::string& normal, const std::string& tangential,

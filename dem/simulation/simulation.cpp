@@ -85,6 +85,16 @@ double Simulation::shortest_contact_duration() const {
 double Simulation::time_step() const { return dt_; }
 
 void Simulation::rebuild_if_needed(double max_speed_per_skin) {
+  if (!drift_within_skin(max_speed_per_skin)) settle_drift();
+}
+
+// The exact measures (two passes over the positions and those at the build) only where a bound
+// might cross its threshold. The margin covers the rounding of the drift and of the bounds.
+// Which steps take the exact passes depends on the run since the build alone, so a restart (at
+// a build) rebuilds on the same steps.
+constexpr double kDriftMargin = 1.0 + 1e-6;
+
+bool Simulation::drift_within_skin(double max_speed_per_skin) {
   // Rebuilt when a left-out pair or wall element could touch (NeighborList::Drift).
   const double skin = neighbors_.skin();
   const double wall_moved = walls_.max_displacement_since_build();
@@ -96,14 +106,16 @@ void Simulation::rebuild_if_needed(double max_speed_per_skin) {
     drift_bound_.spread[L] += moved;  // about the last exact pass's centre, a valid centre
     drift_bound_.absolute[L] += moved;
   }
-  // The exact measures (two passes over the positions and those at the build) only where a
-  // bound might cross its threshold. The margin covers the rounding of the drift and of the
-  // bounds. Which steps take the exact passes depends on the run since the build alone, so a
-  // restart (at a build) rebuilds on the same steps.
-  constexpr double kMargin = 1.0 + 1e-6;
-  if (!neighbors_.built_for(particles_) || drift_bound_.could_miss(skin / kMargin, wall_moved))
-    drift_bound_ = neighbors_.drift(particles_);
-  if (drift_bound_.could_miss(skin, wall_moved)) {
+  if (!neighbors_.built_for(particles_) ||
+      drift_bound_.could_miss(skin / kDriftMargin, wall_moved))
+    return false;
+  drift_m_ = drift_bound_.largest;
+  return true;
+}
+
+void Simulation::settle_drift() {
+  drift_bound_ = neighbors_.drift(particles_);
+  if (drift_bound_.could_miss(neighbors_.skin(), walls_.max_displacement_since_build())) {
     rebuild();
   } else {
     drift_m_ = drift_bound_.largest;
@@ -171,29 +183,27 @@ double Simulation::kick_and_drift() {
   // The largest speed per skin, not the displacement since the build: that would stream the
   // positions at the build through the cache every step (see rebuild_if_needed).
   double max_v2 = 0.0;
-  // Each thread the chunks it took for the second half kick in the last force loop (the
-  // threads claimed them as they went, ForceScratch::kicked), so over the particles it has
-  // just written and holds in its cache, the particles appended since going with the last
-  // chunk; equal contiguous blocks before the first force loop. half_kick_range: a vector
-  // loop where it can be.
+  // Each thread its block of chunks (ForceScratch::owned): the rows it gave their second half
+  // kick in the last force loop and holds in its cache, the particles appended since going
+  // with the last block; equal contiguous blocks before the first force loop.
+  // half_kick_range: a vector loop where it can be.
   const int threads = n >= kMinParticlesPerThreadedLoop ? omp_get_max_threads() : 1;
-  const ForceScratch& s = kernel_->scratch;
-  // (chunk_threads is set with the chunks and the per-thread lists, by the force loop.)
-  const bool chunked = threads > 1 && s.chunk_threads == threads && s.chunk.back() <= n;
-  const std::size_t chunks = chunked ? s.chunk.size() - 1 : 0;
+  ForceScratch& s = kernel_->scratch;
+  // (chunk_threads is set with the chunks and the blocks, by the force loop.)
+  const bool blocks = threads > 1 && s.chunk_threads == threads && s.chunk.back() <= n &&
+                      s.blocks.threads() == threads;
 #pragma omp parallel num_threads(threads) reduction(max : max_v2)
   {
-    const int t = omp_get_thread_num();
-    if (chunked) {
-      for (const auto& [lo, hi] : s.kicked[static_cast<std::size_t>(t)]) {
-        const std::size_t end = hi == chunks ? n : s.chunk[hi];
-        max_v2 = std::max(max_v2, half_kick_range(p, s.chunk[lo], end, kick, dt));
-      }
-    } else {
-      const auto team = static_cast<std::size_t>(omp_get_num_threads());
-      const auto u = static_cast<std::size_t>(t);
-      max_v2 = half_kick_range(p, n * u / team, n * (u + 1) / team, kick, dt);
+    const auto t = static_cast<std::size_t>(omp_get_thread_num());
+    const auto team = static_cast<std::size_t>(omp_get_num_threads());
+    std::size_t lo = n * t / team, hi = n * (t + 1) / team;
+    if (blocks) {
+      lo = s.chunk[s.blocks.first(static_cast<int>(t))];
+      hi = t + 1 == team ? n : s.chunk[s.blocks.first(static_cast<int>(t) + 1)];
     }
+    const double busy_from = omp_get_wtime();
+    max_v2 = half_kick_range(p, lo, hi, kick, dt);
+    if (blocks) s.blocks.add_busy(static_cast<int>(t), omp_get_wtime() - busy_from);
   }
   return std::sqrt(max_v2);
 }
@@ -207,6 +217,21 @@ void Simulation::compute_forces(bool kick) {
   kernel_->loop(in, kernel_->scratch);
 }
 
+bool Simulation::fused_step() {
+  const HalfKick second = half_kick();
+  HalfKick first = second;
+  first.clear_forces = true;  // the contacts that follow start from zero
+  ForceLoopInput in{particles_, neighbors_, walls_, kernel_->pairs, dt_, &second, true};
+  in.first_kick = &first;
+  in.drift_dt = dt_;
+  in.go_on = [this](double max_speed_per_skin) {
+    time_s_ += dt_;
+    walls_.update(time_s_);
+    return drift_within_skin(max_speed_per_skin);
+  };
+  return kernel_->loop(in, kernel_->scratch);
+}
+
 void Simulation::step() {
   StageTimes& clock = stage_times_;
   clock.start();  // what happened between steps is the caller's to charge
@@ -215,15 +240,34 @@ void Simulation::step() {
   clock.mark(Stage::feed);
   absorb_insertions();
   clock.mark(Stage::neighbor);
-  const double max_speed_per_skin = kick_and_drift();
-  time_s_ += dt_;
-  walls_.update(time_s_);
-  clock.mark(Stage::integrate);
-  rebuild_if_needed(max_speed_per_skin);
-  clock.mark(Stage::neighbor);
-  compute_forces(true);  // and the second half kick
+  // One parallel region for the step where the lists are current (most steps): first half
+  // kick and drift, the rebuild test, contacts, second half kick. Where they are not (the
+  // first step, an insertion batch too large to append) or where the test needs the exact
+  // passes, those and the rebuild run between two regions.
+  const bool lists_current = neighbors_.built_for(particles_) &&
+                             neighbors_.rows() == particles_.size();
+  bool done = false;
+  if (lists_current) {
+    done = fused_step();
+    clock.mark_split(Stage::integrate, kernel_->scratch.first_kick_seconds,
+                     done ? Stage::forces : Stage::integrate);
+    if (!done) {
+      settle_drift();
+      clock.mark(Stage::neighbor);
+    }
+  } else {
+    const double max_speed_per_skin = kick_and_drift();
+    time_s_ += dt_;
+    walls_.update(time_s_);
+    clock.mark(Stage::integrate);
+    rebuild_if_needed(max_speed_per_skin);
+    clock.mark(Stage::neighbor);
+  }
+  if (!done) {
+    compute_forces(true);  // and the second half kick
+    clock.mark(Stage::forces);
+  }
   ++steps_;
-  clock.mark(Stage::forces);
   for (auto& h : post_step_) h(*this);
   clock.mark(Stage::instruments);
 }
@@ -279,6 +323,8 @@ std::size_t Simulation::particles_bytes() const {
 Simulation::MemoryParts Simulation::memory_parts() const {
   return {neighbors_.bytes(), walls_.bytes(), kernel_->scratch.bytes()};
 }
+
+const ForceScratch& Simulation::force_scratch() const { return kernel_->scratch; }
 
 std::size_t Simulation::bytes() const {
   const MemoryParts m = memory_parts();

@@ -24,6 +24,8 @@
 
 namespace burden::dem {
 
+struct ForceScratch;  // dem/simulation/force_loop.hpp
+
 struct SimulationSettings {
   double time_step_s = 0.0;  // 0: computed, 1/25 of the shortest contact duration
   Vec3 gravity_m_per_s2 = Vec3(0, 0, -9.81);
@@ -113,11 +115,23 @@ class Simulation {
     std::size_t neighbor_list = 0, walls = 0, contact_scratch = 0;
   };
   MemoryParts memory_parts() const;
+  /// The contact loop's chunks, blocks and their dependencies (diagnostics and tests).
+  const ForceScratch& force_scratch() const;
 
  private:
   /// Rebuilds when a listed pair or wall element could be missed; `max_speed_per_skin` is the
   /// largest |v| / m of this step's drift (m: the particle's skin in base skins).
   void rebuild_if_needed(double max_speed_per_skin);
+  /// The cheap half of rebuild_if_needed: advances the drift bounds by this step's drift and
+  /// returns true when they show that nothing can be missed; false leaves the exact passes and
+  /// the rebuild to settle_drift().
+  bool drift_within_skin(double max_speed_per_skin);
+  void settle_drift();
+  /// The step's first half kick and drift, the rebuild test and the contacts in one parallel
+  /// region (the force loop's first_kick); false where a rebuild or the exact drift passes
+  /// were needed: then the particles are kicked and drifted, the bounds advanced, no forces
+  /// computed yet.
+  bool fused_step();
   /// Rebuilds the neighbor list and wall candidates, deleting what the sinks flag.
   void rebuild();
   /// Runs the sinks: their flags (one per particle), or nullptr without sinks.

@@ -3,6 +3,7 @@
 // Modify, Output, ...): seconds accumulated over the run, read by the performance log and
 // printed at the end of `burden run`. Seven clock reads per step: ~0.2 µs against a step of
 // milliseconds.
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <string_view>
@@ -29,6 +30,15 @@ class StageTimes {
   void mark(Stage s) {
     const Clock::time_point now = Clock::now();
     seconds_[static_cast<int>(s)] += std::chrono::duration<double>(now - last_).count();
+    last_ = now;
+  }
+  /// Charges `a_seconds` of the time since the previous mark to `a`, the rest to `b`.
+  void mark_split(Stage a, double a_seconds, Stage b) {
+    const Clock::time_point now = Clock::now();
+    const double since = std::chrono::duration<double>(now - last_).count();
+    const double to_a = std::clamp(a_seconds, 0.0, since);
+    seconds_[static_cast<int>(a)] += to_a;
+    seconds_[static_cast<int>(b)] += since - to_a;
     last_ = now;
   }
   /// Starts a new interval without charging the time before it.

@@ -1,7 +1,7 @@
 // OpenMP: 1 and 2 threads give the same trajectories to round-off. The force sums are grouped
 // by chunks of rows with 2 threads (see dem/simulation/force_loop.hpp), so the comparison is to
-// round-off, over a span short enough that granular chaos has not amplified it. The threads
-// share the chunks out as they go; the results must not depend on how they did.
+// round-off, over a span short enough that granular chaos has not amplified it. Which thread
+// runs which chunks follows the threads' measured speed; the results must not depend on it.
 #include <gtest/gtest.h>
 
 #include <omp.h>
@@ -73,8 +73,8 @@ TEST(Threads, SameThreadCountIsBitwiseReproducible) {
 }
 
 // Which thread runs which chunk changes with the threads' speeds; the trajectories must not.
-// Run b shares the two cores with a busy thread that comes and goes, so its threads claim
-// other chunks than run a's (10 000 particles thrown fast enough to collide: 16 chunks, and
+// Run b shares the two cores with a busy thread that comes and goes, so its threads take
+// other blocks of chunks than run a's (10 000 particles thrown fast enough to collide: 16 chunks, and
 // thousands of contacts, many across the chunks' borders); the positions must still agree to
 // the bit.
 TEST(Threads, ResultsDoNotDependOnWhichThreadRanAChunk) {
@@ -146,3 +146,66 @@ TEST(Threads, ChunkQueueHandsOutEveryChunkOnce) {
 }
 
 }  // namespace
+
+// The spills and second half kick of a chunk wait only for the chunks it shares a listed pair
+// with (ForceScratch::wait_lo/wait_hi), not for a barrier: every pair's two chunks must lie in
+// each other's ranges, or a thread could kick a particle another thread is still reading, or
+// sum a chunk's spills before they are written (a run would still pass the tests above most of
+// the time: the race needs the threads to meet at the wrong chunk).
+TEST(Threads, EveryPairsChunksWaitForEachOther) {
+  Simulation sim = pile(2, 100, 6.0);
+  sim.run(300);
+  omp_set_num_threads(1);
+  const ForceScratch& s = sim.force_scratch();
+  const std::size_t chunks = s.chunk.size() - 1;
+  ASSERT_GE(chunks, 8u);
+  ASSERT_EQ(s.wait_lo.size(), chunks);
+  const auto chunk_of = [&](Index row) {
+    return static_cast<std::size_t>(std::upper_bound(s.chunk.begin() + 1, s.chunk.end(), row) -
+                                    s.chunk.begin() - 1);
+  };
+  const auto& off = sim.neighbors().offsets();
+  const auto& partner = sim.neighbors().partner();
+  std::size_t across = 0;
+  for (Index i = 0; i + 1 < off.size(); ++i)
+    for (Index e = off[i]; e < off[i + 1]; ++e) {
+      const std::size_t c = chunk_of(i), d = chunk_of(partner[e]);
+      across += c != d;
+      ASSERT_LE(s.wait_lo[d], c) << "pair " << i << "-" << partner[e];
+      ASSERT_GE(s.wait_hi[d], c) << "pair " << i << "-" << partner[e];
+      ASSERT_LE(s.wait_lo[c], d) << "pair " << i << "-" << partner[e];
+      ASSERT_GE(s.wait_hi[c], d) << "pair " << i << "-" << partner[e];
+    }
+  EXPECT_GT(across, 20u);  // the test has pairs across the chunks' borders to check
+}
+
+// The blocks of chunks follow the threads' measured rates: a thread that takes twice as long
+// per chunk ends with about half the chunks of the other; every chunk is in exactly one block,
+// each block holds at least one, and the blocks keep their proportions when the chunk count
+// changes.
+TEST(Threads, BlockSharesFollowTheMeasuredRates) {
+  BlockShares b;
+  b.fit(2, 16);
+  EXPECT_EQ(b.first(0), 0u);
+  EXPECT_EQ(b.first(1), 8u);
+  EXPECT_EQ(b.first(2), 16u);
+  for (int window = 0; window < 8; ++window)
+    for (int step = 0; step < BlockShares::kWindow; ++step) {
+      const double per_chunk0 = 1e-6, per_chunk1 = 2e-6;  // thread 1 twice as slow
+      b.add_busy(0, per_chunk0 * double(b.first(1) - b.first(0)));
+      b.add_busy(1, per_chunk1 * double(b.first(2) - b.first(1)));
+      b.end_step();
+    }
+  EXPECT_NEAR(double(b.first(1)), 16.0 * 2.0 / 3.0, 1.0);  // 11 or 10 chunks for thread 0
+  EXPECT_EQ(b.first(2), 16u);
+  const std::size_t before = b.first(1);
+  b.fit(2, 32);  // the lists changed: twice the chunks, the same proportions
+  EXPECT_NEAR(double(b.first(1)), 2.0 * double(before), 1.0);
+  EXPECT_EQ(b.first(2), 32u);
+  b.fit(3, 2);  // fewer chunks than threads: every chunk still once, in order
+  EXPECT_EQ(b.first(0), 0u);
+  EXPECT_EQ(b.first(3), 2u);
+  for (int t = 0; t < 3; ++t) EXPECT_LE(b.first(t), b.first(t + 1));
+  b.fit(4, 40);  // a new team: equal blocks of at least one
+  for (int t = 0; t < 4; ++t) EXPECT_EQ(b.first(t + 1) - b.first(t), 10u);
+}
