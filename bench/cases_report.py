@@ -101,6 +101,10 @@ def main():
         # efficiency is the 2-thread rate over the two one-thread rates together.
         on_cpu1 = (folder / f"burden_1t_cpu1_1").is_dir()
         b1 = burden(folder, 1, repeats, float(fill), float(end), "_cpu1") if on_cpu1 else b[1]
+        if min(b[1]["wall"], b1["wall"], b[2]["wall"], lig["cpu"]) <= 0:
+            sys.exit(f"{name}: no rate in the window {fill} ... {end} s: a run's performance "
+                     f"record has a row every 2 s of wall time, so the window must last longer "
+                     f"(a larger TIME_SCALE)")
         print(f"{name}: window {fill} ... {end} s, {repeats} repeat(s); particles at the end: "
               f"LIGGGHTS {lig['n']:.0f}, burden {b[1]['n']:.0f} (1 thread), {b[2]['n']:.0f} (2)")
         print(f"  {'':26s}{'Mpart-steps/CPU-s':>19s}{'per wall-s':>12s}{'peak RSS MB':>13s}")

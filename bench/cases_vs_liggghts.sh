@@ -2,7 +2,7 @@
 # Ordinary case files, burden vs LIGGGHTS 3.8: throughput past the filling, per core.
 #
 #   bench/cases_vs_liggghts.sh                     (from the repository root, after the build)
-#   CASES=trough REPEATS=1 TIME_SCALE=0.01 bench/cases_vs_liggghts.sh      (a quick try)
+#   CASES=trough REPEATS=1 TIME_SCALE=0.5 bench/cases_vs_liggghts.sh       (a quick try)
 #
 # For each case under bench/cases/ (trough: the inclined trough, [pour] at 24 kg/s; rig: the
 # 1/3-scale rig's charging case, rotating tilted chute, all Table 1 sizes), burden runs the
@@ -50,7 +50,17 @@ scaled() { python3 -c "print(f'{$1 * $TIME_SCALE:.9g}')"; }
 PIN0=""
 if [[ $(nproc) -ge 2 ]] && command -v taskset > /dev/null; then PIN0="taskset -c 0"; fi
 
+# How far apart the two vCPUs are (a cache line's hand-over, bench/vcpu_distance.c): on a
+# virtual machine it changes by the hour, and the 2-thread efficiency with it.
+DISTANCE=""
+if [[ -n "$PIN0" ]] && command -v cc > /dev/null; then
+  mkdir -p "$WORK"
+  cc -O2 -pthread "$ROOT/bench/vcpu_distance.c" -o "$WORK/vcpu_distance" && DISTANCE=$WORK/vcpu_distance
+fi
+distance() { [[ -n "$DISTANCE" ]] && "$DISTANCE" || true; }
+
 echo "machine: $(lscpu | sed -n 's/^Model name: *//p'), $(nproc) cores; load $(cut -d' ' -f1-3 /proc/loadavg)"
+distance
 for name in $CASES; do
   [[ -n "${FILL[$name]:-}" ]] || { echo "unknown case '$name' (known: ${!FILL[*]})" >&2; exit 2; }
   case_dir=$ROOT/bench/cases/$name
@@ -73,6 +83,7 @@ for name in $CASES; do
   # from its performance.csv), so the three of a repeat see the same state of the host: its
   # speed drifts by up to 30 % over minutes (docs/performance.md), more than the codes differ.
   for r in $(seq 1 "$REPEATS"); do
+    distance | sed "s/^/  /"
     run=$dir/liggghts_$r
     cp -r "$dir/deck" "$run"
     cp "$ROOT/bench/cpustamp.sh" "$run/"
@@ -100,4 +111,5 @@ for name in $CASES; do
   done
 done
 echo "load at the end: $(cut -d' ' -f1-3 /proc/loadavg)"
+distance
 python3 "$ROOT/bench/cases_report.py" "$WORK" $CASES
