@@ -46,20 +46,38 @@ bool fits(const Vec3& lo, const Vec3& hi, const std::array<double, 3>& h, double
 }  // namespace
 
 CellIndex::Box CellIndex::particle_box(const ParticleStore& p, const std::vector<char>* remove) {
-  Box b;
-  b.lo = Vec3::Constant(std::numeric_limits<double>::infinity());
-  b.hi = -b.lo;
-  for (std::size_t i = 0; i < p.size(); ++i) {
+  const auto n = static_cast<std::int64_t>(p.size());
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  double lo0 = kInf, lo1 = kInf, lo2 = kInf, hi0 = -kInf, hi1 = -kInf, hi2 = -kInf;
+  std::int64_t kept = 0, bad = n;  // bad: the first particle with a non-finite position
+#pragma omp parallel for schedule(static) if (n >= std::int64_t(kParallelMin)) \
+    reduction(min : lo0, lo1, lo2, bad) reduction(max : hi0, hi1, hi2) reduction(+ : kept)
+  for (std::int64_t i = 0; i < n; ++i) {
     if (remove && (*remove)[i]) continue;
-    if (!p.x[i].allFinite())
-      throw InputError(fmt::format(
-          "particle {} has a non-finite position ({}, {}, {}); the time step is probably too "
-          "large for the contact stiffness",
-          p.id[i], p.x[i].x(), p.x[i].y(), p.x[i].z()));
-    b.lo = b.lo.cwiseMin(p.x[i]);
-    b.hi = b.hi.cwiseMax(p.x[i]);
-    ++b.n;
+    const Vec3& x = p.x[i];
+    if (!x.allFinite()) {
+      bad = std::min(bad, i);
+      continue;
+    }
+    lo0 = std::min(lo0, x[0]);
+    lo1 = std::min(lo1, x[1]);
+    lo2 = std::min(lo2, x[2]);
+    hi0 = std::max(hi0, x[0]);
+    hi1 = std::max(hi1, x[1]);
+    hi2 = std::max(hi2, x[2]);
+    ++kept;
   }
+  if (bad < n) {
+    const Vec3& x = p.x[bad];
+    throw InputError(fmt::format(
+        "particle {} has a non-finite position ({}, {}, {}); the time step is probably too "
+        "large for the contact stiffness",
+        p.id[bad], x.x(), x.y(), x.z()));
+  }
+  Box b;
+  b.lo = Vec3(lo0, lo1, lo2);
+  b.hi = Vec3(hi0, hi1, hi2);
+  b.n = static_cast<std::size_t>(kept);
   return b;
 }
 
@@ -159,44 +177,81 @@ void CellIndex::choose_axes(const ParticleStore& p, const std::vector<char>* rem
 }
 
 void CellIndex::sort_by_key(const ParticleStore& p, const std::vector<char>* remove) {
-  // Keys (row, cell along it) of the kept particles, in store order.
-  order_.clear();
-  for (std::size_t i = 0; i < p.size(); ++i)
-    if (!remove || !(*remove)[i]) order_.push_back(static_cast<Index>(i));
-  const std::size_t n = order_.size();
-  keys_.resize(n);
-  const auto n_signed = static_cast<std::int64_t>(n);
-  const auto dx = static_cast<std::uint64_t>(dims_[row_]);
-  const int r = row_;
-#pragma omp parallel for schedule(static) if (n >= kParallelMin)
-  for (std::int64_t k = 0; k < n_signed; ++k) {
-    const Vec3& x = p.x[order_[k]];
-    keys_[k] = row_of(x) * dx + static_cast<std::uint64_t>(coord(x[r], r));
-  }
-  // LSD radix sort, stable: equal keys keep store order. Only the passes the largest key
-  // needs are made.
-  std::uint64_t max_key = 0;
-  for (std::size_t k = 0; k < n; ++k) max_key = std::max(max_key, keys_[k]);
-  keys_tmp_.resize(n);
-  order_tmp_.resize(n);
+  // Keys (row, cell along it) of the kept particles, in store order, then an LSD radix sort,
+  // stable: equal keys keep store order. Threaded by contiguous blocks of the input: each
+  // block's histogram, then every (digit, block) its place, digit by digit and block by block
+  // within a digit, so that the result is the serial sort's whatever the thread count.
+  const std::size_t n_all = p.size();
+  const int threads = n_all >= kParallelMin ? std::max(1, omp_get_max_threads()) : 1;
+  const auto team = static_cast<std::size_t>(threads);
   constexpr std::size_t kBuckets = std::size_t(1) << kRadixBits;
-  std::vector<Index> count(kBuckets);
-  for (int shift = 0; shift < 64 && (max_key >> shift) != 0; shift += kRadixBits) {
-    std::fill(count.begin(), count.end(), 0);
-    for (std::size_t k = 0; k < n; ++k) ++count[(keys_[k] >> shift) & (kBuckets - 1)];
-    Index sum = 0;
-    for (auto& c : count) {
-      const Index here = c;
-      c = sum;
-      sum += here;
+  std::vector<Index> count(team * kBuckets);  // count[t * kBuckets + digit]
+  std::vector<std::uint64_t> block_max(team, 0);
+  std::vector<std::size_t> kept_before(team + 1, 0);  // kept particles before block t
+  const int r = row_;
+  const auto dx = static_cast<std::uint64_t>(dims_[row_]);
+  std::size_t n = 0;
+#pragma omp parallel num_threads(threads)
+  {
+    const auto t = static_cast<std::size_t>(omp_get_thread_num());
+    const std::size_t lo = n_all * t / team, hi = n_all * (t + 1) / team;
+    std::size_t kept = 0;
+    for (std::size_t i = lo; i < hi; ++i) kept += !remove || !(*remove)[i];
+    kept_before[t + 1] = kept;
+#pragma omp barrier
+#pragma omp single
+    {
+      for (std::size_t u = 0; u < team; ++u) kept_before[u + 1] += kept_before[u];
+      n = kept_before[team];
+      order_.resize(n);
+      keys_.resize(n);
+      keys_tmp_.resize(n);
+      order_tmp_.resize(n);
     }
-    for (std::size_t k = 0; k < n; ++k) {
-      const Index to = count[(keys_[k] >> shift) & (kBuckets - 1)]++;
-      keys_tmp_[to] = keys_[k];
-      order_tmp_[to] = order_[k];
+    std::uint64_t max_key = 0;
+    for (std::size_t i = lo, k = kept_before[t]; i < hi; ++i) {
+      if (remove && (*remove)[i]) continue;
+      const Vec3& x = p.x[i];
+      order_[k] = static_cast<Index>(i);
+      keys_[k] = row_of(x) * dx + static_cast<std::uint64_t>(coord(x[r], r));
+      max_key = std::max(max_key, keys_[k]);
+      ++k;
     }
-    keys_.swap(keys_tmp_);
-    order_.swap(order_tmp_);
+    block_max[t] = max_key;
+#pragma omp barrier
+    std::uint64_t all_max = 0;
+    for (std::size_t u = 0; u < team; ++u) all_max = std::max(all_max, block_max[u]);
+    // The sorted blocks: equal shares of the kept particles (the keys' array, not the store).
+    const std::size_t k_lo = n * t / team, k_hi = n * (t + 1) / team;
+    Index* mine = count.data() + t * kBuckets;
+    // Only the passes the largest key needs are made (every thread the same number).
+    for (int shift = 0; shift < 64 && (all_max >> shift) != 0; shift += kRadixBits) {
+      std::fill(mine, mine + kBuckets, Index(0));
+      for (std::size_t k = k_lo; k < k_hi; ++k) ++mine[(keys_[k] >> shift) & (kBuckets - 1)];
+#pragma omp barrier
+#pragma omp single
+      {
+        Index sum = 0;
+        for (std::size_t digit = 0; digit < kBuckets; ++digit)
+          for (std::size_t u = 0; u < team; ++u) {
+            Index& c = count[u * kBuckets + digit];
+            const Index here = c;
+            c = sum;
+            sum += here;
+          }
+      }
+      for (std::size_t k = k_lo; k < k_hi; ++k) {
+        const Index to = mine[(keys_[k] >> shift) & (kBuckets - 1)]++;
+        keys_tmp_[to] = keys_[k];
+        order_tmp_[to] = order_[k];
+      }
+#pragma omp barrier
+#pragma omp single
+      {
+        keys_.swap(keys_tmp_);
+        order_.swap(order_tmp_);
+      }
+    }
   }
 }
 
@@ -280,15 +335,18 @@ double local_number_density(const ParticleStore& p, const std::vector<char>* rem
   // The kept particles only: a restart rebuilds from the survivors alone, and must sample
   // the same ones.
   const auto kept = [&](std::size_t i) { return !remove || !(*remove)[i]; };
+  const auto n_signed = static_cast<std::int64_t>(n);
   std::size_t n_kept = 0;
-  for (std::size_t i = 0; i < n; ++i) n_kept += kept(i);
+#pragma omp parallel for schedule(static) if (n >= kParallelMin) reduction(+ : n_kept)
+  for (std::int64_t i = 0; i < n_signed; ++i) n_kept += kept(static_cast<std::size_t>(i));
   // A power of two, so that the test is a mask (a 64-bit modulo per particle cost more than
   // the rest of this function).
   std::uint64_t stride = 1;
   while (stride * kSamples < n_kept) stride *= 2;  // kSamples / 2 … kSamples samples
   const auto sampled = [&](std::size_t i) { return kept(i) && (p.id[i] & (stride - 1)) == 0; };
   std::size_t n_sampled = 0;
-  for (std::size_t i = 0; i < n; ++i) n_sampled += sampled(i);
+#pragma omp parallel for schedule(static) if (n >= kParallelMin) reduction(+ : n_sampled)
+  for (std::int64_t i = 0; i < n_signed; ++i) n_sampled += sampled(static_cast<std::size_t>(i));
   // Open addressing, at most half full: cell key (hashed) -> samples in the cell.
   std::size_t slots = 16;
   while (slots < 2 * n_sampled) slots *= 2;

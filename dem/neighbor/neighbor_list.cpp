@@ -55,7 +55,9 @@ void NeighborList::map_previous_rows(const ParticleStore& p,
   if (old_rows == 0) return;
   if (layout_known) {
     // The store before this build was the listed rows plus appended particles, in order.
-    for (std::size_t k = 0; k < n; ++k)
+    const auto rows = static_cast<std::int64_t>(n);
+#pragma omp parallel for schedule(static) if (rows >= 4096)
+    for (std::int64_t k = 0; k < rows; ++k)
       if (old_index[k] < old_rows) previous_row_[k] = old_index[k];
     return;
   }
@@ -185,7 +187,10 @@ void NeighborList::search(const ParticleStore& p) {
   // Each particle's reach, r + s/2 (particle_skin.hpp): a build's scratch, as plain doubles
   // for the vector loads of take_partners.
   std::vector<double> reach_of(n);
-  for (std::size_t i = 0; i < n; ++i) reach_of[i] = particle_reach(p, i, skin_);
+  const auto n_signed = static_cast<std::int64_t>(n);
+#pragma omp parallel for schedule(static) if (n_signed >= 4096)
+  for (std::int64_t i = 0; i < n_signed; ++i)
+    reach_of[i] = particle_reach(p, static_cast<std::size_t>(i), skin_);
   const double half_widest = 0.5 * widest_skin(p, skin_);
   grow_exactly(offsets_, n + 1);
   offsets_.assign(n + 1, 0);
@@ -333,7 +338,10 @@ void NeighborList::build(ParticleStore& p, bool resort, const std::vector<char>*
   const std::vector<char>* mask = removing && resort ? remove : nullptr;
   // Cells of the smallest interaction range along x, coarser across (see the header).
   double r_min = std::numeric_limits<double>::infinity(), r_max = 0.0;
-  for (std::size_t i = 0; i < p.size(); ++i)
+  const auto n_store = static_cast<std::int64_t>(p.size());
+#pragma omp parallel for schedule(static) if (n_store >= 4096) reduction(min : r_min) \
+    reduction(max : r_max)
+  for (std::int64_t i = 0; i < n_store; ++i)
     if (!mask || !(*mask)[i]) {
       r_min = std::min(r_min, p.radius[i]);
       r_max = std::max(r_max, p.radius[i]);
@@ -367,17 +375,25 @@ void NeighborList::build(ParticleStore& p, bool resort, const std::vector<char>*
   release(kept_partner_);
   release(kept_slot_);
 
+  // The positions and ids at the build, the largest radius and reach: one threaded pass.
+  const auto n = static_cast<std::int64_t>(p.size());
   grow_exactly(x_at_build_, p.size());
-  x_at_build_.assign(p.x.begin(), p.x.end());
+  x_at_build_.resize(p.size());
   grow_exactly(id_at_build_, p.size());
-  id_at_build_.assign(p.id.begin(), p.id.end());
+  id_at_build_.resize(p.size());
+  double radius_max = 0.0, reach_max = 0.0;
+#pragma omp parallel for schedule(static) if (n >= 4096) reduction(max : radius_max, reach_max)
+  for (std::int64_t i = 0; i < n; ++i) {
+    x_at_build_[i] = p.x[i];
+    id_at_build_[i] = p.id[i];
+    radius_max = std::max(radius_max, p.radius[i]);
+    reach_max = std::max(reach_max, particle_reach(p, static_cast<std::size_t>(i), skin_));
+  }
   generation_at_build_ = p.generation();
   layout_at_build_ = p.layout();
   built_rows_ = p.size();
-  r_max_ = p.empty() ? 0.0 : *std::max_element(p.radius.begin(), p.radius.end());
-  reach_max_ = 0.0;
-  for (std::size_t i = 0; i < p.size(); ++i)
-    reach_max_ = std::max(reach_max_, particle_reach(p, i, skin_));
+  r_max_ = radius_max;
+  reach_max_ = reach_max;
   built_ = true;
   ++builds_;
 }
