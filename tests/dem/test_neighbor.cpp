@@ -557,9 +557,11 @@ TEST(Neighbor, PartnerFilterTakesWhatTheScalarTestTakes) {
     }
 }
 
+// More particles than the cell index's threading threshold (4096), so that its sort, box and
+// counts run threaded too; every third particle deleted by the build's mask in the second pair.
 TEST(Neighbor, ResultDoesNotDependOnThreadCount) {
   std::mt19937_64 rng(8);
-  ParticleStore p = table1_store(4000, 0.25, rng);
+  ParticleStore p = table1_store(6000, 0.25, rng);
   const int threads = omp_get_max_threads();
   ParticleStore q = p;
   NeighborList one(kSkin_m), many(kSkin_m);
@@ -572,6 +574,49 @@ TEST(Neighbor, ResultDoesNotDependOnThreadCount) {
   EXPECT_EQ(one.partner(), many.partner());
   EXPECT_EQ(one.last_build_checks(), many.last_build_checks());
   EXPECT_EQ(p.id, q.id);
+  std::vector<char> remove(p.size(), 0);
+  for (std::size_t i = 0; i < remove.size(); i += 3) remove[i] = 1;
+  omp_set_num_threads(1);
+  one.build(p, true, &remove);
+  omp_set_num_threads(4);
+  many.build(q, true, &remove);
+  omp_set_num_threads(threads);
+  EXPECT_EQ(p.size(), 4000u);
+  EXPECT_EQ(one.partner(), many.partner());
+  EXPECT_EQ(p.id, q.id);
+}
+
+// The cell sort keeps store order among particles of one cell whatever the thread count (a
+// stable sort, threaded by blocks of the store): three particles per lattice site, 0.1 mm
+// apart, the copies 2000 places apart in the store, so that each cell's particles come from
+// different threads' blocks.
+TEST(Neighbor, CellmatesKeepStoreOrderWhateverTheThreadCount) {
+  ParticleStore p;
+  for (int copy = 0; copy < 3; ++copy)
+    for (int i = 0; i < 20; ++i)
+      for (int j = 0; j < 10; ++j)
+        for (int k = 0; k < 10; ++k)
+          add_particle(p, Vec3(0.012 * i + 1e-4 * copy, 0.012 * j, 0.012 * k), 0.0025);
+  ParticleStore q = p;
+  const int threads = omp_get_max_threads();
+  NeighborList one(kSkin_m), many(kSkin_m);
+  omp_set_num_threads(1);
+  one.build(p, true);
+  omp_set_num_threads(4);
+  many.build(q, true);
+  omp_set_num_threads(threads);
+  ASSERT_EQ(p.size(), 6000u);
+  EXPECT_EQ(p.id, q.id);
+  // The copies of a site share a cell (same key), so their order is the store's: ascending
+  // ids wherever two copies of one site follow each other.
+  std::size_t copies_adjacent = 0, in_store_order = 0;
+  for (std::size_t k = 0; k + 1 < p.size(); ++k)
+    if ((p.x[k] - p.x[k + 1]).norm() < 2e-4) {
+      ++copies_adjacent;
+      in_store_order += p.id[k] < p.id[k + 1];
+    }
+  EXPECT_GT(copies_adjacent, 1000u);
+  EXPECT_EQ(in_store_order, copies_adjacent);
 }
 
 TEST(Neighbor, EmptyStoreAndBadSkin) {
