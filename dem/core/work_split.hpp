@@ -1,8 +1,9 @@
 #pragma once
 // Contiguous blocks of rows of about equal estimated work, one per thread. The blocks depend
 // on the costs only, never on timing, so a threaded pass stays deterministic for a fixed
-// thread count. And chunks of rows that threads claim at run time (ChunkQueue), for passes
-// whose results do not depend on which thread ran a chunk.
+// thread count. And, for passes whose results do not depend on which thread ran a chunk of
+// rows: blocks of chunks that stay with their thread and follow its measured rate
+// (BlockShares), and chunks that threads claim at run time (ChunkQueue).
 #include <algorithm>
 #include <atomic>
 #include <cstddef>
