@@ -24,6 +24,9 @@ std::size_t ForceScratch::bytes() const {
   for (const auto& v : spill_to) b += v.capacity() * sizeof(Index);
   for (const auto& v : begun) b += v.capacity() * sizeof(NeighborList::NewContact);
   for (const auto& v : parted) b += v.capacity() * sizeof(Index);
+  for (const auto& v : order) b += v.capacity() * sizeof(std::size_t);
+  b += (wait_lo.capacity() + wait_hi.capacity()) * sizeof(std::size_t) +
+       done_size * sizeof(ChunkDone) + speed.capacity() * sizeof(PaddedDouble);
   return b + row_cost.capacity() * sizeof(double) +
          chunk.capacity() * sizeof(std::size_t) +
          owner.capacity() * sizeof(Index);
@@ -458,8 +461,8 @@ bool force_loop(ForceLoopInput& in, ForceScratch& s) {
       // The step's first half kick and drift over the rows this thread holds (it gave them
       // their second half kick in the last call), then the rebuild test on one thread.
       const double region_from = busy_from;
-      s.speed[t].value = half_kick_range(p, s.chunk[first], s.chunk[last], *first_kick,
-                                         in.drift_dt);
+      const auto [lo, hi] = s.block_rows(t, n);
+      s.speed[t].value = half_kick_range(p, lo, hi, *first_kick, in.drift_dt);
       s.blocks.add_busy(t, omp_get_wtime() - busy_from);
 #pragma omp barrier
 #pragma omp single
@@ -477,76 +480,75 @@ bool force_loop(ForceLoopInput& in, ForceScratch& s) {
       busy_from = omp_get_wtime();
     }
     if (go) {
-    // Raw pointers: the stores into F, T, R and the history would otherwise make the
-    // compiler reload every array's data pointer for each pair.
-    const Vec3* X = p.x.data();
-    const double* Rad = p.radius.data();
-    const Index* Partner = partner.data();
-    const Index* Off = off.data();
-    const Index* Owner = s.owner.data();
-    const Index* WallOff = in.walls.candidate_offsets().data();
-    const std::size_t wall_rows = in.walls.candidate_offsets().size();
-    Vec3* Hist = history.history;
-    Index* Slot = history.slot;
-    ContactBatch& b = s.batch[t];
-    std::vector<Spill>& unsorted = s.unsorted[t];
-    const ContactInputs c_in{as_doubles(p.x), as_doubles(p.v), as_doubles(p.omega), Rad,
-                             p.mass.data(), p.alpha.data(), p.material.data(), &in.pairs,
-                             Hist ? Hist->data() : nullptr, dt};
-    WallTouch touch[kMaxWallTouches];
-    // One chunk: clear the store over its rows (unless the first half kick did; no other
-    // chunk writes them before the barrier below), then its pairs a batch at a time: the
-    // batch's pairs in contact gathered (the distance test for every listed pair,
-    // branch-free), evaluated in one loop the compiler vectorises (the contact law across
-    // contacts, see ContactBatch), added in batch order; after each batch the walls of the
-    // rows it completed (a wall touches only its row's particle). The order of the sums
-    // depends on the rows and chunks alone (deterministic).
-    const auto run_chunk = [&](std::size_t c) {
-      const std::size_t row_begin = s.chunk[c], row_end = s.chunk[c + 1];
-      unsorted.clear();
-      const Accumulators own{p.force.data(), p.torque.data(), p.rolling_torque.data(),
-                             row_begin, row_end, &unsorted};
-      for (std::size_t i = row_begin; i < row_end && !in.forces_cleared; ++i) {
-        p.force[i].setZero();
-        p.torque[i].setZero();
-        p.rolling_torque[i] = 0.0;
-      }
-      std::vector<NeighborList::NewContact>& begun = s.begun[c];
-      std::vector<Index>& parted = s.parted[c];
-      begun.clear();
-      parted.clear();
-      const auto walls_of = [&](std::size_t first, std::size_t last) {
-        if (walls)
-          for (std::size_t row = first; row < last; ++row)
-            if (row + 1 < wall_rows && WallOff[row] != WallOff[row + 1])  // else no call at all
-              wall_contacts<Normal, Tangential, Rolling>(in, row, touch, own.F, own.T, own.R);
+      // Raw pointers: the stores into F, T, R and the history would otherwise make the
+      // compiler reload every array's data pointer for each pair.
+      const Vec3* X = p.x.data();
+      const double* Rad = p.radius.data();
+      const Index* Partner = partner.data();
+      const Index* Off = off.data();
+      const Index* Owner = s.owner.data();
+      const Index* WallOff = in.walls.candidate_offsets().data();
+      const std::size_t wall_rows = in.walls.candidate_offsets().size();
+      Vec3* Hist = history.history;
+      Index* Slot = history.slot;
+      ContactBatch& b = s.batch[t];
+      std::vector<Spill>& unsorted = s.unsorted[t];
+      const ContactInputs c_in{as_doubles(p.x), as_doubles(p.v), as_doubles(p.omega), Rad,
+                               p.mass.data(), p.alpha.data(), p.material.data(), &in.pairs,
+                               Hist ? Hist->data() : nullptr, dt};
+      WallTouch touch[kMaxWallTouches];
+      // One chunk: clear the store over its rows (unless the first half kick did; no other
+      // chunk writes them before its spills are summed), then its pairs a batch at a time: the
+      // batch's pairs in contact gathered (the distance test for every listed pair,
+      // branch-free), evaluated in one loop the compiler vectorises (the contact law across
+      // contacts, see ContactBatch), added in batch order; after each batch the walls of the
+      // rows it completed (a wall touches only its row's particle). The order of the sums
+      // depends on the rows and chunks alone (deterministic).
+      const auto run_chunk = [&](std::size_t c) {
+        const std::size_t row_begin = s.chunk[c], row_end = s.chunk[c + 1];
+        unsorted.clear();
+        const Accumulators own{p.force.data(), p.torque.data(), p.rolling_torque.data(),
+                               row_begin, row_end, &unsorted};
+        for (std::size_t i = row_begin; i < row_end && !in.forces_cleared; ++i) {
+          p.force[i].setZero();
+          p.torque[i].setZero();
+          p.rolling_torque[i] = 0.0;
+        }
+        std::vector<NeighborList::NewContact>& begun = s.begun[c];
+        std::vector<Index>& parted = s.parted[c];
+        begun.clear();
+        parted.clear();
+        const auto walls_of = [&](std::size_t first, std::size_t last) {
+          if (walls)
+            for (std::size_t row = first; row < last; ++row)
+              if (row + 1 < wall_rows && WallOff[row] != WallOff[row + 1])  // else no call at all
+                wall_contacts<Normal, Tangential, Rolling>(in, row, touch, own.F, own.T, own.R);
+        };
+        const Index e_end = Off[row_end];
+        std::size_t walls_done = row_begin;
+        for (Index e = Off[row_begin]; e < e_end;) {
+          const Index e_next = std::min<Index>(e_end, e + Index(ContactBatch::kSize));
+          std::size_t m = 0;
+          collect_pairs<Tangential>(X, Rad, Owner, Partner, Slot, e, e_next, b, m, parted);
+          evaluate_contacts<Normal, Tangential, Rolling>(c_in, b, m);
+          add_batch<Tangential, Rolling>(b, m, own, Hist, begun);
+          const std::size_t rows_done = e_next < e_end ? Owner[e_next] : row_end;
+          walls_of(walls_done, rows_done);
+          walls_done = rows_done;
+          e = e_next;
+        }
+        walls_of(walls_done, row_end);
+        sort_spills(unsorted, s.chunk, s.spill[c], s.spill_to[c]);
       };
-      const Index e_end = Off[row_end];
-      std::size_t walls_done = row_begin;
-      for (Index e = Off[row_begin]; e < e_end;) {
-        const Index e_next = std::min<Index>(e_end, e + Index(ContactBatch::kSize));
-        std::size_t m = 0;
-        collect_pairs<Tangential>(X, Rad, Owner, Partner, Slot, e, e_next, b, m, parted);
-        evaluate_contacts<Normal, Tangential, Rolling>(c_in, b, m);
-        add_batch<Tangential, Rolling>(b, m, own, Hist, begun);
-        const std::size_t rows_done = e_next < e_end ? Owner[e_next] : row_end;
-        walls_of(walls_done, rows_done);
-        walls_done = rows_done;
-        e = e_next;
+      std::vector<std::size_t>& order = s.order[t];
+      contact_order(static_cast<std::size_t>(t), team, first, last, order);
+      for (const std::size_t c : order) {
+        run_chunk(c);
+        s.done[c].step.store(stamp, std::memory_order_release);
       }
-      walls_of(walls_done, row_end);
-      sort_spills(unsorted, s.chunk, s.spill[c], s.spill_to[c]);
-    };
-    std::vector<std::size_t>& order = s.order[t];
-    contact_order(static_cast<std::size_t>(t), team, first, last, order);
-    for (const std::size_t c : order) {
-      run_chunk(c);
-      s.done[c].step.store(stamp, std::memory_order_release);
-    }
-    // Then, in the reverse order, each chunk once the chunks it shares pairs with are done:
-    // the other chunks' spills for its rows, in chunk order (the sums do not depend on which
-    // thread adds them), then their half kick (half_kick_range).
-    {
+      // Then, in the reverse order, each chunk once the chunks it shares pairs with are done:
+      // the other chunks' spills for its rows, in chunk order (the sums do not depend on which
+      // thread adds them), then their half kick (half_kick_range).
       for (auto it = order.rbegin(); it != order.rend(); ++it) {
         const std::size_t d = *it;
         for (std::size_t c = s.wait_lo[d]; c <= s.wait_hi[d]; ++c) wait_for(s.done[c], stamp);
@@ -562,9 +564,8 @@ bool force_loop(ForceLoopInput& in, ForceScratch& s) {
         }
         if (kick) half_kick_range(p, s.chunk[d], s.chunk[d + 1], *kick, 0.0);
       }
+      s.blocks.add_busy(t, omp_get_wtime() - busy_from);
     }
-    s.blocks.add_busy(t, omp_get_wtime() - busy_from);
-    }  // go
   }
   if (failed) std::rethrow_exception(failed);
   if (!go) return false;

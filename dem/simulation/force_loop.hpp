@@ -90,6 +90,12 @@ struct ForceScratch {
   // written and a particle's data stays in one core's cache from step to step. The blocks
   // follow the threads' measured rates (BlockShares); the sums do not depend on them.
   BlockShares blocks;
+  /// The rows [first, second) of thread t's block in a store of n rows: rows appended since
+  /// the chunks were cut go with the last block.
+  std::pair<std::size_t, std::size_t> block_rows(int t, std::size_t n) const {
+    const std::size_t lo = chunk[blocks.first(t)];
+    return {lo, t + 1 == blocks.threads() ? n : chunk[blocks.first(t + 1)]};
+  }
   // Per chunk, the contacts that began this step and the slots of those that parted
   // (NeighborList::give_slots after the loop, in chunk order).
   std::vector<std::vector<NeighborList::NewContact>> begun;

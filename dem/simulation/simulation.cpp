@@ -183,9 +183,9 @@ double Simulation::kick_and_drift() {
   // The largest speed per skin, not the displacement since the build: that would stream the
   // positions at the build through the cache every step (see rebuild_if_needed).
   double max_v2 = 0.0;
-  // Each thread its block of chunks (ForceScratch::owned): the rows it gave their second half
-  // kick in the last force loop and holds in its cache, the particles appended since going
-  // with the last block; equal contiguous blocks before the first force loop.
+  // Each thread its block of chunks (ForceScratch::block_rows): the rows it gave their second
+  // half kick in the last force loop and holds in its cache, the particles appended since
+  // going with the last block; equal contiguous blocks before the first force loop.
   // half_kick_range: a vector loop where it can be.
   const int threads = n >= kMinParticlesPerThreadedLoop ? omp_get_max_threads() : 1;
   ForceScratch& s = kernel_->scratch;
@@ -196,11 +196,8 @@ double Simulation::kick_and_drift() {
   {
     const auto t = static_cast<std::size_t>(omp_get_thread_num());
     const auto team = static_cast<std::size_t>(omp_get_num_threads());
-    std::size_t lo = n * t / team, hi = n * (t + 1) / team;
-    if (blocks) {
-      lo = s.chunk[s.blocks.first(static_cast<int>(t))];
-      hi = t + 1 == team ? n : s.chunk[s.blocks.first(static_cast<int>(t) + 1)];
-    }
+    auto [lo, hi] = blocks ? s.block_rows(static_cast<int>(t), n)
+                           : std::pair<std::size_t, std::size_t>{n * t / team, n * (t + 1) / team};
     const double busy_from = omp_get_wtime();
     max_v2 = half_kick_range(p, lo, hi, kick, dt);
     if (blocks) s.blocks.add_busy(static_cast<int>(t), omp_get_wtime() - busy_from);

@@ -557,30 +557,33 @@ TEST(Neighbor, PartnerFilterTakesWhatTheScalarTestTakes) {
     }
 }
 
+// Builds `one` over p with one thread and `many` over q with four (the same particles), then
+// restores the thread count.
+void build_with_one_and_four_threads(NeighborList& one, ParticleStore& p, NeighborList& many,
+                                     ParticleStore& q, const std::vector<char>* remove = nullptr) {
+  const int threads = omp_get_max_threads();
+  omp_set_num_threads(1);
+  one.build(p, true, remove);
+  omp_set_num_threads(4);
+  many.build(q, true, remove);
+  omp_set_num_threads(threads);
+}
+
 // More particles than the cell index's threading threshold (4096), so that its sort, box and
 // counts run threaded too; every third particle deleted by the build's mask in the second pair.
 TEST(Neighbor, ResultDoesNotDependOnThreadCount) {
   std::mt19937_64 rng(8);
   ParticleStore p = table1_store(6000, 0.25, rng);
-  const int threads = omp_get_max_threads();
   ParticleStore q = p;
   NeighborList one(kSkin_m), many(kSkin_m);
-  omp_set_num_threads(1);
-  one.build(p, true);
-  omp_set_num_threads(4);
-  many.build(q, true);
-  omp_set_num_threads(threads);
+  build_with_one_and_four_threads(one, p, many, q);
   EXPECT_EQ(one.offsets(), many.offsets());
   EXPECT_EQ(one.partner(), many.partner());
   EXPECT_EQ(one.last_build_checks(), many.last_build_checks());
   EXPECT_EQ(p.id, q.id);
   std::vector<char> remove(p.size(), 0);
   for (std::size_t i = 0; i < remove.size(); i += 3) remove[i] = 1;
-  omp_set_num_threads(1);
-  one.build(p, true, &remove);
-  omp_set_num_threads(4);
-  many.build(q, true, &remove);
-  omp_set_num_threads(threads);
+  build_with_one_and_four_threads(one, p, many, q, &remove);
   EXPECT_EQ(p.size(), 4000u);
   EXPECT_EQ(one.partner(), many.partner());
   EXPECT_EQ(p.id, q.id);
@@ -598,13 +601,8 @@ TEST(Neighbor, CellmatesKeepStoreOrderWhateverTheThreadCount) {
         for (int k = 0; k < 10; ++k)
           add_particle(p, Vec3(0.012 * i + 1e-4 * copy, 0.012 * j, 0.012 * k), 0.0025);
   ParticleStore q = p;
-  const int threads = omp_get_max_threads();
   NeighborList one(kSkin_m), many(kSkin_m);
-  omp_set_num_threads(1);
-  one.build(p, true);
-  omp_set_num_threads(4);
-  many.build(q, true);
-  omp_set_num_threads(threads);
+  build_with_one_and_four_threads(one, p, many, q);
   ASSERT_EQ(p.size(), 6000u);
   EXPECT_EQ(p.id, q.id);
   // The copies of a site share a cell (same key), so their order is the store's: ascending
