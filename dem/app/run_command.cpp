@@ -55,9 +55,10 @@ class Progress {
     steps_ = r.steps;
     wall_offset_s_ = r.wall_s;
   }
-  void after_step(std::size_t particles) {
-    particle_steps_ += static_cast<double>(particles);
-    steps_ += 1.0;
+  /// `steps` steps with `particles` particles in the system after each.
+  void after_steps(std::size_t particles, std::uint64_t steps) {
+    particle_steps_ += static_cast<double>(particles) * static_cast<double>(steps);
+    steps_ += static_cast<double>(steps);
   }
   void maybe_print(const AssembledCase& a) {
     const auto now = Clock::now();
@@ -234,6 +235,10 @@ int record_failure(AssembledCase& a, RunSummary& summary, const Progress& progre
 /// Steps and wall time a stopped run may go on for to reach an exact restart point (the next
 /// neighbor-list rebuild: normally within a few dozen steps) before it stops without one.
 constexpr int kMaxStepsToRestartPoint = 20000;
+/// The most steps one Simulation::advance() call runs (a batch also ends at every rebuild and
+/// wherever a hook, a write or the end is due): progress, the performance log and a stop
+/// signal are seen within this many steps.
+constexpr std::uint64_t kMaxStepsPerAdvance = 64;
 constexpr double kMaxWaitForRestartPoint_s = 10.0;
 
 /// The time loop and its outputs, from step 0 or (with `resume`) from a restored checkpoint.
@@ -314,10 +319,19 @@ int run_loop(AssembledCase& a, RunFolder& folder, const RunProgressState* resume
         ++steps_after_signal;
       }
       const std::size_t builds_before = sim.neighbors().builds();
-      sim.step();
+      // Steps in one go where nothing below acts before the last of them (the hooks, the next
+      // write and the end time allow it); one at a time while stopping.
+      const std::uint64_t most =
+          StopSignals::received()
+              ? 1
+              : std::min({kMaxStepsPerAdvance, sim.steps_to_reach(end_time_s),
+                          sim.steps_to_reach(next_write_s)});
+      const Simulation::Advanced advanced = sim.advance(most);
+      // A batch ends with its only rebuild, if any.
       at_restart_point = at_exact_restart_point(sim, builds_before);
       check_capacity(sim, capacity, memory_bytes);
-      progress.after_step(sim.particles().size());
+      progress.after_steps(advanced.particles, advanced.steps - 1);
+      progress.after_steps(sim.particles().size(), 1);
       performance->after_step(sim, progress.particle_steps(), progress.wall_s());
       folder.commit();  // the new run has started: an earlier run's outputs can go
       written_now = false;

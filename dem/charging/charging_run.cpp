@@ -79,14 +79,16 @@ std::unique_ptr<ChargingRun> ChargingRun::attach(const ChargingSettings& setting
   // deletion is folded into the rebuild's re-sort, so the thousands of landings per second
   // never force a rebuild of their own. The instruments sample every sample_interval_s.
   self->sink_.attach(sim);
-  sim.add_post_step([self](Simulation& s) {
-    const double half_step = 0.5 * s.time_step();
-    if (s.time() + half_step >= self->next_sample_s_) {
-      self->sample(s);
-      while (self->next_sample_s_ <= s.time() + half_step)
-        self->next_sample_s_ += self->settings_.sample_interval_s;
-    }
-  });
+  sim.add_post_step(
+      [self](Simulation& s) {
+        const double half_step = 0.5 * s.time_step();
+        if (s.time() + half_step >= self->next_sample_s_) {
+          self->sample(s);
+          while (self->next_sample_s_ <= s.time() + half_step)
+            self->next_sample_s_ += self->settings_.sample_interval_s;
+        }
+      },
+      [self](const Simulation& s) { return s.steps_to_reach(self->next_sample_s_); });
   return run;
 }
 

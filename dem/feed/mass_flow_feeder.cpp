@@ -112,10 +112,13 @@ MassFlowFeeder::MassFlowFeeder(FeederSettings settings) : s_(std::move(settings)
 }
 
 void MassFlowFeeder::attach(Simulation& sim) {
-  sim.add_pre_step([this](Simulation& s) {
-    if (s.step_count() % static_cast<std::uint64_t>(s_.insert_every_steps) != 0) return;
-    insert(s.particles(), s.time(), s.settings().gravity_m_per_s2.norm());
-  });
+  const auto every = static_cast<std::uint64_t>(s_.insert_every_steps);
+  sim.add_pre_step(
+      [this, every](Simulation& s) {
+        if (s.step_count() % every != 0) return;
+        insert(s.particles(), s.time(), s.settings().gravity_m_per_s2.norm());
+      },
+      [every](const Simulation& s) { return every - s.step_count() % every; });
 }
 
 double MassFlowFeeder::target_mass_kg(double t_s) const {

@@ -96,10 +96,13 @@ Pour::Pour(PourSettings s, std::uint64_t seed) : s_(std::move(s)), rng_(seed) {}
 void Pour::attach(Simulation& sim) {
   // Each batch gathers the particles near the region (one pass over the store), so batching
   // saves that pass in the steps between; the rate decides the mass, not the batch size.
-  sim.add_pre_step([this](Simulation& sm) {
-    if (sm.step_count() % static_cast<std::uint64_t>(s_.insert_every_steps) != 0) return;
-    insert_due(sm.particles(), sm.time());
-  });
+  const auto every = static_cast<std::uint64_t>(s_.insert_every_steps);
+  sim.add_pre_step(
+      [this, every](Simulation& sm) {
+        if (sm.step_count() % every != 0) return;
+        insert_due(sm.particles(), sm.time());
+      },
+      [every](const Simulation& sm) { return every - sm.step_count() % every; });
 }
 
 bool Pour::finished() const {

@@ -414,8 +414,16 @@ void contact_order(std::size_t t, std::size_t team, std::size_t first, std::size
     order.push_back(from_top ? --z : a++);
 }
 
+/// A step's bookkeeping once its contacts, spills and kicks are all done, on one thread: the
+/// contacts that began and parted, in chunk order (their slots' numbers follow the chunks; the
+/// histories do not), and the step counted for the blocks' shares.
+void finish_step(ForceLoopInput& in, ForceScratch& s, std::size_t chunks) {
+  s.blocks.end_step();
+  for (std::size_t c = 0; c < chunks; ++c) in.neighbors.give_slots(s.begun[c], s.parted[c]);
+}
+
 template <class Normal, class Tangential, class Rolling>
-bool force_loop(ForceLoopInput& in, ForceScratch& s) {
+std::uint64_t force_loop(ForceLoopInput& in, ForceScratch& s) {
   ParticleStore& p = in.p;
   const std::size_t n = p.size();
   // Small systems run on one thread: starting threads would cost more than the loop.
@@ -425,7 +433,6 @@ bool force_loop(ForceLoopInput& in, ForceScratch& s) {
   s.unsorted.resize(threads);
   const auto& off = in.neighbors.offsets();
   const auto& partner = in.neighbors.partner();
-  const NeighborList::ContactHistory history = in.neighbors.contact_history();
   const double dt = in.dt;
   const bool walls = in.walls.size() > 0;
   const HalfKick* kick = in.kick;
@@ -444,102 +451,125 @@ bool force_loop(ForceLoopInput& in, ForceScratch& s) {
     s.done = std::make_unique<ChunkDone[]>(chunks);
     s.done_size = chunks;
   }
-  const std::uint64_t stamp = ++s.calls;
   s.order.resize(threads);
   s.speed.resize(threads);
   const HalfKick* first_kick = in.first_kick;
+  // Several steps only with the first half kick and go_on (each step's start) and the second
+  // half kick (the next step's first follows it on the same rows).
+  const std::uint64_t steps = first_kick && kick && in.go_on ? std::max<std::uint64_t>(1, in.steps)
+                                                             : 1;
+  const std::uint64_t base = s.calls;  // step k of this call stamps its chunks base + k + 1
+  std::uint64_t completed = 0;         // steps whose contacts and kicks are done
   bool go = true;
   std::exception_ptr failed;  // from go_on: rethrown outside the region
+  s.first_kick_seconds = 0.0;
+  ++s.regions;
 
 #pragma omp parallel num_threads(threads)
   {
     const int t = omp_get_thread_num();
     const auto team = static_cast<std::size_t>(omp_get_num_threads());
-    const std::size_t first = s.blocks.first(t), last = s.blocks.first(t + 1);
-    double busy_from = omp_get_wtime();
+    const double region_from = omp_get_wtime();
+    double busy_from = region_from;
     if (first_kick) {
-      // The step's first half kick and drift over the rows this thread holds (it gave them
-      // their second half kick in the last call), then the rebuild test on one thread.
-      const double region_from = busy_from;
+      // The first step's first half kick and drift over the rows this thread holds (it gave
+      // them their second half kick in the last call); the later steps' follow their second
+      // half kick, chunk by chunk, below.
       const auto [lo, hi] = s.block_rows(t, n);
       s.speed[t].value = half_kick_range(p, lo, hi, *first_kick, in.drift_dt);
-      s.blocks.add_busy(t, omp_get_wtime() - busy_from);
+    }
+    // Raw pointers: the stores into F, T, R and the history would otherwise make the
+    // compiler reload every array's data pointer for each pair.
+    const Vec3* X = p.x.data();
+    const double* Rad = p.radius.data();
+    const Index* Partner = partner.data();
+    const Index* Off = off.data();
+    const Index* Owner = s.owner.data();
+    const Index* WallOff = in.walls.candidate_offsets().data();
+    const std::size_t wall_rows = in.walls.candidate_offsets().size();
+    // The histories by slot move when a step's new contacts take slots (finish_step): taken
+    // afresh at each step.
+    Vec3* Hist = nullptr;
+    Index* Slot = nullptr;
+    ContactBatch& b = s.batch[t];
+    std::vector<Spill>& unsorted = s.unsorted[t];
+    ContactInputs c_in{as_doubles(p.x), as_doubles(p.v), as_doubles(p.omega), Rad,
+                       p.mass.data(), p.alpha.data(), p.material.data(), &in.pairs,
+                       nullptr, dt};
+    WallTouch touch[kMaxWallTouches];
+    // One chunk: clear the store over its rows (unless the first half kick did; no other
+    // chunk writes them before its spills are summed), then its pairs a batch at a time: the
+    // batch's pairs in contact gathered (the distance test for every listed pair,
+    // branch-free), evaluated in one loop the compiler vectorises (the contact law across
+    // contacts, see ContactBatch), added in batch order; after each batch the walls of the
+    // rows it completed (a wall touches only its row's particle). The order of the sums
+    // depends on the rows and chunks alone (deterministic).
+    const auto run_chunk = [&](std::size_t c) {
+      const std::size_t row_begin = s.chunk[c], row_end = s.chunk[c + 1];
+      unsorted.clear();
+      const Accumulators own{p.force.data(), p.torque.data(), p.rolling_torque.data(),
+                             row_begin, row_end, &unsorted};
+      for (std::size_t i = row_begin; i < row_end && !in.forces_cleared; ++i) {
+        p.force[i].setZero();
+        p.torque[i].setZero();
+        p.rolling_torque[i] = 0.0;
+      }
+      std::vector<NeighborList::NewContact>& begun = s.begun[c];
+      std::vector<Index>& parted = s.parted[c];
+      begun.clear();
+      parted.clear();
+      const auto walls_of = [&](std::size_t first, std::size_t last) {
+        if (walls)
+          for (std::size_t row = first; row < last; ++row)
+            if (row + 1 < wall_rows && WallOff[row] != WallOff[row + 1])  // else no call at all
+              wall_contacts<Normal, Tangential, Rolling>(in, row, touch, own.F, own.T, own.R);
+      };
+      const Index e_end = Off[row_end];
+      std::size_t walls_done = row_begin;
+      for (Index e = Off[row_begin]; e < e_end;) {
+        const Index e_next = std::min<Index>(e_end, e + Index(ContactBatch::kSize));
+        std::size_t m = 0;
+        collect_pairs<Tangential>(X, Rad, Owner, Partner, Slot, e, e_next, b, m, parted);
+        evaluate_contacts<Normal, Tangential, Rolling>(c_in, b, m);
+        add_batch<Tangential, Rolling>(b, m, own, Hist, begun);
+        const std::size_t rows_done = e_next < e_end ? Owner[e_next] : row_end;
+        walls_of(walls_done, rows_done);
+        walls_done = rows_done;
+        e = e_next;
+      }
+      walls_of(walls_done, row_end);
+      sort_spills(unsorted, s.chunk, s.spill[c], s.spill_to[c]);
+    };
+    for (std::uint64_t k = 0; k < steps; ++k) {
+      const std::uint64_t stamp = base + k + 1;
+      if (first_kick) {
+        // Every thread's rows kicked and drifted; then, on one thread, the last step's
+        // bookkeeping and this step's start: the rebuild test (go_on).
+        s.blocks.add_busy(t, omp_get_wtime() - busy_from);
 #pragma omp barrier
 #pragma omp single
-      {
-        double max_v2 = 0.0;
-        for (std::size_t u = 0; u < team; ++u) max_v2 = std::max(max_v2, s.speed[u].value);
-        try {
-          go = in.go_on(std::sqrt(max_v2));
-        } catch (...) {
-          failed = std::current_exception();
-          go = false;
+        {
+          double max_v2 = 0.0;
+          for (std::size_t u = 0; u < team; ++u) max_v2 = std::max(max_v2, s.speed[u].value);
+          try {
+            if (k > 0) finish_step(in, s, chunks);
+            completed = k;
+            go = in.go_on(std::sqrt(max_v2));
+          } catch (...) {
+            failed = std::current_exception();
+            go = false;
+          }
+          if (k == 0) s.first_kick_seconds = omp_get_wtime() - region_from;
         }
-        s.first_kick_seconds = omp_get_wtime() - region_from;
+        busy_from = omp_get_wtime();
+        if (!go) break;  // the same on every thread (read after the single's barrier)
       }
-      busy_from = omp_get_wtime();
-    }
-    if (go) {
-      // Raw pointers: the stores into F, T, R and the history would otherwise make the
-      // compiler reload every array's data pointer for each pair.
-      const Vec3* X = p.x.data();
-      const double* Rad = p.radius.data();
-      const Index* Partner = partner.data();
-      const Index* Off = off.data();
-      const Index* Owner = s.owner.data();
-      const Index* WallOff = in.walls.candidate_offsets().data();
-      const std::size_t wall_rows = in.walls.candidate_offsets().size();
-      Vec3* Hist = history.history;
-      Index* Slot = history.slot;
-      ContactBatch& b = s.batch[t];
-      std::vector<Spill>& unsorted = s.unsorted[t];
-      const ContactInputs c_in{as_doubles(p.x), as_doubles(p.v), as_doubles(p.omega), Rad,
-                               p.mass.data(), p.alpha.data(), p.material.data(), &in.pairs,
-                               Hist ? Hist->data() : nullptr, dt};
-      WallTouch touch[kMaxWallTouches];
-      // One chunk: clear the store over its rows (unless the first half kick did; no other
-      // chunk writes them before its spills are summed), then its pairs a batch at a time: the
-      // batch's pairs in contact gathered (the distance test for every listed pair,
-      // branch-free), evaluated in one loop the compiler vectorises (the contact law across
-      // contacts, see ContactBatch), added in batch order; after each batch the walls of the
-      // rows it completed (a wall touches only its row's particle). The order of the sums
-      // depends on the rows and chunks alone (deterministic).
-      const auto run_chunk = [&](std::size_t c) {
-        const std::size_t row_begin = s.chunk[c], row_end = s.chunk[c + 1];
-        unsorted.clear();
-        const Accumulators own{p.force.data(), p.torque.data(), p.rolling_torque.data(),
-                               row_begin, row_end, &unsorted};
-        for (std::size_t i = row_begin; i < row_end && !in.forces_cleared; ++i) {
-          p.force[i].setZero();
-          p.torque[i].setZero();
-          p.rolling_torque[i] = 0.0;
-        }
-        std::vector<NeighborList::NewContact>& begun = s.begun[c];
-        std::vector<Index>& parted = s.parted[c];
-        begun.clear();
-        parted.clear();
-        const auto walls_of = [&](std::size_t first, std::size_t last) {
-          if (walls)
-            for (std::size_t row = first; row < last; ++row)
-              if (row + 1 < wall_rows && WallOff[row] != WallOff[row + 1])  // else no call at all
-                wall_contacts<Normal, Tangential, Rolling>(in, row, touch, own.F, own.T, own.R);
-        };
-        const Index e_end = Off[row_end];
-        std::size_t walls_done = row_begin;
-        for (Index e = Off[row_begin]; e < e_end;) {
-          const Index e_next = std::min<Index>(e_end, e + Index(ContactBatch::kSize));
-          std::size_t m = 0;
-          collect_pairs<Tangential>(X, Rad, Owner, Partner, Slot, e, e_next, b, m, parted);
-          evaluate_contacts<Normal, Tangential, Rolling>(c_in, b, m);
-          add_batch<Tangential, Rolling>(b, m, own, Hist, begun);
-          const std::size_t rows_done = e_next < e_end ? Owner[e_next] : row_end;
-          walls_of(walls_done, rows_done);
-          walls_done = rows_done;
-          e = e_next;
-        }
-        walls_of(walls_done, row_end);
-        sort_spills(unsorted, s.chunk, s.spill[c], s.spill_to[c]);
-      };
+      const NeighborList::ContactHistory history = in.neighbors.contact_history();
+      Hist = history.history;
+      Slot = history.slot;
+      c_in.history = Hist ? Hist->data() : nullptr;
+      // This step's blocks (finish_step may have re-shared them).
+      const std::size_t first = s.blocks.first(t), last = s.blocks.first(t + 1);
       std::vector<std::size_t>& order = s.order[t];
       contact_order(static_cast<std::size_t>(t), team, first, last, order);
       for (const std::size_t c : order) {
@@ -548,32 +578,39 @@ bool force_loop(ForceLoopInput& in, ForceScratch& s) {
       }
       // Then, in the reverse order, each chunk once the chunks it shares pairs with are done:
       // the other chunks' spills for its rows, in chunk order (the sums do not depend on which
-      // thread adds them), then their half kick (half_kick_range).
+      // thread adds them), then their half kick (half_kick_range) and, when another step
+      // follows in this call, that step's first half kick and drift: no chunk reads these rows
+      // again in this step (those that share pairs with them are done).
+      const bool next_in_call = k + 1 < steps;
+      double next_v2 = 0.0;
       for (auto it = order.rbegin(); it != order.rend(); ++it) {
         const std::size_t d = *it;
         for (std::size_t c = s.wait_lo[d]; c <= s.wait_hi[d]; ++c) wait_for(s.done[c], stamp);
         for (std::size_t c = s.wait_lo[d]; c <= s.wait_hi[d]; ++c) {
           const std::vector<Spill>& from = s.spill[c];
           const Index* to = s.spill_to[c].data();
-          for (Index k = to[d]; k < to[d + 1]; ++k) {
-            const Spill& e = from[k];
+          for (Index k2 = to[d]; k2 < to[d + 1]; ++k2) {
+            const Spill& e = from[k2];
             p.force[e.j] += e.force;
             p.torque[e.j] += e.torque;
             if constexpr (Rolling::enabled) p.rolling_torque[e.j] += e.rolling;
           }
         }
-        if (kick) half_kick_range(p, s.chunk[d], s.chunk[d + 1], *kick, 0.0);
+        if (next_in_call)
+          next_v2 = std::max(next_v2, half_kicks_across_steps(p, s.chunk[d], s.chunk[d + 1], *kick,
+                                                              *first_kick, in.drift_dt));
+        else if (kick)
+          half_kick_range(p, s.chunk[d], s.chunk[d + 1], *kick, 0.0);
       }
-      s.blocks.add_busy(t, omp_get_wtime() - busy_from);
+      if (next_in_call) s.speed[t].value = next_v2;
     }
+    s.blocks.add_busy(t, omp_get_wtime() - busy_from);
   }
+  s.calls = base + steps;  // no stamp is reused
   if (failed) std::rethrow_exception(failed);
-  if (!go) return false;
-  s.blocks.end_step();
-  // The contacts that began and parted, in chunk order (their slots' numbers follow the
-  // chunks; the histories do not).
-  for (std::size_t c = 0; c < chunks; ++c) in.neighbors.give_slots(s.begun[c], s.parted[c]);
-  return true;
+  if (!go) return completed;
+  finish_step(in, s, chunks);
+  return steps;
 }
 
 template <class Normal, class Tangential>

@@ -107,10 +107,11 @@ struct ForceScratch {
   std::vector<std::size_t> wait_lo, wait_hi;
   std::unique_ptr<ChunkDone[]> done;  // per chunk
   std::size_t done_size = 0;
-  std::uint64_t calls = 0;  // the loop's calls, the stamp in `done`
+  std::uint64_t calls = 0;  // the steps the loop ran, the stamp in `done`
+  std::uint64_t regions = 0;  // the loop's calls (parallel regions), for diagnostics
   std::vector<std::vector<std::size_t>> order;  // per thread, its chunks in contact order
   std::vector<PaddedDouble> speed;  // per thread, its largest speed per skin (first kick)
-  double first_kick_seconds = 0.0;  // the last call's first half kick and drift (thread 0)
+  double first_kick_seconds = 0.0;  // the last call's first step's first half kick and drift
   std::size_t bytes() const;
 };
 
@@ -133,6 +134,12 @@ struct ForceLoopInput {
   const HalfKick* first_kick = nullptr;
   double drift_dt = 0.0;
   std::function<bool(double)> go_on = nullptr;
+  /// With first_kick, go_on and kick: the steps to run in this one region. Each step after the
+  /// first starts with go_on (after the last one's bookkeeping: new contacts' slots, the
+  /// blocks' shares); its first half kick and drift follow the last step's second half kick
+  /// chunk by chunk (half_kicks_across_steps). The caller makes sure nothing else needs to
+  /// see the state between these steps.
+  std::uint64_t steps = 1;
 };
 
 /// Computes all contact forces/torques into p.force/p.torque (zeroed first) and the
@@ -140,9 +147,11 @@ struct ForceLoopInput {
 /// parallel region: with `first_kick`, the first half kick and drift of each thread's block,
 /// a barrier and `go_on`; then each thread's chunks (zero the chunk's rows, its pairs and
 /// walls row by row), then per chunk, once the chunks it shares pairs with are done, the
-/// spills for it and the kick. Returns false where `go_on` said so (no forces computed).
-/// Dispatch by name happens in make_force_loop.
-using ForceLoopFn = bool (*)(ForceLoopInput&, ForceScratch&);
+/// spills for it and the kick; with `steps` > 1, that again from go_on for each further step.
+/// Returns the steps whose forces and kicks were done: fewer than asked where `go_on` said
+/// no (that step is kicked and drifted, its forces not computed). Dispatch by name happens in
+/// make_force_loop.
+using ForceLoopFn = std::uint64_t (*)(ForceLoopInput&, ForceScratch&);
 
 /// Throws InputError (with the valid names) on unknown model names.
 ForceLoopFn make_force_loop(const std::string& normal, const std::string& tangential,

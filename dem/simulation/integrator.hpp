@@ -21,6 +21,18 @@ struct HalfKick {
   bool clear_forces = false;
 };
 
+/// a b + c, rounded once where the machine has a fused multiply-add and twice elsewhere. Written
+/// out, not left to the compiler: which products it fuses may differ between a loop's vector
+/// body and its scalar remainder, and a particle's bits would then depend on where the range it
+/// is kicked in starts (the blocks, the chunks: they must not).
+[[gnu::always_inline]] inline double mul_add(double a, double b, double c) {
+#ifdef __FP_FAST_FMA
+  return std::fma(a, b, c);
+#else
+  return a * b + c;
+#endif
+}
+
 // v += h (F/m + g), with the coupling drag K (u − v) taken implicitly (v at the end of the half
 // kick), so any K is stable, and the impulse it applied recorded. ω += h T/I, then eq. (6)'s
 // rolling torque −M ω̂ (M = p.rolling_torque), limited so that it stops the spin but never
@@ -45,22 +57,22 @@ struct HalfKick {
   } else {
     // Written per component: the compiler keeps it in registers (Eigen's expression here was
     // left as an out-of-line call in the hot loops).
-    v[0] += h * (F[0] * inv_m + k.g[0]);
-    v[1] += h * (F[1] * inv_m + k.g[1]);
-    v[2] += h * (F[2] * inv_m + k.g[2]);
+    v[0] = mul_add(h, mul_add(F[0], inv_m, k.g[0]), v[0]);
+    v[1] = mul_add(h, mul_add(F[1], inv_m, k.g[1]), v[1]);
+    v[2] = mul_add(h, mul_add(F[2], inv_m, k.g[2]), v[2]);
   }
   const double h_over_I = h / p.inertia[i];
   Vec3& w = p.omega[i];
   const Vec3& T = p.torque[i];
-  w[0] += h_over_I * T[0];
-  w[1] += h_over_I * T[1];
-  w[2] += h_over_I * T[2];
+  w[0] = mul_add(h_over_I, T[0], w[0]);
+  w[1] = mul_add(h_over_I, T[1], w[1]);
+  w[2] = mul_add(h_over_I, T[2], w[2]);
   if (k.rolling) {
     const double M = p.rolling_torque[i];
     if (M > 0) {
-      const double wn = std::sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
+      const double wn = std::sqrt(mul_add(w[2], w[2], mul_add(w[1], w[1], w[0] * w[0])));
       if (wn > 0) {
-        const double f = std::max(0.0, wn - h_over_I * M) / wn;
+        const double f = std::max(0.0, mul_add(-h_over_I, M, wn)) / wn;
         w[0] *= f;
         w[1] *= f;
         w[2] *= f;
@@ -70,12 +82,15 @@ struct HalfKick {
 }
 
 /// The half kick of the particles [begin, end) on plain arrays, then with `dt` > 0 the drift
-/// x += dt v: half_kick_one's arithmetic without the coupling drag, written so that the loop
-/// takes several particles per vector instruction. Eq. (6)'s limit (Rolling) is computed for
-/// every particle and selected where it applies (M > 0, ω ≠ 0); elsewhere the factor is exactly
-/// 1, so the bits are half_kick_one's. Particle by particle, its square root and division sat
-/// behind a branch that the contacts make unpredictable: on the rig's plateau the two kick
-/// passes were 20 % of the run.
+/// x += dt v: half_kick_one's arithmetic without the coupling drag. Eq. (6)'s limit (Rolling)
+/// is computed for every particle and selected where it applies (M > 0, ω ≠ 0); elsewhere the
+/// factor is exactly 1, so the bits are half_kick_one's. Particle by particle, its square root
+/// and division sat behind a branch that the contacts make unpredictable.
+/// The loop runs one particle at a time: GCC 12 does not vectorise it (a store under a
+/// condition to every third double has no vector form), and a version that does (the flags as
+/// template arguments, 512-bit vectors) was no faster, 3.0-3.3 ns a particle either way: the
+/// loop is bound by its 13 loads and 11 stores a particle, not by its arithmetic
+/// (docs/performance.md, "Steps in one region").
 template <bool Rolling>
 double half_kick_arrays(ParticleStore& p, std::size_t begin, std::size_t end, const HalfKick& k,
                         double dt) {
@@ -92,26 +107,25 @@ double half_kick_arrays(ParticleStore& p, std::size_t begin, std::size_t end, co
   const double h = k.h, g0 = k.g[0], g1 = k.g[1], g2 = k.g[2];
   const bool drift = dt > 0.0, clear = k.clear_forces;
   double max_v2 = 0.0;
-#pragma omp simd reduction(max : max_v2)
   for (std::size_t i = begin; i < end; ++i) {
     const std::size_t i3 = 3 * i;
     const double inv_m = 1.0 / mass[i];
-    const double v0 = V[i3] + h * (F[i3] * inv_m + g0);
-    const double v1 = V[i3 + 1] + h * (F[i3 + 1] * inv_m + g1);
-    const double v2 = V[i3 + 2] + h * (F[i3 + 2] * inv_m + g2);
+    const double v0 = mul_add(h, mul_add(F[i3], inv_m, g0), V[i3]);
+    const double v1 = mul_add(h, mul_add(F[i3 + 1], inv_m, g1), V[i3 + 1]);
+    const double v2 = mul_add(h, mul_add(F[i3 + 2], inv_m, g2), V[i3 + 2]);
     const double h_over_I = h / inertia[i];
     V[i3] = v0;
     V[i3 + 1] = v1;
     V[i3 + 2] = v2;
-    double w0 = W[i3] + h_over_I * T[i3];
-    double w1 = W[i3 + 1] + h_over_I * T[i3 + 1];
-    double w2 = W[i3 + 2] + h_over_I * T[i3 + 2];
+    double w0 = mul_add(h_over_I, T[i3], W[i3]);
+    double w1 = mul_add(h_over_I, T[i3 + 1], W[i3 + 1]);
+    double w2 = mul_add(h_over_I, T[i3 + 2], W[i3 + 2]);
     if constexpr (Rolling) {
       const double M = rolling[i];
-      const double wn = std::sqrt(w0 * w0 + w1 * w1 + w2 * w2);
+      const double wn = std::sqrt(mul_add(w2, w2, mul_add(w1, w1, w0 * w0)));
       const bool limited = M > 0.0 && wn > 0.0;
       // Both sides of the select run (a division under a condition stays scalar).
-      const double f_limited = std::max(0.0, wn - h_over_I * M) / (limited ? wn : 1.0);
+      const double f_limited = std::max(0.0, mul_add(-h_over_I, M, wn)) / (limited ? wn : 1.0);
       const double f = limited ? f_limited : 1.0;
       w0 *= f;
       w1 *= f;
@@ -126,11 +140,11 @@ double half_kick_arrays(ParticleStore& p, std::size_t begin, std::size_t end, co
       rolling[i] = 0.0;
     }
     if (drift) {
-      X[i3] += dt * v0;
-      X[i3 + 1] += dt * v1;
-      X[i3 + 2] += dt * v2;
+      X[i3] = mul_add(dt, v0, X[i3]);
+      X[i3 + 1] = mul_add(dt, v1, X[i3 + 1]);
+      X[i3 + 2] = mul_add(dt, v2, X[i3 + 2]);
     }
-    max_v2 = std::max(max_v2, (v0 * v0 + v1 * v1 + v2 * v2) * per_skin[level[i]]);
+    max_v2 = std::max(max_v2, mul_add(v2, v2, mul_add(v1, v1, v0 * v0)) * per_skin[level[i]]);
   }
   return max_v2;
 }
@@ -138,8 +152,7 @@ double half_kick_arrays(ParticleStore& p, std::size_t begin, std::size_t end, co
 /// The half kick of the particles [begin, end), then with `dt` > 0 the drift x += dt v;
 /// returns the largest (|v| / m)² after the kick, m = s / s_0 the particle's skin in base
 /// skins (particle_skin.hpp): how fast a particle uses up its skin, for the rebuild test.
-/// With coupling arrays (k.drag) half_kick_one particle by particle, otherwise the vector
-/// loop of half_kick_arrays.
+/// With coupling arrays (k.drag) half_kick_one, otherwise half_kick_arrays.
 inline double half_kick_range(ParticleStore& p, std::size_t begin, std::size_t end,
                               const HalfKick& k, double dt) {
   static_assert(sizeof(Vec3) == 3 * sizeof(double));
@@ -158,12 +171,28 @@ inline double half_kick_range(ParticleStore& p, std::size_t begin, std::size_t e
     Vec3& x = p.x[i];
     const Vec3& v = p.v[i];
     if (dt > 0.0) {
-      x[0] += dt * v[0];
-      x[1] += dt * v[1];
-      x[2] += dt * v[2];
+      x[0] = mul_add(dt, v[0], x[0]);
+      x[1] = mul_add(dt, v[1], x[1]);
+      x[2] = mul_add(dt, v[2], x[2]);
     }
-    max_v2 = std::max(max_v2, (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]) *
+    max_v2 = std::max(max_v2, mul_add(v[2], v[2], mul_add(v[1], v[1], v[0] * v[0])) *
                                   kInverseSquaredSkinMultiple[p.skin_level[i]]);
+  }
+  return max_v2;
+}
+
+/// One step's second half kick of the particles [begin, end), then the next step's first half
+/// kick and drift (`next`, over `dt`), a few rows at a time so that the rows are still in the
+/// first-level cache for the second pass; returns what the second pass returns. The bits are
+/// those of the two passes run one after the other over the whole range.
+inline double half_kicks_across_steps(ParticleStore& p, std::size_t begin, std::size_t end,
+                                      const HalfKick& second, const HalfKick& next, double dt) {
+  constexpr std::size_t kRows = 64;  // 64 particles' v, ω, F, T: 6 kB
+  double max_v2 = 0.0;
+  for (std::size_t lo = begin; lo < end; lo += kRows) {
+    const std::size_t hi = std::min(end, lo + kRows);
+    half_kick_range(p, lo, hi, second, 0.0);
+    max_v2 = std::max(max_v2, half_kick_range(p, lo, hi, next, dt));
   }
   return max_v2;
 }

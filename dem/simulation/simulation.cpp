@@ -214,13 +214,14 @@ void Simulation::compute_forces(bool kick) {
   kernel_->loop(in, kernel_->scratch);
 }
 
-bool Simulation::fused_step() {
+std::uint64_t Simulation::fused_steps(std::uint64_t steps) {
   const HalfKick second = half_kick();
   HalfKick first = second;
   first.clear_forces = true;  // the contacts that follow start from zero
   ForceLoopInput in{particles_, neighbors_, walls_, kernel_->pairs, dt_, &second, true};
   in.first_kick = &first;
   in.drift_dt = dt_;
+  in.steps = steps;
   in.go_on = [this](double max_speed_per_skin) {
     time_s_ += dt_;
     walls_.update(time_s_);
@@ -229,26 +230,48 @@ bool Simulation::fused_step() {
   return kernel_->loop(in, kernel_->scratch);
 }
 
-void Simulation::step() {
+std::uint64_t Simulation::steps_between_hooks() const {
+  std::uint64_t steps = std::numeric_limits<std::uint64_t>::max();
+  for (const auto* hooks : {&pre_step_, &post_step_})
+    for (const ScheduledHook& h : *hooks)
+      steps = std::min<std::uint64_t>(steps, h.every ? std::max<std::uint64_t>(1, h.every(*this)) : 1);
+  return steps;
+}
+
+std::uint64_t Simulation::steps_to_reach(double t_s) const {
+  if (!(dt_ > 0)) return 1;
+  // After j steps time() is t + j Δt to rounding; the hook acts once j >= u. Steps 1 .. K-1
+  // must stay below u: K = floor(u) keeps them a whole step below it.
+  const double u = (t_s - time_s_) / dt_ - 0.5;
+  if (!(u >= 2.0)) return 1;
+  constexpr double kMost = 1e15;  // any batch is far shorter (the caller caps it)
+  return static_cast<std::uint64_t>(std::floor(std::min(u, kMost)));
+}
+
+Simulation::Advanced Simulation::advance(std::uint64_t max_steps) {
   StageTimes& clock = stage_times_;
+  const std::uint64_t batch = std::max<std::uint64_t>(1, std::min(max_steps, steps_between_hooks()));
   clock.start();  // what happened between steps is the caller's to charge
-  for (auto& h : pre_step_) h(*this);
+  for (auto& h : pre_step_) h.call(*this);
   if (!initialised_) initialise();
   clock.mark(Stage::feed);
   absorb_insertions();
   clock.mark(Stage::neighbor);
-  // One parallel region for the step where the lists are current (most steps): first half
-  // kick and drift, the rebuild test, contacts, second half kick. Where they are not (the
-  // first step, an insertion batch too large to append) or where the test needs the exact
-  // passes, those and the rebuild run between two regions.
+  Advanced done{0, particles_.size()};
+  // One parallel region for the batch's steps where the lists are current (most steps): first
+  // half kick and drift, the rebuild test, contacts, second half kick, and again. Where they
+  // are not (the first step, an insertion batch too large to append) or where the test needs
+  // the exact passes, those and the rebuild run between two regions, and the batch ends.
   const bool lists_current = neighbors_.built_for(particles_) &&
                              neighbors_.rows() == particles_.size();
-  bool done = false;
+  bool forces_done = false;
   if (lists_current) {
-    done = fused_step();
+    done.steps = fused_steps(batch);
+    steps_ += done.steps;
+    forces_done = done.steps == batch;
     clock.mark_split(Stage::integrate, kernel_->scratch.first_kick_seconds,
-                     done ? Stage::forces : Stage::integrate);
-    if (!done) {
+                     done.steps > 0 ? Stage::forces : Stage::integrate);
+    if (!forces_done) {
       settle_drift();
       clock.mark(Stage::neighbor);
     }
@@ -260,17 +283,19 @@ void Simulation::step() {
     rebuild_if_needed(max_speed_per_skin);
     clock.mark(Stage::neighbor);
   }
-  if (!done) {
+  if (!forces_done) {
     compute_forces(true);  // and the second half kick
     clock.mark(Stage::forces);
+    ++steps_;
+    ++done.steps;
   }
-  ++steps_;
-  for (auto& h : post_step_) h(*this);
+  for (auto& h : post_step_) h.call(*this);
   clock.mark(Stage::instruments);
+  return done;
 }
 
 void Simulation::run(std::uint64_t n_steps) {
-  for (std::uint64_t k = 0; k < n_steps; ++k) step();
+  for (std::uint64_t k = 0; k < n_steps;) k += advance(n_steps - k).steps;
 }
 
 double Simulation::kinetic_energy() const {

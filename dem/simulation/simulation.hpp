@@ -8,7 +8,8 @@
 //   (particle-particle, particle-wall), their reduction and the second half kick (gravity,
 //   coupling drag) in one parallel region ->
 //   post-step hooks (instruments).
-// An insertion or a deletion never forces a rebuild by itself.
+// An insertion or a deletion never forces a rebuild by itself. Simulation::advance runs the
+// steps up to the next hook call (the hooks' schedules) in one parallel region.
 #include <functional>
 #include <memory>
 #include <vector>
@@ -77,15 +78,43 @@ class Simulation {
   void initialise();
   bool initialised() const { return initialised_; }
 
-  void step();
+  void step() { advance(1); }
   void run(std::uint64_t n_steps);
+  /// What advance() ran: its steps, and the particles in the system during all of them but
+  /// the last (after its insertions; the last step's rebuild may delete some).
+  struct Advanced {
+    std::uint64_t steps = 0;
+    std::size_t particles = 0;
+  };
+  /// Runs up to `max_steps` steps (at least one) with the hooks called as step() calls them
+  /// wherever their schedules say they act: the pre-step hooks before the first step, the
+  /// post-step hooks after the last. A batch stops after a step that rebuilt the lists or took
+  /// the exact drift passes. Between its steps nothing may look at or change the state; the
+  /// steps where the lists are current then run in one parallel region. The results are
+  /// bitwise those of as many step() calls.
+  Advanced advance(std::uint64_t max_steps);
+  /// The steps, from the next one, that can run before the time reaches t_s at the end of a
+  /// step but the last (at least 1): a hook acting once time() + Δt/2 >= t_s, as the run loop's
+  /// writes and the instruments' samples do, can wait that many steps. With a margin of a step.
+  std::uint64_t steps_to_reach(double t_s) const;
   /// Wall seconds by stage since the start of the run (the caller charges its output).
   StageTimes& stage_times() { return stage_times_; }
   const StageTimes& stage_times() const { return stage_times_; }
 
-  /// Called at the start of every step (insertion) and at its end (sampling).
-  void add_pre_step(Hook h) { pre_step_.push_back(std::move(h)); }
-  void add_post_step(Hook h) { post_step_.push_back(std::move(h)); }
+  /// How many steps, from the next one, may run before a hook must be called again (>= 1): a
+  /// pre-step hook is called before the first of them, a post-step hook after the last. A
+  /// hook's schedule only lets advance() skip calls where the hook would do nothing.
+  using HookSchedule = std::function<std::uint64_t(const Simulation&)>;
+  /// Called at the start of every step (insertion) and at its end (sampling); with a schedule,
+  /// only where it says (advance()).
+  void add_pre_step(Hook h, HookSchedule every = nullptr) {
+    pre_step_.push_back({std::move(h), std::move(every)});
+  }
+  void add_post_step(Hook h, HookSchedule every = nullptr) {
+    post_step_.push_back({std::move(h), std::move(every)});
+  }
+  /// The most steps the hooks let advance() run at once.
+  std::uint64_t steps_between_hooks() const;
 
   /// A sink flags (remove[i] = 1) the particles it takes out, records them and books their
   /// mass; it must skip particles already flagged. Sinks run at the steps where the neighbor
@@ -127,11 +156,11 @@ class Simulation {
   /// the rebuild to settle_drift().
   bool drift_within_skin(double max_speed_per_skin);
   void settle_drift();
-  /// The step's first half kick and drift, the rebuild test and the contacts in one parallel
-  /// region (the force loop's first_kick); false where a rebuild or the exact drift passes
-  /// were needed: then the particles are kicked and drifted, the bounds advanced, no forces
-  /// computed yet.
-  bool fused_step();
+  /// Up to `steps` steps in one parallel region (the force loop's first_kick and steps): each
+  /// step's first half kick and drift, the rebuild test, contacts, second half kick. Returns
+  /// the steps done; fewer where a rebuild or the exact drift passes were needed: that step
+  /// is kicked and drifted, the bounds advanced, its forces not computed yet.
+  std::uint64_t fused_steps(std::uint64_t steps);
   /// Rebuilds the neighbor list and wall candidates, deleting what the sinks flag.
   void rebuild();
   /// Runs the sinks: their flags (one per particle), or nullptr without sinks.
@@ -155,7 +184,11 @@ class Simulation {
   double dt_ = 0.0;
   double time_s_ = 0.0;
   std::uint64_t steps_ = 0;
-  std::vector<Hook> pre_step_, post_step_;
+  struct ScheduledHook {
+    Hook call;
+    HookSchedule every;  // null: every step
+  };
+  std::vector<ScheduledHook> pre_step_, post_step_;
   std::vector<Sink> sinks_;
   std::vector<char> remove_;  // the sinks' flags, scratch
   double drift_m_ = 0.0;  // bound on the largest displacement since the last build, this step

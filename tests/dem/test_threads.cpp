@@ -209,3 +209,62 @@ TEST(Threads, BlockSharesFollowTheMeasuredRates) {
   b.fit(4, 40);  // a new team: equal blocks of at least one
   for (int t = 0; t < 4; ++t) EXPECT_EQ(b.first(t + 1) - b.first(t), 10u);
 }
+
+// Simulation::advance() runs the steps between the hooks' calls in one parallel region, each
+// step's first half kick following the last one's second half kick chunk by chunk. It must give
+// the bits of one step() per step, call the hooks at the same steps with the same state, and
+// really run several steps per region. The pre-step hook inserts a particle every 7 steps;
+// the post-step hook samples the kinetic energy once time() + dt/2 reaches its next sample
+// time (every 0.13 ms: not a whole number of steps).
+TEST(Threads, StepsInOneRegionGiveTheBitsOfSingleSteps) {
+  struct Record {
+    std::vector<std::uint64_t> inserted_at;
+    std::vector<double> sampled;
+  };
+  const auto with_hooks = [](Simulation& sim, Record& r, double& next_sample_s) {
+    constexpr std::uint64_t kEvery = 7;
+    sim.add_pre_step(
+        [&r](Simulation& s) {
+          if (s.step_count() % kEvery != 0) return;
+          const double k = double(r.inserted_at.size());
+          s.particles().add(sphere(Vec3(0.03 * std::fmod(k, 60.0), 0.2, 0.6), 0.004,
+                                   Vec3(0, 0, -1)));
+          r.inserted_at.push_back(s.step_count());
+        },
+        [](const Simulation& s) { return kEvery - s.step_count() % kEvery; });
+    sim.add_post_step(
+        [&r, &next_sample_s](Simulation& s) {
+          if (s.time() + 0.5 * s.time_step() < next_sample_s) return;
+          r.sampled.push_back(s.kinetic_energy());
+          while (next_sample_s <= s.time() + 0.5 * s.time_step()) next_sample_s += 1.3e-4;
+        },
+        [&next_sample_s](const Simulation& s) { return s.steps_to_reach(next_sample_s); });
+  };
+  Record ra, rb;
+  double next_a = 0.0, next_b = 0.0;
+  Simulation a = pile(2, 100, 6.0);
+  with_hooks(a, ra, next_a);
+  a.run(1500);
+  const std::uint64_t regions_a = a.force_scratch().regions;
+  Simulation b = pile(2, 100, 6.0);
+  with_hooks(b, rb, next_b);
+  for (int k = 0; k < 1500; ++k) b.step();
+  const std::uint64_t regions_b = b.force_scratch().regions;
+  omp_set_num_threads(1);
+  EXPECT_EQ(a.step_count(), 1500u);
+  EXPECT_EQ(b.step_count(), 1500u);
+  EXPECT_EQ(ra.inserted_at, rb.inserted_at);
+  ASSERT_EQ(ra.sampled.size(), rb.sampled.size());
+  EXPECT_GT(ra.sampled.size(), 20u);
+  for (std::size_t k = 0; k < ra.sampled.size(); ++k) ASSERT_EQ(ra.sampled[k], rb.sampled[k]);
+  ASSERT_EQ(a.particles().size(), b.particles().size());
+  for (std::size_t i = 0; i < a.particles().size(); ++i) {
+    ASSERT_EQ(a.particles().x[i], b.particles().x[i]) << "particle " << i;
+    ASSERT_EQ(a.particles().v[i], b.particles().v[i]) << "particle " << i;
+    ASSERT_EQ(a.particles().omega[i], b.particles().omega[i]) << "particle " << i;
+  }
+  // One step per region with step(); with run() the regions hold several steps (a batch ends
+  // at the insertions, the samples, the rebuilds and the exact drift passes).
+  EXPECT_GE(regions_b, 1400u);
+  EXPECT_LT(double(regions_a), 0.5 * double(regions_b)) << regions_a << " regions";
+}
