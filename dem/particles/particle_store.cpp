@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <memory>
 #include <cstdint>
 #include <iterator>
 
@@ -58,18 +59,30 @@ std::size_t ParticleStore::remove_if(const std::function<bool(std::size_t)>& rem
 
 void ParticleStore::permute(const std::vector<Index>& order) {
   const std::size_t n = size();
-  const auto m = static_cast<std::int64_t>(order.size());
+  const std::size_t m = order.size();  // <= n: a permutation that may drop particles
+  const auto m_signed = static_cast<std::int64_t>(m);
+  const Index* from = order.data();
   for_each_array([&](auto& a) {
+    using T = typename std::decay_t<decltype(a)>::value_type;
     if (a.size() != n) return;  // an unused (empty) coupling array
-    // Room for the feed batches appended before the next build (an eighth more): an exact
-    // size made the first batch after every build re-allocate and copy every array,
-    // serially, in the feeder's push_backs (5.5 % of the rig's wall time at 2 threads).
-    std::remove_reference_t<decltype(a)> b;
-    grow_by_little(b, order.size());
-    b.resize(order.size());
-#pragma omp parallel for schedule(static) if (m >= 4096)
-    for (std::int64_t k = 0; k < m; ++k) b[k] = a[order[k]];
-    a.swap(b);
+    // Gathered into scratch and copied back, both threaded: the array keeps its memory. (A new
+    // array per permute was zero-filled on one thread and faulted in afresh: the pass took as
+    // long with two threads as with one.) new T[m] leaves the entries uninitialised.
+    const std::unique_ptr<T[]> scratch(new T[m]);
+    T* b = scratch.get();
+    T* data = a.data();
+#pragma omp parallel if (m_signed >= 4096)
+    {
+#pragma omp for schedule(static)
+      for (std::int64_t k = 0; k < m_signed; ++k) b[k] = data[from[k]];
+#pragma omp for schedule(static)
+      for (std::int64_t k = 0; k < m_signed; ++k) data[k] = b[k];
+    }
+    a.resize(m);
+    // Room for the feed batches appended before the next build (an eighth more): without it
+    // the first batch after a build re-allocated and copied every array, serially, in the
+    // feeder's push_backs (5.5 % of the rig's wall time at 2 threads).
+    if (a.capacity() < m + m / 16) a.reserve(m + m / 8);
   });
   ++generation_;
   ++layout_;

@@ -33,6 +33,16 @@ struct HalfKick {
 #endif
 }
 
+/// Eq. (6)'s limit on the spin ω after a half kick, as half_kick_arrays applies it: the factor
+/// that takes |ω| down by h/I M, never below zero; exactly 1 where M = 0 or ω = 0.
+[[gnu::always_inline]] inline double rolling_limit(double w0, double w1, double w2,
+                                                   double h_over_I, double M) {
+  const double wn = std::sqrt(mul_add(w2, w2, mul_add(w1, w1, w0 * w0)));
+  const bool limited = M > 0.0 && wn > 0.0;
+  const double f_limited = std::max(0.0, mul_add(-h_over_I, M, wn)) / (limited ? wn : 1.0);
+  return limited ? f_limited : 1.0;
+}
+
 // v += h (F/m + g), with the coupling drag K (u − v) taken implicitly (v at the end of the half
 // kick), so any K is stable, and the impulse it applied recorded. ω += h T/I, then eq. (6)'s
 // rolling torque −M ω̂ (M = p.rolling_torque), limited so that it stops the spin but never
@@ -121,12 +131,7 @@ double half_kick_arrays(ParticleStore& p, std::size_t begin, std::size_t end, co
     double w1 = mul_add(h_over_I, T[i3 + 1], W[i3 + 1]);
     double w2 = mul_add(h_over_I, T[i3 + 2], W[i3 + 2]);
     if constexpr (Rolling) {
-      const double M = rolling[i];
-      const double wn = std::sqrt(mul_add(w2, w2, mul_add(w1, w1, w0 * w0)));
-      const bool limited = M > 0.0 && wn > 0.0;
-      // Both sides of the select run (a division under a condition stays scalar).
-      const double f_limited = std::max(0.0, mul_add(-h_over_I, M, wn)) / (limited ? wn : 1.0);
-      const double f = limited ? f_limited : 1.0;
+      const double f = rolling_limit(w0, w1, w2, h_over_I, rolling[i]);
       w0 *= f;
       w1 *= f;
       w2 *= f;
@@ -181,18 +186,85 @@ inline double half_kick_range(ParticleStore& p, std::size_t begin, std::size_t e
   return max_v2;
 }
 
-/// One step's second half kick of the particles [begin, end), then the next step's first half
-/// kick and drift (`next`, over `dt`), a few rows at a time so that the rows are still in the
-/// first-level cache for the second pass; returns what the second pass returns. The bits are
-/// those of the two passes run one after the other over the whole range.
+/// One step's second half kick of the particles [begin, end) and the next step's first half
+/// kick and drift over `dt`, in one pass: between the two the forces do not change, so each
+/// particle's acceleration, 1/m and h/I are computed once and its data read and written
+/// once (the two passes were a third of a one-thread run on the trough). The second kick
+/// keeps the forces, the first clears them (`next.clear_forces`). Returns the largest
+/// (|v| / m)² after both, as half_kick_range. The bits are those of half_kick_range(second)
+/// then half_kick_range(next, dt) over the same rows.
+template <bool Rolling>
+double two_half_kicks_arrays(ParticleStore& p, std::size_t begin, std::size_t end,
+                             const HalfKick& k, double dt) {
+  double* V = p.v.front().data();
+  double* W = p.omega.front().data();
+  double* X = p.x.front().data();
+  double* F = p.force.front().data();
+  double* T = p.torque.front().data();
+  double* rolling = p.rolling_torque.data();
+  const double* mass = p.mass.data();
+  const double* inertia = p.inertia.data();
+  const std::uint8_t* level = p.skin_level.data();
+  const double* per_skin = kInverseSquaredSkinMultiple.data();
+  const double h = k.h, g0 = k.g[0], g1 = k.g[1], g2 = k.g[2];
+  double max_v2 = 0.0;
+  for (std::size_t i = begin; i < end; ++i) {
+    const std::size_t i3 = 3 * i;
+    const double inv_m = 1.0 / mass[i];
+    const double a0 = mul_add(F[i3], inv_m, g0);
+    const double a1 = mul_add(F[i3 + 1], inv_m, g1);
+    const double a2 = mul_add(F[i3 + 2], inv_m, g2);
+    const double v0 = mul_add(h, a0, mul_add(h, a0, V[i3]));
+    const double v1 = mul_add(h, a1, mul_add(h, a1, V[i3 + 1]));
+    const double v2 = mul_add(h, a2, mul_add(h, a2, V[i3 + 2]));
+    const double h_over_I = h / inertia[i];
+    double w0 = mul_add(h_over_I, T[i3], W[i3]);
+    double w1 = mul_add(h_over_I, T[i3 + 1], W[i3 + 1]);
+    double w2 = mul_add(h_over_I, T[i3 + 2], W[i3 + 2]);
+    if constexpr (Rolling) {
+      const double f = rolling_limit(w0, w1, w2, h_over_I, rolling[i]);
+      w0 *= f;
+      w1 *= f;
+      w2 *= f;
+    }
+    w0 = mul_add(h_over_I, T[i3], w0);
+    w1 = mul_add(h_over_I, T[i3 + 1], w1);
+    w2 = mul_add(h_over_I, T[i3 + 2], w2);
+    if constexpr (Rolling) {
+      const double f = rolling_limit(w0, w1, w2, h_over_I, rolling[i]);
+      w0 *= f;
+      w1 *= f;
+      w2 *= f;
+    }
+    V[i3] = v0;
+    V[i3 + 1] = v1;
+    V[i3 + 2] = v2;
+    W[i3] = w0;
+    W[i3 + 1] = w1;
+    W[i3 + 2] = w2;
+    F[i3] = F[i3 + 1] = F[i3 + 2] = 0.0;
+    T[i3] = T[i3 + 1] = T[i3 + 2] = 0.0;
+    rolling[i] = 0.0;
+    X[i3] = mul_add(dt, v0, X[i3]);
+    X[i3 + 1] = mul_add(dt, v1, X[i3 + 1]);
+    X[i3 + 2] = mul_add(dt, v2, X[i3 + 2]);
+    max_v2 = std::max(max_v2, mul_add(v2, v2, mul_add(v1, v1, v0 * v0)) * per_skin[level[i]]);
+  }
+  return max_v2;
+}
+
+/// The second half kick of [begin, end) and the next step's first half kick and drift
+/// (`next`: the same h, g and terms, clearing the forces): two_half_kicks_arrays, or with
+/// coupling arrays half_kick_range twice, particle by particle.
 inline double half_kicks_across_steps(ParticleStore& p, std::size_t begin, std::size_t end,
                                       const HalfKick& second, const HalfKick& next, double dt) {
-  constexpr std::size_t kRows = 64;  // 64 particles' v, ω, F, T: 6 kB
+  if (!second.drag && next.clear_forces && !second.clear_forces && dt > 0.0)
+    return second.rolling ? two_half_kicks_arrays<true>(p, begin, end, second, dt)
+                          : two_half_kicks_arrays<false>(p, begin, end, second, dt);
   double max_v2 = 0.0;
-  for (std::size_t lo = begin; lo < end; lo += kRows) {
-    const std::size_t hi = std::min(end, lo + kRows);
-    half_kick_range(p, lo, hi, second, 0.0);
-    max_v2 = std::max(max_v2, half_kick_range(p, lo, hi, next, dt));
+  for (std::size_t i = begin; i < end; ++i) {
+    half_kick_range(p, i, i + 1, second, 0.0);
+    max_v2 = std::max(max_v2, half_kick_range(p, i, i + 1, next, dt));
   }
   return max_v2;
 }
