@@ -43,6 +43,46 @@ struct HalfKick {
   return limited ? f_limited : 1.0;
 }
 
+/// ω += h/I T, then eq. (6)'s limit (Rolling), on a particle's spin held in registers.
+template <bool Rolling>
+[[gnu::always_inline]] inline void spin_half_kick(double& w0, double& w1, double& w2,
+                                                  const double* T, double h_over_I, double M) {
+  w0 = mul_add(h_over_I, T[0], w0);
+  w1 = mul_add(h_over_I, T[1], w1);
+  w2 = mul_add(h_over_I, T[2], w2);
+  if constexpr (Rolling) {
+    const double f = rolling_limit(w0, w1, w2, h_over_I, M);
+    w0 *= f;
+    w1 *= f;
+    w2 *= f;
+  }
+}
+
+/// Stores a kicked particle's velocity and spin (3 doubles each at v, w).
+[[gnu::always_inline]] inline void store_kicked(double* v, double* w, double v0, double v1,
+                                                double v2, double w0, double w1, double w2) {
+  v[0] = v0;
+  v[1] = v1;
+  v[2] = v2;
+  w[0] = w0;
+  w[1] = w1;
+  w[2] = w2;
+}
+
+/// The force, torque and rolling magnitude read by a first half kick, cleared for the
+/// contacts that follow; the drift x += dt v.
+[[gnu::always_inline]] inline void clear_forces_of(double* F, double* T, double* rolling) {
+  F[0] = F[1] = F[2] = 0.0;
+  T[0] = T[1] = T[2] = 0.0;
+  *rolling = 0.0;
+}
+[[gnu::always_inline]] inline void drift_by(double* x, double dt, double v0, double v1,
+                                            double v2) {
+  x[0] = mul_add(dt, v0, x[0]);
+  x[1] = mul_add(dt, v1, x[1]);
+  x[2] = mul_add(dt, v2, x[2]);
+}
+
 // v += h (F/m + g), with the coupling drag K (u − v) taken implicitly (v at the end of the half
 // kick), so any K is stable, and the impulse it applied recorded. ω += h T/I, then eq. (6)'s
 // rolling torque −M ω̂ (M = p.rolling_torque), limited so that it stops the spin but never
@@ -124,31 +164,11 @@ double half_kick_arrays(ParticleStore& p, std::size_t begin, std::size_t end, co
     const double v1 = mul_add(h, mul_add(F[i3 + 1], inv_m, g1), V[i3 + 1]);
     const double v2 = mul_add(h, mul_add(F[i3 + 2], inv_m, g2), V[i3 + 2]);
     const double h_over_I = h / inertia[i];
-    V[i3] = v0;
-    V[i3 + 1] = v1;
-    V[i3 + 2] = v2;
-    double w0 = mul_add(h_over_I, T[i3], W[i3]);
-    double w1 = mul_add(h_over_I, T[i3 + 1], W[i3 + 1]);
-    double w2 = mul_add(h_over_I, T[i3 + 2], W[i3 + 2]);
-    if constexpr (Rolling) {
-      const double f = rolling_limit(w0, w1, w2, h_over_I, rolling[i]);
-      w0 *= f;
-      w1 *= f;
-      w2 *= f;
-    }
-    W[i3] = w0;
-    W[i3 + 1] = w1;
-    W[i3 + 2] = w2;
-    if (clear) {
-      F[i3] = F[i3 + 1] = F[i3 + 2] = 0.0;
-      T[i3] = T[i3 + 1] = T[i3 + 2] = 0.0;
-      rolling[i] = 0.0;
-    }
-    if (drift) {
-      X[i3] = mul_add(dt, v0, X[i3]);
-      X[i3 + 1] = mul_add(dt, v1, X[i3 + 1]);
-      X[i3 + 2] = mul_add(dt, v2, X[i3 + 2]);
-    }
+    double w0 = W[i3], w1 = W[i3 + 1], w2 = W[i3 + 2];
+    spin_half_kick<Rolling>(w0, w1, w2, T + i3, h_over_I, rolling[i]);
+    store_kicked(V + i3, W + i3, v0, v1, v2, w0, w1, w2);
+    if (clear) clear_forces_of(F + i3, T + i3, rolling + i);
+    if (drift) drift_by(X + i3, dt, v0, v1, v2);
     max_v2 = std::max(max_v2, mul_add(v2, v2, mul_add(v1, v1, v0 * v0)) * per_skin[level[i]]);
   }
   return max_v2;
@@ -218,36 +238,12 @@ double two_half_kicks_arrays(ParticleStore& p, std::size_t begin, std::size_t en
     const double v1 = mul_add(h, a1, mul_add(h, a1, V[i3 + 1]));
     const double v2 = mul_add(h, a2, mul_add(h, a2, V[i3 + 2]));
     const double h_over_I = h / inertia[i];
-    double w0 = mul_add(h_over_I, T[i3], W[i3]);
-    double w1 = mul_add(h_over_I, T[i3 + 1], W[i3 + 1]);
-    double w2 = mul_add(h_over_I, T[i3 + 2], W[i3 + 2]);
-    if constexpr (Rolling) {
-      const double f = rolling_limit(w0, w1, w2, h_over_I, rolling[i]);
-      w0 *= f;
-      w1 *= f;
-      w2 *= f;
-    }
-    w0 = mul_add(h_over_I, T[i3], w0);
-    w1 = mul_add(h_over_I, T[i3 + 1], w1);
-    w2 = mul_add(h_over_I, T[i3 + 2], w2);
-    if constexpr (Rolling) {
-      const double f = rolling_limit(w0, w1, w2, h_over_I, rolling[i]);
-      w0 *= f;
-      w1 *= f;
-      w2 *= f;
-    }
-    V[i3] = v0;
-    V[i3 + 1] = v1;
-    V[i3 + 2] = v2;
-    W[i3] = w0;
-    W[i3 + 1] = w1;
-    W[i3 + 2] = w2;
-    F[i3] = F[i3 + 1] = F[i3 + 2] = 0.0;
-    T[i3] = T[i3 + 1] = T[i3 + 2] = 0.0;
-    rolling[i] = 0.0;
-    X[i3] = mul_add(dt, v0, X[i3]);
-    X[i3 + 1] = mul_add(dt, v1, X[i3 + 1]);
-    X[i3 + 2] = mul_add(dt, v2, X[i3 + 2]);
+    double w0 = W[i3], w1 = W[i3 + 1], w2 = W[i3 + 2];
+    spin_half_kick<Rolling>(w0, w1, w2, T + i3, h_over_I, rolling[i]);  // this step's
+    spin_half_kick<Rolling>(w0, w1, w2, T + i3, h_over_I, rolling[i]);  // the next step's
+    store_kicked(V + i3, W + i3, v0, v1, v2, w0, w1, w2);
+    clear_forces_of(F + i3, T + i3, rolling + i);
+    drift_by(X + i3, dt, v0, v1, v2);
     max_v2 = std::max(max_v2, mul_add(v2, v2, mul_add(v1, v1, v0 * v0)) * per_skin[level[i]]);
   }
   return max_v2;
