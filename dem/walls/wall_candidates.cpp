@@ -129,7 +129,7 @@ void visit_candidates(const Impl& s, const Vec3& x, double range, Emit&& emit) {
 // returns the particle's previous candidates [begin, end), whose history carries over.
 template <class Impl, class OldRun>
 void collect_candidates(Impl& s, const ParticleStore& p, std::size_t first, double base_skin,
-                        double range_extra, OldRun&& old_run) {
+                        double range_extra, std::size_t expected, OldRun&& old_run) {
   const std::size_t n = p.size();
   const std::size_t rows = n - first;
   const int threads = rows >= kParallelMinParticles ? omp_get_max_threads() : 1;
@@ -152,6 +152,9 @@ void collect_candidates(Impl& s, const ParticleStore& p, std::size_t first, doub
     const std::size_t begin = all ? (t == 0 ? first : n) : block_begin[t];
     const std::size_t end = all ? n : block_begin[t + 1];
     std::vector<WallCandidate>& out = buffers[t];
+    // About the block's share of the candidates expected (the last build's count), so that
+    // the buffer is not grown and copied a dozen times on the way.
+    if (rows > 0) out.reserve(expected * (end - begin) / rows + (end - begin) / 8 + 16);
     for (std::size_t i = begin; i < end; ++i) {
       // Not a structured binding: C++17 lets no lambda capture one (clang refuses it).
       const auto old = old_run(i);
@@ -195,11 +198,24 @@ void WallSet::build_candidates(const ParticleStore& p, double skin_m,
                                const std::vector<Index>* previous_row) {
   Impl& s = impl();
   const std::size_t n = p.size();
+  // The largest radius and the particles' box, threaded (a pass over the store per build).
   double r_max = s.radius_bound_m;
   Eigen::AlignedBox3d particle_box;
-  for (std::size_t i = 0; i < n; ++i) {
-    r_max = std::max(r_max, p.radius[i]);
-    particle_box.extend(p.x[i]);
+  const auto n_signed = static_cast<std::int64_t>(n);
+#pragma omp parallel if (n >= kParallelMinParticles * 8)
+  {
+    double r_mine = r_max;
+    Eigen::AlignedBox3d box_mine;
+#pragma omp for schedule(static) nowait
+    for (std::int64_t i = 0; i < n_signed; ++i) {
+      r_mine = std::max(r_mine, p.radius[i]);
+      box_mine.extend(p.x[i]);
+    }
+#pragma omp critical(burden_wall_candidates_box)
+    {
+      r_max = std::max(r_max, r_mine);
+      particle_box.extend(box_mine);
+    }
   }
   // Binned for the largest radius plus two of the widest skins: the range of a particle
   // appended before the next build (r + its skin + the walls' displacement since the build,
@@ -248,7 +264,7 @@ void WallSet::build_candidates(const ParticleStore& p, double skin_m,
 
   grow_exactly(s.offsets, n + 1);
   s.offsets.assign(n + 1, 0);
-  collect_candidates(s, p, 0, skin_m, 0.0, old_run);
+  collect_candidates(s, p, 0, skin_m, 0.0, old.size(), old_run);
   grow_exactly(s.row_id, n);
   s.row_id.assign(p.id.begin(), p.id.end());
   s.built = true;
@@ -261,7 +277,7 @@ void WallSet::append_candidates(const ParticleStore& p, double skin_m) {
   const double range_extra = max_displacement_since_build();
   grow_by_little(s.row_id, n);
   resize_by_little(s.offsets, n + 1, Index(0));
-  collect_candidates(s, p, first, skin_m, range_extra, [](std::size_t) {
+  collect_candidates(s, p, first, skin_m, range_extra, 0, [](std::size_t) {
     return std::pair<const WallCandidate*, const WallCandidate*>{nullptr, nullptr};
   });
   s.row_id.insert(s.row_id.end(), p.id.begin() + static_cast<std::ptrdiff_t>(first), p.id.end());
