@@ -265,13 +265,16 @@ void CellIndex::fill_rows() {
   // One row at a time: its occupied cells, then, where the row is dense enough, the empty
   // cells between them as empty runs, so that a search indexes the row directly instead of
   // bisecting it (see for_each_cell_near).
+  // The keys are sorted: a row's keys lie in [row dx, (row + 1) dx), so one division per row,
+  // not two per particle (64-bit divisions were most of this pass).
   std::size_t k = 0;
   while (k < n) {
     const std::uint64_t row = keys_[k] / dx;
+    const std::uint64_t row_key = row * dx, next_row_key = row_key + dx;
     const std::size_t first_cell = cell_x_.size();
-    for (; k < n && keys_[k] / dx == row; ++k) {
+    for (; k < n && keys_[k] < next_row_key; ++k) {
       if (cell_x_.size() > first_cell && keys_[k] == keys_[k - 1]) continue;
-      cell_x_.push_back(static_cast<std::int32_t>(keys_[k] % dx));
+      cell_x_.push_back(static_cast<std::int32_t>(keys_[k] - row_key));
       cell_begin_.push_back(static_cast<Index>(k));
     }
     const std::size_t occupied = cell_x_.size() - first_cell;
