@@ -26,6 +26,9 @@ struct AssembledCase {
   std::unique_ptr<ChargingRun> charging;      // [furnace]/[charging]/[feed]/[[rods]]/...
   std::unique_ptr<DeletionSink> domain_sink;  // particles leaving [simulation] domain
   std::unique_ptr<Simulation> sim;
+  /// The most particles in the system at once so far (kept by the run loop): the peak RSS per
+  /// particle in summary.json is taken over it.
+  std::size_t peak_particles = 0;
 
   /// End of the run [s]: [simulation] end_time_s, or the charging matrix's end when that is 0.
   double end_time_s() const;

@@ -1,5 +1,9 @@
 #include "dem/app/case_summary.hpp"
 
+#include <sys/resource.h>
+
+#include <algorithm>
+
 #include "dem/app/version.hpp"
 
 namespace burden::app {
@@ -48,6 +52,15 @@ void fill_case_summary(RunSummary& s, AssembledCase& a, const std::string& statu
          {"neighbor_list", double(parts.neighbor_list) * per},
          {"walls", double(parts.walls) * per},
          {"contact_scratch", double(parts.contact_scratch) * per}});
+  // Beside it what the operating system counts: the process's peak resident set (libraries,
+  // meshes, output buffers and the allocator's slack included), per particle at the most
+  // particles in the system at once.
+  rusage usage{};
+  const double peak_rss =
+      getrusage(RUSAGE_SELF, &usage) == 0 ? double(usage.ru_maxrss) * 1024.0 : 0.0;  // KiB
+  const std::size_t most = std::max(a.peak_particles, sim.particles().size());
+  s.set("memory.peak_rss_bytes", peak_rss);
+  s.set("memory.peak_rss_bytes_per_particle", most > 0 ? peak_rss / double(most) : 0.0);
   if (a.charging) {
     // The charging run's own ledger replaces the one above (same numbers, more detail).
     const nlohmann::json pieces =

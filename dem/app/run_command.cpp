@@ -330,6 +330,7 @@ int run_loop(AssembledCase& a, RunFolder& folder, const RunProgressState* resume
       // A batch ends with its only rebuild, if any.
       at_restart_point = at_exact_restart_point(sim, builds_before);
       check_capacity(sim, capacity, memory_bytes);
+      a.peak_particles = std::max({a.peak_particles, advanced.particles, sim.particles().size()});
       progress.after_steps(advanced.particles, advanced.steps - 1);
       progress.after_steps(sim.particles().size(), 1);
       performance->after_step(sim, progress.particle_steps(), progress.wall_s());

@@ -28,6 +28,14 @@ def main(burden, case, work):
                 "mean_image_speed_m_per_s", "flow_width_m"):
         assert key in s["outlet"], f"outlet.{key} missing"
     assert len(s["rods"]) >= 1 and all(len(r["band_m"]) == 3 for r in s["rods"])
+    # The peak resident set holds everything the library counts and more (code, meshes, the
+    # allocator's slack), and is taken over the most particles at once (the end's count or more).
+    mem = s["memory"]
+    assert mem["peak_rss_bytes"] > 1e6, f"peak RSS {mem['peak_rss_bytes']} B"
+    most = mem["peak_rss_bytes"] / mem["peak_rss_bytes_per_particle"]
+    assert most >= s["particles"]["in_system"], f"peak over {most} < {s['particles']['in_system']}"
+    assert mem["peak_rss_bytes"] > mem["bytes_per_particle"] * s["particles"]["in_system"], \
+        "peak RSS below what the library holds"
     post = os.path.join(work, "postProcessing", "burden")
     found = [d for d in os.listdir(post)]
     assert found, "no instrument output"
