@@ -131,6 +131,20 @@ template <bool Rolling>
   }
 }
 
+/// The store's arrays a half kick reads and writes, as plain doubles (three per Vec3), and
+/// the kick's constants: what half_kick_arrays and two_half_kicks_arrays start from.
+struct KickArrays {
+  KickArrays(ParticleStore& p, const HalfKick& k)
+      : V(p.v.front().data()), W(p.omega.front().data()), X(p.x.front().data()),
+        F(p.force.front().data()), T(p.torque.front().data()), rolling(p.rolling_torque.data()),
+        mass(p.mass.data()), inertia(p.inertia.data()), per_skin(kInverseSquaredSkinMultiple.data()),
+        level(p.skin_level.data()), h(k.h), g0(k.g[0]), g1(k.g[1]), g2(k.g[2]) {}
+  double *V, *W, *X, *F, *T, *rolling;  // F, T, rolling: read, then cleared by a first kick
+  const double *mass, *inertia, *per_skin;
+  const std::uint8_t* level;
+  double h, g0, g1, g2;
+};
+
 /// The half kick of the particles [begin, end) on plain arrays, then with `dt` > 0 the drift
 /// x += dt v: half_kick_one's arithmetic without the coupling drag. Eq. (6)'s limit (Rolling)
 /// is computed for every particle and selected where it applies (M > 0, ω ≠ 0); elsewhere the
@@ -144,17 +158,11 @@ template <bool Rolling>
 template <bool Rolling>
 double half_kick_arrays(ParticleStore& p, std::size_t begin, std::size_t end, const HalfKick& k,
                         double dt) {
-  double* V = p.v.front().data();
-  double* W = p.omega.front().data();
-  double* X = p.x.front().data();
-  double* F = p.force.front().data();  // read, then cleared with k.clear_forces
-  double* T = p.torque.front().data();
-  double* rolling = p.rolling_torque.data();
-  const double* mass = p.mass.data();
-  const double* inertia = p.inertia.data();
-  const std::uint8_t* level = p.skin_level.data();
-  const double* per_skin = kInverseSquaredSkinMultiple.data();
-  const double h = k.h, g0 = k.g[0], g1 = k.g[1], g2 = k.g[2];
+  const KickArrays a(p, k);
+  double *V = a.V, *W = a.W, *X = a.X, *F = a.F, *T = a.T, *rolling = a.rolling;
+  const double *mass = a.mass, *inertia = a.inertia, *per_skin = a.per_skin;
+  const std::uint8_t* level = a.level;
+  const double h = a.h, g0 = a.g0, g1 = a.g1, g2 = a.g2;
   const bool drift = dt > 0.0, clear = k.clear_forces;
   double max_v2 = 0.0;
   for (std::size_t i = begin; i < end; ++i) {
@@ -216,17 +224,11 @@ inline double half_kick_range(ParticleStore& p, std::size_t begin, std::size_t e
 template <bool Rolling>
 double two_half_kicks_arrays(ParticleStore& p, std::size_t begin, std::size_t end,
                              const HalfKick& k, double dt) {
-  double* V = p.v.front().data();
-  double* W = p.omega.front().data();
-  double* X = p.x.front().data();
-  double* F = p.force.front().data();
-  double* T = p.torque.front().data();
-  double* rolling = p.rolling_torque.data();
-  const double* mass = p.mass.data();
-  const double* inertia = p.inertia.data();
-  const std::uint8_t* level = p.skin_level.data();
-  const double* per_skin = kInverseSquaredSkinMultiple.data();
-  const double h = k.h, g0 = k.g[0], g1 = k.g[1], g2 = k.g[2];
+  const KickArrays a(p, k);
+  double *V = a.V, *W = a.W, *X = a.X, *F = a.F, *T = a.T, *rolling = a.rolling;
+  const double *mass = a.mass, *inertia = a.inertia, *per_skin = a.per_skin;
+  const std::uint8_t* level = a.level;
+  const double h = a.h, g0 = a.g0, g1 = a.g1, g2 = a.g2;
   double max_v2 = 0.0;
   for (std::size_t i = begin; i < end; ++i) {
     const std::size_t i3 = 3 * i;
