@@ -45,6 +45,17 @@ void EtaEstimator::add(const ProgressSample& s) {
   fit_flow();
 }
 
+EtaHistory EtaEstimator::history() const {
+  return {inserting_seen_ ? first_inserting_.sim_s : -1.0, inserted_history_};
+}
+
+void EtaEstimator::resume(const EtaHistory& h) {
+  inserted_history_ = h.inserted;
+  inserting_seen_ = h.first_inserting_s >= 0.0;
+  first_inserting_ = {};
+  first_inserting_.sim_s = std::max(0.0, h.first_inserting_s);
+}
+
 void EtaEstimator::fit_cost() {
   // Least squares of dw = a dn + b dp over consecutive samples (n steps, p particle-steps).
   double snn = 0, snp = 0, spp = 0, snw = 0, spw = 0, sw = 0, sn = 0, sp = 0;

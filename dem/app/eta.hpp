@@ -35,6 +35,15 @@ struct ProgressSample {
   double deleted = 0.0;
 };
 
+/// What the projection has learned of the feed, kept across a restart (the checkpoint holds
+/// it): without it, a restarted run would take the particles it holds as inserted at the
+/// restart, and the residence time as the time since (an ETA of seconds for a run with a
+/// quarter of an hour left).
+struct EtaHistory {
+  double first_inserting_s = -1.0;                   // simulated s; < 0: nothing inserted yet
+  std::vector<std::pair<double, double>> inserted;  // (simulated s, inserted count)
+};
+
 class EtaEstimator {
  public:
   /// expected_inserted: the particles the case inserts in all (0: unknown, no limit);
@@ -42,6 +51,10 @@ class EtaEstimator {
   EtaEstimator(double end_time_s, double expected_inserted, double window_s = 20.0,
                bool has_sinks = false);
   void add(const ProgressSample& s);
+  /// The feed seen so far, for a checkpoint; resume() gives it to a restarted run's estimator
+  /// before its first sample.
+  EtaHistory history() const;
+  void resume(const EtaHistory& h);
   /// Wall seconds left (infinity until two samples with progress exist).
   double eta_s() const;
   /// While a case with sinks is still filling (no outflow yet): the wall seconds left if

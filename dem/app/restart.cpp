@@ -22,6 +22,7 @@ constexpr const char* kOverrides = "case.overrides";
 constexpr const char* kCaseName = "case.name";
 constexpr const char* kThreads = "run.threads";
 constexpr const char* kProgress = "run.progress";
+constexpr const char* kEta = "run.eta";  // optional: checkpoints before 2026-12-22 lack it
 constexpr const char* kPour = "state.pour";
 constexpr const char* kCharging = "state.charging";
 constexpr const char* kDomainSink = "state.domain_sink";
@@ -154,6 +155,10 @@ void save_run_state(const AssembledCase& a, const RunProgressState& progress, Ch
   write_entries(w, progress.particle_snapshots);
   write_entries(w, progress.wall_snapshots);
   c.run_state[kProgress] = w.release();
+  StateWriter eta;
+  eta.pod(progress.eta.first_inserting_s);
+  eta.array(progress.eta.inserted);
+  c.run_state[kEta] = eta.release();
   // For a reader of the file, not for the restart (the states above hold these exactly).
   c.run_state["mass_kg.inserted"] = fmt::format("{:.17g}", a.inserted_mass_kg());
   c.run_state["mass_kg.deleted"] = fmt::format("{:.17g}", a.deleted_mass_kg());
@@ -200,6 +205,12 @@ RunProgressState load_run_state(AssembledCase& a, const Checkpoint& c,
   p.particle_snapshots = read_entries(r);
   p.wall_snapshots = read_entries(r);
   r.finish();
+  if (const auto it = c.run_state.find(kEta); it != c.run_state.end()) {
+    StateReader e(it->second, fmt::format("{} ({})", source, kEta));
+    e.pod(p.eta.first_inserting_s);
+    e.array(p.eta.inserted);
+    e.finish();
+  }
   return p;
 }
 

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "dem/app/assemble.hpp"
+#include "dem/app/eta.hpp"
 #include "dem/io/checkpoint.hpp"
 #include "dem/io/vtk_writer.hpp"
 
@@ -30,6 +31,7 @@ struct RunProgressState {
   std::uint64_t schedule_last_step = 0;  // the last scheduled checkpoint
   double schedule_last_time_s = 0.0;
   PvdCollection::Entries particle_snapshots, wall_snapshots;
+  EtaHistory eta;  // the progress line's record of the feed (empty from an older checkpoint)
 
   /// Calls f on every number above, in the order the checkpoint keeps them.
   template <class F>

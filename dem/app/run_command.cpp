@@ -54,7 +54,9 @@ class Progress {
     particle_steps_ = r.particle_steps;
     steps_ = r.steps;
     wall_offset_s_ = r.wall_s;
+    eta_.resume(r.eta);
   }
+  EtaHistory eta_history() const { return eta_.history(); }
   /// `steps` steps with `particles` particles in the system after each.
   void after_steps(std::size_t particles, std::uint64_t steps) {
     particle_steps_ += static_cast<double>(particles) * static_cast<double>(steps);
@@ -148,6 +150,7 @@ Checkpoint make_checkpoint(AssembledCase& a, const CheckpointContext& ctx, bool 
   r.particle_steps = ctx.progress.particle_steps();
   r.steps = ctx.progress.steps();
   r.wall_s = ctx.progress.wall_s();
+  r.eta = ctx.progress.eta_history();
   r.cpu_s = ctx.performance.cpu_s();
   r.next_write_s = ctx.next_write_s;
   r.performance_start_s = ctx.performance_start_s;

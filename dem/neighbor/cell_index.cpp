@@ -1,6 +1,7 @@
 #include "dem/neighbor/cell_index.hpp"
 
 #include "dem/core/capacity.hpp"
+#include "dem/neighbor/key_sort.hpp"
 
 #include <fmt/format.h>
 #include <omp.h>
@@ -25,8 +26,6 @@ constexpr double kOutlierFraction = 1e-3;
 // indexes it instead of bisecting it) when that takes at most this many entries per occupied
 // cell: the memory stays proportional to the particles.
 constexpr double kMaxPaddingPerOccupiedCell = 4.0;
-// Bits per pass of the radix sort.
-constexpr int kRadixBits = 11;
 constexpr std::size_t kParallelMin = 4096;  // particles: below this one thread
 
 /// Rows of a grid of `dims` cells with rows along axis `row`: the product of the other two.
@@ -177,22 +176,17 @@ void CellIndex::choose_axes(const ParticleStore& p, const std::vector<char>* rem
 }
 
 void CellIndex::sort_by_key(const ParticleStore& p, const std::vector<char>* remove) {
-  // Keys (row, cell along it) of the kept particles, in store order, then an LSD radix sort,
-  // stable: equal keys keep store order. Threaded by contiguous blocks of the input: each
-  // block's histogram, then every (digit, block) its place, digit by digit and block by block
-  // within a digit, so that the result is the serial sort's whatever the thread count.
+  // Keys (row, cell along it) of the kept particles, in store order (threaded by contiguous
+  // blocks of the store), then the stable sort (key_sort.hpp): equal keys keep store order,
+  // whatever the thread count.
   const std::size_t n_all = p.size();
   const int threads = n_all >= kParallelMin ? std::max(1, omp_get_max_threads()) : 1;
-  const auto team = static_cast<std::size_t>(threads);
-  constexpr std::size_t kBuckets = std::size_t(1) << kRadixBits;
-  std::vector<Index> count(team * kBuckets);  // count[t * kBuckets + digit]
-  std::vector<std::uint64_t> block_max(team, 0);
-  std::vector<std::size_t> kept_before(team + 1, 0);  // kept particles before block t
+  std::vector<std::size_t> kept_before(std::size_t(threads) + 1, 0);  // before block t
   const int r = row_;
   const auto dx = static_cast<std::uint64_t>(dims_[row_]);
-  std::size_t n = 0;
 #pragma omp parallel num_threads(threads)
   {
+    const auto team = static_cast<std::size_t>(omp_get_num_threads());
     const auto t = static_cast<std::size_t>(omp_get_thread_num());
     const std::size_t lo = n_all * t / team, hi = n_all * (t + 1) / team;
     std::size_t kept = 0;
@@ -202,57 +196,18 @@ void CellIndex::sort_by_key(const ParticleStore& p, const std::vector<char>* rem
 #pragma omp single
     {
       for (std::size_t u = 0; u < team; ++u) kept_before[u + 1] += kept_before[u];
-      n = kept_before[team];
-      order_.resize(n);
-      keys_.resize(n);
-      keys_tmp_.resize(n);
-      order_tmp_.resize(n);
+      order_.resize(kept_before[team]);
+      keys_.resize(kept_before[team]);
     }
-    std::uint64_t max_key = 0;
     for (std::size_t i = lo, k = kept_before[t]; i < hi; ++i) {
       if (remove && (*remove)[i]) continue;
       const Vec3& x = p.x[i];
       order_[k] = static_cast<Index>(i);
       keys_[k] = row_of(x) * dx + static_cast<std::uint64_t>(coord(x[r], r));
-      max_key = std::max(max_key, keys_[k]);
       ++k;
     }
-    block_max[t] = max_key;
-#pragma omp barrier
-    std::uint64_t all_max = 0;
-    for (std::size_t u = 0; u < team; ++u) all_max = std::max(all_max, block_max[u]);
-    // The sorted blocks: equal shares of the kept particles (the keys' array, not the store).
-    const std::size_t k_lo = n * t / team, k_hi = n * (t + 1) / team;
-    Index* mine = count.data() + t * kBuckets;
-    // Only the passes the largest key needs are made (every thread the same number).
-    for (int shift = 0; shift < 64 && (all_max >> shift) != 0; shift += kRadixBits) {
-      std::fill(mine, mine + kBuckets, Index(0));
-      for (std::size_t k = k_lo; k < k_hi; ++k) ++mine[(keys_[k] >> shift) & (kBuckets - 1)];
-#pragma omp barrier
-#pragma omp single
-      {
-        Index sum = 0;
-        for (std::size_t digit = 0; digit < kBuckets; ++digit)
-          for (std::size_t u = 0; u < team; ++u) {
-            Index& c = count[u * kBuckets + digit];
-            const Index here = c;
-            c = sum;
-            sum += here;
-          }
-      }
-      for (std::size_t k = k_lo; k < k_hi; ++k) {
-        const Index to = mine[(keys_[k] >> shift) & (kBuckets - 1)]++;
-        keys_tmp_[to] = keys_[k];
-        order_tmp_[to] = order_[k];
-      }
-#pragma omp barrier
-#pragma omp single
-      {
-        keys_.swap(keys_tmp_);
-        order_.swap(order_tmp_);
-      }
-    }
   }
+  stable_sort_by_key(keys_, order_, keys_tmp_, order_tmp_, threads);
 }
 
 void CellIndex::fill_rows() {

@@ -9,8 +9,8 @@
 // the search wants (NeighborList chooses the edges) instead of the ~3-4× coarser ones a dense
 // array of cells capped at a few cells per particle had to take.
 //
-// Order: the binned particles sorted by (row, cell along the row) — an LSD radix sort,
-// stable, so a cell keeps its particles in store order and nothing depends on the thread
+// Order: the binned particles sorted by (row, cell along the row) — a stable radix sort
+// (key_sort.hpp), so a cell keeps its particles in store order and nothing depends on the thread
 // count. The cells of a row segment are then one contiguous run of that order, and
 // consecutive particles search the same few rows, which stay in cache. The rows are numbered
 // along the axis that spreads the particles over the most layers last (slow_axis()): a

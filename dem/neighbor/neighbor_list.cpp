@@ -466,31 +466,89 @@ double NeighborList::max_displacement(const ParticleStore& p) const {
 NeighborList::Drift NeighborList::drift(const ParticleStore& p) const {
   constexpr double kInf = std::numeric_limits<double>::infinity();
   Drift d;
-  if (p.generation() != generation_at_build_ || p.size() != x_at_build_.size()) {
+  if (!built_for(p)) {
     d.largest = kInf;
     d.spread.fill(kInf);
     d.absolute.fill(kInf);
     return d;
   }
-  const auto n = static_cast<std::int64_t>(p.size());
-  d.centre = box_centre(n, [&](std::int64_t i) { return Vec3(p.x[i] - x_at_build_[i]); });
-  constexpr int kLevels = Drift::kLevels;
+  const std::size_t n = p.size();
+  const int threads = n >= 4096 ? omp_get_max_threads() : 1;
+  std::vector<DriftPart> parts(static_cast<std::size_t>(threads));
+  Vec3 centre = Vec3::Zero();
+#pragma omp parallel num_threads(threads)
+  {
+    const auto team = static_cast<std::size_t>(omp_get_num_threads());
+    const auto t = static_cast<std::size_t>(omp_get_thread_num());
+    const std::size_t lo = n * t / team, hi = n * (t + 1) / team;
+    drift_box(p, lo, hi, parts[t]);
+#pragma omp barrier
+#pragma omp single
+    centre = drift_centre(parts.data(), team);
+    drift_spread(p, lo, hi, centre, parts[t]);
+  }
+  return drift_of(parts.data(), parts.size(), centre);
+}
+
+void NeighborList::drift_box(const ParticleStore& p, std::size_t lo, std::size_t hi,
+                             DriftPart& part) const {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  double lo0 = kInf, lo1 = kInf, lo2 = kInf, hi0 = -kInf, hi1 = -kInf, hi2 = -kInf;
+  std::array<double, Drift::kLevels> absolute_sq{};
+  const std::uint8_t* level = p.skin_level.data();
+  for (std::size_t i = lo; i < hi; ++i) {
+    const Vec3 D = p.x[i] - x_at_build_[i];
+    lo0 = std::min(lo0, D[0]), hi0 = std::max(hi0, D[0]);
+    lo1 = std::min(lo1, D[1]), hi1 = std::max(hi1, D[1]);
+    lo2 = std::min(lo2, D[2]), hi2 = std::max(hi2, D[2]);
+    double& a = absolute_sq[level[i]];
+    a = std::max(a, D.squaredNorm());
+  }
+  part.lo = {lo0, lo1, lo2};
+  part.hi = {hi0, hi1, hi2};
+  part.absolute_sq = absolute_sq;
+}
+
+Vec3 NeighborList::drift_centre(const DriftPart* parts, std::size_t count) {
+  // The centre of the box of the D_i (0 without particles: no row in any part).
+  Vec3 centre = Vec3::Zero();
+  for (int d = 0; d < 3; ++d) {
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    for (std::size_t u = 0; u < count; ++u) {
+      lo = std::min(lo, parts[u].lo[d]);
+      hi = std::max(hi, parts[u].hi[d]);
+    }
+    if (lo <= hi) centre[d] = 0.5 * (lo + hi);
+  }
+  return centre;
+}
+
+void NeighborList::drift_spread(const ParticleStore& p, std::size_t lo, std::size_t hi,
+                                const Vec3& centre, DriftPart& part) const {
+  std::array<double, Drift::kLevels> spread_sq{};
+  const std::uint8_t* level = p.skin_level.data();
+  for (std::size_t i = lo; i < hi; ++i) {
+    const Vec3 D = p.x[i] - x_at_build_[i];
+    double& s = spread_sq[level[i]];
+    s = std::max(s, (D - centre).squaredNorm());
+  }
+  part.spread_sq = spread_sq;
+}
+
+NeighborList::Drift NeighborList::drift_of(const DriftPart* parts, std::size_t count,
+                                           const Vec3& centre) {
   // 0 for a level no particle has: it then never decides (every level's threshold and bound
   // grow in proportion to its skin), and no infinity meets the walls' displacement.
-  double spread_sq[kLevels] = {}, absolute_sq[kLevels] = {};
-  const std::uint8_t* level = p.skin_level.data();
-  const Vec3 centre = d.centre;
-#pragma omp parallel for schedule(static) \
-    reduction(max : spread_sq[:kLevels], absolute_sq[:kLevels])
-  for (std::int64_t i = 0; i < n; ++i) {
-    const Vec3 D = p.x[i] - x_at_build_[i];
-    const int L = level[i];
-    spread_sq[L] = std::max(spread_sq[L], (D - centre).squaredNorm());
-    absolute_sq[L] = std::max(absolute_sq[L], D.squaredNorm());
-  }
-  for (int L = 0; L < kLevels; ++L) {
-    d.spread[L] = std::sqrt(spread_sq[L]);
-    d.absolute[L] = std::sqrt(absolute_sq[L]);
+  Drift d;
+  d.centre = centre;
+  for (int L = 0; L < Drift::kLevels; ++L) {
+    double spread_sq = 0.0, absolute_sq = 0.0;
+    for (std::size_t u = 0; u < count; ++u) {
+      spread_sq = std::max(spread_sq, parts[u].spread_sq[L]);
+      absolute_sq = std::max(absolute_sq, parts[u].absolute_sq[L]);
+    }
+    d.spread[L] = std::sqrt(spread_sq);
+    d.absolute[L] = std::sqrt(absolute_sq);
   }
   d.largest = *std::max_element(d.absolute.begin(), d.absolute.end());
   return d;

@@ -123,6 +123,21 @@ class NeighborList {
   };
   /// The measures, exact (two passes over the positions); +infinity as max_displacement().
   Drift drift(const ParticleStore& p) const;
+  /// drift() in parts, for a team whose threads each measure their own rows (the force loop's
+  /// blocks, in its parallel region): over rows [lo, hi) the box of the displacements and
+  /// their largest |D_i| per level (drift_box), then, given the whole box's centre, their
+  /// largest |D_i - u| per level (drift_spread); drift_of combines the parts. Minima and
+  /// maxima are exact in any order: the result is drift()'s bit for bit, for any split. Only
+  /// while built_for(p).
+  struct alignas(64) DriftPart {  // one cache line apart per thread
+    std::array<double, 3> lo{}, hi{};
+    std::array<double, Drift::kLevels> spread_sq{}, absolute_sq{};
+  };
+  void drift_box(const ParticleStore& p, std::size_t lo, std::size_t hi, DriftPart& part) const;
+  static Vec3 drift_centre(const DriftPart* parts, std::size_t count);
+  void drift_spread(const ParticleStore& p, std::size_t lo, std::size_t hi, const Vec3& centre,
+                    DriftPart& part) const;
+  static Drift drift_of(const DriftPart* parts, std::size_t count, const Vec3& centre);
 
   std::size_t rows() const { return offsets_.empty() ? 0 : offsets_.size() - 1; }
   /// Rows of the last build; the rows after them were appended since.

@@ -1,8 +1,12 @@
 #include "dem/particles/particle_skin.hpp"
 
+#include <omp.h>
+
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 namespace burden::dem {
@@ -15,18 +19,44 @@ double widest_skin(const ParticleStore& p, double base_skin_m) {
 void choose_skin_levels(ParticleStore& p, double percentile) {
   const auto n = static_cast<std::int64_t>(p.size());
   if (n == 0) return;
-  const Vec3 centre = box_centre(n, [&](std::int64_t i) { return p.v[i]; });
-  std::vector<double> rate(static_cast<std::size_t>(n));
-#pragma omp parallel for schedule(static) if (n >= 4096)
-  for (std::int64_t i = 0; i < n; ++i)
-    rate[i] = std::max((p.v[i] - centre).norm(), 0.5 * p.v[i].norm());
   // The percentile from an evenly strided sample of the particles (a few thousand are
-  // enough for a choice that only sets how often the list is rebuilt).
+  // enough for a choice that only sets how often the list is rebuilt). The sampled
+  // velocities are copied out in the pass that finds the velocities' box: read afterwards,
+  // every stride-th particle's was a cache miss each, on one thread.
   constexpr std::int64_t kSample = 2048;
   const std::int64_t stride = std::max<std::int64_t>(1, n / kSample);
-  std::vector<double> sample;
-  sample.reserve(static_cast<std::size_t>(n / stride + 1));
-  for (std::int64_t i = 0; i < n; i += stride) sample.push_back(rate[i]);
+  std::vector<Vec3> sampled(static_cast<std::size_t>((n + stride - 1) / stride));
+  const int threads = n >= 4096 ? omp_get_max_threads() : 1;
+  // Per thread, the box of its velocities: lo, hi per component (min and max are exact in
+  // any order, so the centre does not depend on the thread count).
+  std::vector<std::array<double, 6>> box(static_cast<std::size_t>(threads));
+#pragma omp parallel num_threads(threads)
+  {
+    const auto team = static_cast<std::int64_t>(omp_get_num_threads());
+    const auto t = static_cast<std::int64_t>(omp_get_thread_num());
+    const std::int64_t lo = n * t / team, hi = n * (t + 1) / team;
+    constexpr double kInf = std::numeric_limits<double>::infinity();
+    std::array<double, 6> b{kInf, kInf, kInf, -kInf, -kInf, -kInf};
+    std::int64_t next = (lo + stride - 1) / stride * stride;  // the next sampled particle
+    for (std::int64_t i = lo; i < hi; ++i) {
+      const Vec3& v = p.v[i];
+      for (int d = 0; d < 3; ++d) b[d] = std::min(b[d], v[d]), b[3 + d] = std::max(b[3 + d], v[d]);
+      if (i == next) {
+        sampled[static_cast<std::size_t>(i / stride)] = v;
+        next += stride;
+      }
+    }
+    box[static_cast<std::size_t>(t)] = b;
+  }
+  Vec3 centre;
+  for (int d = 0; d < 3; ++d) {
+    double lo = box[0][d], hi = box[0][3 + d];
+    for (const auto& b : box) lo = std::min(lo, b[d]), hi = std::max(hi, b[3 + d]);
+    centre[d] = 0.5 * (lo + hi);
+  }
+  const auto rate = [&](const Vec3& v) { return std::max((v - centre).norm(), 0.5 * v.norm()); };
+  std::vector<double> sample(sampled.size());
+  for (std::size_t k = 0; k < sampled.size(); ++k) sample[k] = rate(sampled[k]);
   const auto m = static_cast<std::int64_t>(sample.size());
   const auto k = static_cast<std::int64_t>(std::min(double(m - 1), percentile * double(m)));
   std::nth_element(sample.begin(), sample.begin() + k, sample.end());
@@ -34,10 +64,10 @@ void choose_skin_levels(ParticleStore& p, double percentile) {
   // Quarters of the base skin above it, rounded up (s_i / s_0 >= rate_i / reference), but
   // not for a rounding's worth: rates that are equal but for the last bit get one skin.
   constexpr double kRounding = 1e-9;
-#pragma omp parallel for schedule(static) if (n >= 4096)
+#pragma omp parallel for schedule(static) num_threads(threads)
   for (std::int64_t i = 0; i < n; ++i) {
     const double quarters =
-        reference > 0 ? std::ceil(4.0 * (rate[i] / reference - 1.0) - kRounding) : 0.0;
+        reference > 0 ? std::ceil(4.0 * (rate(p.v[i]) / reference - 1.0) - kRounding) : 0.0;
     p.skin_level[i] = static_cast<std::uint8_t>(std::clamp(quarters, 0.0, double(kMaxSkinLevel)));
   }
 }

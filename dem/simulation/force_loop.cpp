@@ -453,6 +453,8 @@ std::uint64_t force_loop(ForceLoopInput& in, ForceScratch& s) {
   }
   s.order.resize(threads);
   s.speed.resize(threads);
+  s.drift_parts.resize(threads);
+  s.drift_seconds = 0.0;
   const HalfKick* first_kick = in.first_kick;
   // Several steps only with the first half kick and go_on (each step's start) and the second
   // half kick (the next step's first follows it on the same rows).
@@ -461,7 +463,9 @@ std::uint64_t force_loop(ForceLoopInput& in, ForceScratch& s) {
   const std::uint64_t base = s.calls;  // step k of this call stamps its chunks base + k + 1
   std::uint64_t completed = 0;         // steps whose contacts and kicks are done
   bool go = true;
-  std::exception_ptr failed;  // from go_on: rethrown outside the region
+  StepStart verdict = StepStart::go;
+  Vec3 drift_centre = Vec3::Zero();
+  std::exception_ptr failed;  // from go_on or drift_holds: rethrown outside the region
   s.first_kick_seconds = 0.0;
   ++s.regions;
 
@@ -554,7 +558,8 @@ std::uint64_t force_loop(ForceLoopInput& in, ForceScratch& s) {
           try {
             if (k > 0) finish_step(in, s, chunks);
             completed = k;
-            go = in.go_on(std::sqrt(max_v2));
+            verdict = in.go_on(std::sqrt(max_v2));
+            go = verdict == StepStart::go || (verdict == StepStart::measure_drift && in.drift_holds);
           } catch (...) {
             failed = std::current_exception();
             go = false;
@@ -562,6 +567,27 @@ std::uint64_t force_loop(ForceLoopInput& in, ForceScratch& s) {
           if (k == 0) s.first_kick_seconds = omp_get_wtime() - region_from;
         }
         busy_from = omp_get_wtime();
+        if (go && verdict == StepStart::measure_drift) {
+          // The exact drift measures, each thread over its block (NeighborList::drift_box).
+          const auto [lo, hi] = s.block_rows(t, n);
+          NeighborList::DriftPart& part = s.drift_parts[t];
+          in.neighbors.drift_box(p, lo, hi, part);
+#pragma omp barrier
+#pragma omp single
+          drift_centre = NeighborList::drift_centre(s.drift_parts.data(), team);
+          in.neighbors.drift_spread(p, lo, hi, drift_centre, part);
+#pragma omp barrier
+#pragma omp single
+          {
+            try {
+              go = in.drift_holds(NeighborList::drift_of(s.drift_parts.data(), team, drift_centre));
+            } catch (...) {
+              failed = std::current_exception();
+              go = false;
+            }
+            s.drift_seconds += omp_get_wtime() - busy_from;
+          }
+        }
         if (!go) break;  // the same on every thread (read after the single's barrier)
       }
       const NeighborList::ContactHistory history = in.neighbors.contact_history();

@@ -112,8 +112,17 @@ struct ForceScratch {
   std::vector<std::vector<std::size_t>> order;  // per thread, its chunks in contact order
   std::vector<PaddedDouble> speed;  // per thread, its largest speed per skin (first kick)
   double first_kick_seconds = 0.0;  // the last call's first step's first half kick and drift
+  // Per thread, its rows' part of the exact drift measures (go_on's measure_drift), and the
+  // seconds the last call spent on them (the neighbor stage's, in the caller's accounting).
+  std::vector<NeighborList::DriftPart> drift_parts;
+  double drift_seconds = 0.0;
   std::size_t bytes() const;
 };
+
+/// What the rebuild test says at a step's start (ForceLoopInput::go_on): the lists hold for
+/// this step; the cheap bounds cannot tell, so the team takes the exact measures of the drift
+/// (then drift_holds decides); or the lists must be rebuilt (leave the loop).
+enum class StepStart { go, measure_drift, stop };
 
 struct ForceLoopInput {
   ParticleStore& p;
@@ -129,11 +138,16 @@ struct ForceLoopInput {
   bool forces_cleared = false;
   /// The step's first half kick and the drift over `drift_dt`, in the same parallel region
   /// before the contacts (each thread its block, ForceScratch::blocks; it clears the forces);
-  /// then `go_on(largest speed per skin)` on one thread: false leaves the loop before any
-  /// contact, for the caller to rebuild the lists and call it again without a first kick.
+  /// then `go_on(largest speed per skin)` on one thread: stop leaves the loop before any
+  /// contact, for the caller to rebuild the lists and call it again without a first kick;
+  /// measure_drift has every thread measure its block's drift since the build (the rows it
+  /// has just drifted, in its cache) and then calls `drift_holds` with the exact measures on
+  /// one thread: false leaves as stop does. (Those measures between two regions ended the
+  /// region at a quarter of the trough's steps.)
   const HalfKick* first_kick = nullptr;
   double drift_dt = 0.0;
-  std::function<bool(double)> go_on = nullptr;
+  std::function<StepStart(double)> go_on = nullptr;
+  std::function<bool(const NeighborList::Drift&)> drift_holds = nullptr;
   /// With first_kick, go_on and kick: the steps to run in this one region. Each step after the
   /// first starts with go_on (after the last one's bookkeeping: new contacts' slots, the
   /// blocks' shares); its first half kick and drift follow the last step's second half kick
@@ -148,8 +162,8 @@ struct ForceLoopInput {
 /// a barrier and `go_on`; then each thread's chunks (zero the chunk's rows, its pairs and
 /// walls row by row), then per chunk, once the chunks it shares pairs with are done, the
 /// spills for it and the kick; with `steps` > 1, that again from go_on for each further step.
-/// Returns the steps whose forces and kicks were done: fewer than asked where `go_on` said
-/// no (that step is kicked and drifted, its forces not computed). Dispatch by name happens in
+/// Returns the steps whose forces and kicks were done: fewer than asked where `go_on` or
+/// `drift_holds` said no (that step is kicked and drifted, its forces not computed). Dispatch by name happens in
 /// make_force_loop.
 using ForceLoopFn = std::uint64_t (*)(ForceLoopInput&, ForceScratch&);
 

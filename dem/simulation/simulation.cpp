@@ -85,7 +85,7 @@ double Simulation::shortest_contact_duration() const {
 double Simulation::time_step() const { return dt_; }
 
 void Simulation::rebuild_if_needed(double max_speed_per_skin) {
-  if (!drift_within_skin(max_speed_per_skin)) settle_drift();
+  if (check_drift_bound(max_speed_per_skin) != DriftCheck::holds) settle_drift();
 }
 
 // The exact measures (two passes over the positions and those at the build) only where a bound
@@ -94,7 +94,7 @@ void Simulation::rebuild_if_needed(double max_speed_per_skin) {
 // a build) rebuilds on the same steps.
 constexpr double kDriftMargin = 1.0 + 1e-6;
 
-bool Simulation::drift_within_skin(double max_speed_per_skin) {
+Simulation::DriftCheck Simulation::check_drift_bound(double max_speed_per_skin) {
   // Rebuilt when a left-out pair or wall element could touch (NeighborList::Drift).
   const double skin = neighbors_.skin();
   const double wall_moved = walls_.max_displacement_since_build();
@@ -106,20 +106,26 @@ bool Simulation::drift_within_skin(double max_speed_per_skin) {
     drift_bound_.spread[L] += moved;  // about the last exact pass's centre, a valid centre
     drift_bound_.absolute[L] += moved;
   }
-  if (!neighbors_.built_for(particles_) ||
-      drift_bound_.could_miss(skin / kDriftMargin, wall_moved))
-    return false;
+  if (!neighbors_.built_for(particles_)) return DriftCheck::stale;
+  if (drift_bound_.could_miss(skin / kDriftMargin, wall_moved)) return DriftCheck::measure;
   drift_m_ = drift_bound_.largest;
+  return DriftCheck::holds;
+}
+
+bool Simulation::take_exact_drift(const NeighborList::Drift& exact) {
+  drift_bound_ = exact;
+  if (exact.could_miss(neighbors_.skin(), walls_.max_displacement_since_build())) {
+    rebuild_due_ = true;
+    return false;
+  }
+  drift_m_ = exact.largest;
   return true;
 }
 
 void Simulation::settle_drift() {
-  drift_bound_ = neighbors_.drift(particles_);
-  if (drift_bound_.could_miss(neighbors_.skin(), walls_.max_displacement_since_build())) {
-    rebuild();
-  } else {
-    drift_m_ = drift_bound_.largest;
-  }
+  const bool due = rebuild_due_ || !take_exact_drift(neighbors_.drift(particles_));
+  rebuild_due_ = false;
+  if (due) rebuild();
 }
 
 const std::vector<char>* Simulation::mark_for_sinks() {
@@ -225,8 +231,14 @@ std::uint64_t Simulation::fused_steps(std::uint64_t steps) {
   in.go_on = [this](double max_speed_per_skin) {
     time_s_ += dt_;
     walls_.update(time_s_);
-    return drift_within_skin(max_speed_per_skin);
+    switch (check_drift_bound(max_speed_per_skin)) {
+      case DriftCheck::holds: return StepStart::go;
+      case DriftCheck::measure: return StepStart::measure_drift;
+      case DriftCheck::stale: break;
+    }
+    return StepStart::stop;
   };
+  in.drift_holds = [this](const NeighborList::Drift& exact) { return take_exact_drift(exact); };
   return kernel_->loop(in, kernel_->scratch);
 }
 
@@ -259,9 +271,10 @@ Simulation::Advanced Simulation::advance(std::uint64_t max_steps) {
   clock.mark(Stage::neighbor);
   Advanced done{0, particles_.size()};
   // One parallel region for the batch's steps where the lists are current (most steps): first
-  // half kick and drift, the rebuild test, contacts, second half kick, and again. Where they
-  // are not (the first step, an insertion batch too large to append) or where the test needs
-  // the exact passes, those and the rebuild run between two regions, and the batch ends.
+  // half kick and drift, the rebuild test (with the exact drift passes where the bounds cannot
+  // tell), contacts, second half kick, and again. Where the lists are not current (the first
+  // step, an insertion batch too large to append) or a rebuild is due, the rebuild runs
+  // between two regions, and the batch ends.
   const bool lists_current = neighbors_.built_for(particles_) &&
                              neighbors_.rows() == particles_.size();
   bool forces_done = false;
@@ -271,6 +284,8 @@ Simulation::Advanced Simulation::advance(std::uint64_t max_steps) {
     forces_done = done.steps == batch;
     clock.mark_split(Stage::integrate, kernel_->scratch.first_kick_seconds,
                      done.steps > 0 ? Stage::forces : Stage::integrate);
+    clock.move(done.steps > 0 ? Stage::forces : Stage::integrate, Stage::neighbor,
+               kernel_->scratch.drift_seconds);
     if (!forces_done) {
       settle_drift();
       clock.mark(Stage::neighbor);

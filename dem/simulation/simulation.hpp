@@ -152,14 +152,19 @@ class Simulation {
   /// largest |v| / m of this step's drift (m: the particle's skin in base skins).
   void rebuild_if_needed(double max_speed_per_skin);
   /// The cheap half of rebuild_if_needed: advances the drift bounds by this step's drift and
-  /// returns true when they show that nothing can be missed; false leaves the exact passes and
-  /// the rebuild to settle_drift().
-  bool drift_within_skin(double max_speed_per_skin);
+  /// says whether they show that nothing can be missed (holds), cannot tell (measure: the
+  /// exact passes decide, take_exact_drift), or the lists are not the store's (stale).
+  enum class DriftCheck { holds, measure, stale };
+  DriftCheck check_drift_bound(double max_speed_per_skin);
+  /// The exact measures replace the bounds; false when a pair or wall element could be missed
+  /// (the rebuild is then due: settle_drift does it).
+  bool take_exact_drift(const NeighborList::Drift& exact);
+  /// The exact passes and, where they say so (or take_exact_drift did), the rebuild.
   void settle_drift();
   /// Up to `steps` steps in one parallel region (the force loop's first_kick and steps): each
   /// step's first half kick and drift, the rebuild test, contacts, second half kick. Returns
-  /// the steps done; fewer where a rebuild or the exact drift passes were needed: that step
-  /// is kicked and drifted, the bounds advanced, its forces not computed yet.
+  /// the steps done; fewer where a rebuild was due: that step is kicked and drifted, the
+  /// bounds advanced (or the exact measures taken), its forces not computed yet.
   std::uint64_t fused_steps(std::uint64_t steps);
   /// Rebuilds the neighbor list and wall candidates, deleting what the sinks flag.
   void rebuild();
@@ -197,6 +202,7 @@ class Simulation {
   // moved farther, and none spread farther from that pass's centre), so the exact passes are
   // only taken where a bound could cross a threshold.
   NeighborList::Drift drift_bound_;
+  bool rebuild_due_ = false;  // take_exact_drift found the lists could miss a contact
   StageTimes stage_times_;
   struct ForceKernel;
   std::unique_ptr<ForceKernel> kernel_;

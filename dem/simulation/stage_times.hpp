@@ -41,6 +41,12 @@ class StageTimes {
     seconds_[static_cast<int>(b)] += since - to_a;
     last_ = now;
   }
+  /// Moves `seconds` already charged to `from` to `to` (a part of a stage measured inside it).
+  void move(Stage from, Stage to, double seconds) {
+    const double moved = std::clamp(seconds, 0.0, seconds_[static_cast<int>(from)]);
+    seconds_[static_cast<int>(from)] -= moved;
+    seconds_[static_cast<int>(to)] += moved;
+  }
   /// Starts a new interval without charging the time before it.
   void start() { last_ = Clock::now(); }
   double seconds(Stage s) const { return seconds_[static_cast<int>(s)]; }

@@ -20,7 +20,8 @@ struct Synthetic {
   double dt = 1e-3, end_s = 10.0, a = 0.0, b = 1e-6, every_s = 2.0;
   std::function<double(double)> inserted, deleted = [](double) { return 0.0; };
 
-  std::pair<double, double> eta_at(EtaEstimator& eta, double until_s) const {
+  /// Samples from simulated time from_s on only (a restarted run's estimator).
+  std::pair<double, double> eta_at(EtaEstimator& eta, double until_s, double from_s = 0.0) const {
     double wall = 0.0, particle_steps = 0.0, next_sample = 0.0, eta_there = NAN;
     double wall_there = 0.0;
     const long long steps = std::llround(end_s / dt);
@@ -29,7 +30,7 @@ struct Synthetic {
       const double n = inserted(t) - deleted(t);
       wall += a + b * n;
       particle_steps += n;
-      if (t <= until_s + 0.5 * dt && wall >= next_sample) {
+      if (t >= from_s && t <= until_s + 0.5 * dt && wall >= next_sample) {
         eta.add({wall, t, double(k), particle_steps, inserted(t), deleted(t)});
         next_sample = wall + every_s;
         eta_there = eta.eta_s();
@@ -39,6 +40,14 @@ struct Synthetic {
     return {eta_there, wall - wall_there};
   }
 };
+
+/// Fed at `rate` particles per second, each leaving `residence_s` after it came.
+Synthetic first_in_first_out(double rate, double residence_s) {
+  Synthetic run;
+  run.inserted = [rate](double t) { return rate * t; };
+  run.deleted = [rate, residence_s](double t) { return rate * std::max(0.0, t - residence_s); };
+  return run;
+}
 
 }  // namespace
 
@@ -66,10 +75,8 @@ TEST(Eta, GrowingCountWithoutSinkIsProjected) {
 
 TEST(Eta, CountLevelsOffOnceParticlesLeaveFirstInFirstOut) {
   // A charging run: fed at a constant rate, each particle leaves 1.5 s after it entered.
-  Synthetic run;
   const double rate = 4000.0, residence = 1.5;
-  run.inserted = [rate](double t) { return rate * t; };
-  run.deleted = [rate, residence](double t) { return rate * std::max(0.0, t - residence); };
+  const Synthetic run = first_in_first_out(rate, residence);
   EtaEstimator eta(run.end_s, rate * run.end_s);
   const auto [estimate, truth] = run.eta_at(eta, 2.5);
   EXPECT_NEAR(estimate, truth, 0.03 * truth);
@@ -175,4 +182,25 @@ TEST(Eta, DurationsStayReadable) {
   EXPECT_EQ(format_duration(7800.0), "2 h 10 min");
   EXPECT_EQ(format_duration(1e300), "more than 100 days");
   EXPECT_EQ(format_duration(NAN), "?");
+}
+
+TEST(Eta, ARestartedRunKeepsWhatTheFeedHistoryTaught) {
+  // The rig's feed: stopped at 2.0 s (the outflow established at 1.5 s), restarted from the
+  // checkpoint. A fresh estimator would take every particle in the system as inserted at the
+  // restart and the residence time as the time since: the run just restarted would seem to
+  // hold almost nothing to come.
+  const double rate = 4000.0, residence = 1.5;
+  const Synthetic run = first_in_first_out(rate, residence);
+  EtaEstimator before(run.end_s, rate * run.end_s);
+  run.eta_at(before, 2.0);
+  EtaEstimator resumed(run.end_s, rate * run.end_s), fresh(run.end_s, rate * run.end_s);
+  resumed.resume(before.history());
+  const auto [estimate, truth] = run.eta_at(resumed, 2.6, 2.0);
+  EXPECT_NEAR(estimate, truth, 0.03 * truth);
+  const auto [fresh_estimate, fresh_truth] = run.eta_at(fresh, 2.6, 2.0);
+  EXPECT_LT(fresh_estimate, 0.5 * fresh_truth);  // what the history is for
+  // A checkpoint from before any insertion: nothing learned, nothing pretended.
+  EtaEstimator empty(run.end_s, 0.0);
+  EXPECT_LT(empty.history().first_inserting_s, 0.0);
+  EXPECT_TRUE(empty.history().inserted.empty());
 }

@@ -172,6 +172,33 @@ TEST(Neighbor, NeedsRebuildFollowsTheSpreadOfTheDisplacements) {
   EXPECT_EQ(listed_pairs(list, p), reference_pairs(p, kSkin_m));
 }
 
+// The drift measured in parts (each thread its block of rows, inside the force loop's
+// region) is drift() bit for bit, for any split of the rows, skin levels mixed.
+TEST(Neighbor, DriftInPartsIsTheWholeDrift) {
+  std::mt19937_64 rng(5);
+  ParticleStore p = table1_store(5000, 0.25, rng);
+  for (std::size_t i = 0; i < p.size(); ++i) p.skin_level[i] = std::uint8_t(i % 5);
+  NeighborList list(kSkin_m);
+  list.build(p, true);
+  jiggle(p, 0.4 * kSkin_m, rng);
+  for (Vec3& x : p.x) x += Vec3(0.3 * kSkin_m, -0.1 * kSkin_m, 0.0);
+  const NeighborList::Drift whole = list.drift(p);
+  ASSERT_GT(whole.spread[4], 0.0);
+  for (const std::size_t parts : {1u, 2u, 3u, 7u}) {
+    std::vector<NeighborList::DriftPart> part(parts);
+    const auto bound = [&](std::size_t u) { return p.size() * u / parts; };
+    for (std::size_t u = 0; u < parts; ++u) list.drift_box(p, bound(u), bound(u + 1), part[u]);
+    const Vec3 centre = NeighborList::drift_centre(part.data(), parts);
+    for (std::size_t u = 0; u < parts; ++u)
+      list.drift_spread(p, bound(u), bound(u + 1), centre, part[u]);
+    const NeighborList::Drift d = NeighborList::drift_of(part.data(), parts, centre);
+    EXPECT_EQ(d.centre, whole.centre) << parts << " parts";
+    EXPECT_EQ(d.spread, whole.spread) << parts << " parts";
+    EXPECT_EQ(d.absolute, whole.absolute) << parts << " parts";
+    EXPECT_EQ(d.largest, whole.largest) << parts << " parts";
+  }
+}
+
 // Skins per particle (particle_skin.hpp): the list holds the pairs within r_i + r_j +
 // (s_i + s_j)/2, and stays valid while every particle moves less than half its own skin.
 TEST(Neighbor, PerParticleSkinsListWhatBruteForceLists) {
