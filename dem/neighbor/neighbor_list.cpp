@@ -490,23 +490,46 @@ NeighborList::Drift NeighborList::drift(const ParticleStore& p) const {
   return drift_of(parts.data(), parts.size(), centre);
 }
 
+namespace {
+
+/// Per skin level, the largest of the values a row adds. Four interleaved sets: with one, each
+/// update waits for the store of the last (most rows share level 0: a chain through memory
+/// that took three quarters of the measure's time); four chains overlap.
+class MaxByLevel {
+ public:
+  void add(std::size_t row, std::uint8_t level, double value) {
+    double& m = sets_[row & 3][level];
+    m = std::max(m, value);
+  }
+  std::array<double, NeighborList::Drift::kLevels> result() const {
+    std::array<double, NeighborList::Drift::kLevels> r{};
+    for (const auto& set : sets_)
+      for (std::size_t L = 0; L < r.size(); ++L) r[L] = std::max(r[L], set[L]);
+    return r;
+  }
+
+ private:
+  std::array<std::array<double, NeighborList::Drift::kLevels>, 4> sets_{};
+};
+
+}  // namespace
+
 void NeighborList::drift_box(const ParticleStore& p, std::size_t lo, std::size_t hi,
                              DriftPart& part) const {
   constexpr double kInf = std::numeric_limits<double>::infinity();
   double lo0 = kInf, lo1 = kInf, lo2 = kInf, hi0 = -kInf, hi1 = -kInf, hi2 = -kInf;
-  std::array<double, Drift::kLevels> absolute_sq{};
+  MaxByLevel absolute_sq;
   const std::uint8_t* level = p.skin_level.data();
   for (std::size_t i = lo; i < hi; ++i) {
     const Vec3 D = p.x[i] - x_at_build_[i];
     lo0 = std::min(lo0, D[0]), hi0 = std::max(hi0, D[0]);
     lo1 = std::min(lo1, D[1]), hi1 = std::max(hi1, D[1]);
     lo2 = std::min(lo2, D[2]), hi2 = std::max(hi2, D[2]);
-    double& a = absolute_sq[level[i]];
-    a = std::max(a, D.squaredNorm());
+    absolute_sq.add(i, level[i], D.squaredNorm());
   }
   part.lo = {lo0, lo1, lo2};
   part.hi = {hi0, hi1, hi2};
-  part.absolute_sq = absolute_sq;
+  part.absolute_sq = absolute_sq.result();
 }
 
 Vec3 NeighborList::drift_centre(const DriftPart* parts, std::size_t count) {
@@ -525,14 +548,13 @@ Vec3 NeighborList::drift_centre(const DriftPart* parts, std::size_t count) {
 
 void NeighborList::drift_spread(const ParticleStore& p, std::size_t lo, std::size_t hi,
                                 const Vec3& centre, DriftPart& part) const {
-  std::array<double, Drift::kLevels> spread_sq{};
+  MaxByLevel spread_sq;
   const std::uint8_t* level = p.skin_level.data();
   for (std::size_t i = lo; i < hi; ++i) {
     const Vec3 D = p.x[i] - x_at_build_[i];
-    double& s = spread_sq[level[i]];
-    s = std::max(s, (D - centre).squaredNorm());
+    spread_sq.add(i, level[i], (D - centre).squaredNorm());
   }
-  part.spread_sq = spread_sq;
+  part.spread_sq = spread_sq.result();
 }
 
 NeighborList::Drift NeighborList::drift_of(const DriftPart* parts, std::size_t count,

@@ -64,11 +64,15 @@ void choose_skin_levels(ParticleStore& p, double percentile) {
   // Quarters of the base skin above it, rounded up (s_i / s_0 >= rate_i / reference), but
   // not for a rounding's worth: rates that are equal but for the last bit get one skin.
   constexpr double kRounding = 1e-9;
+  // Raw pointers: a byte store may alias anything, so through the vectors the loop reloaded
+  // their data pointers at every particle and could not run as a vector loop.
+  const Vec3* V = p.v.data();
+  std::uint8_t* level = p.skin_level.data();
 #pragma omp parallel for schedule(static) num_threads(threads)
   for (std::int64_t i = 0; i < n; ++i) {
     const double quarters =
-        reference > 0 ? std::ceil(4.0 * (rate(p.v[i]) / reference - 1.0) - kRounding) : 0.0;
-    p.skin_level[i] = static_cast<std::uint8_t>(std::clamp(quarters, 0.0, double(kMaxSkinLevel)));
+        reference > 0 ? std::ceil(4.0 * (rate(V[i]) / reference - 1.0) - kRounding) : 0.0;
+    level[i] = static_cast<std::uint8_t>(std::clamp(quarters, 0.0, double(kMaxSkinLevel)));
   }
 }
 

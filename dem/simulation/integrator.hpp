@@ -131,6 +131,15 @@ template <bool Rolling>
   }
 }
 
+/// 1 / mass and h / inertia of m <= 16 particles: a loop the compiler vectorises.
+inline void inverses(const double* mass, const double* inertia, double h, std::size_t m,
+                     double* inv_mass, double* h_inertia) {
+  for (std::size_t b = 0; b < m; ++b) {
+    inv_mass[b] = 1.0 / mass[b];
+    h_inertia[b] = h / inertia[b];
+  }
+}
+
 /// The store's arrays a half kick reads and writes, as plain doubles (three per Vec3), and
 /// the kick's constants: what half_kick_arrays and two_half_kicks_arrays start from.
 struct KickArrays {
@@ -152,9 +161,10 @@ struct KickArrays {
 /// and division sat behind a branch that the contacts make unpredictable.
 /// The loop runs one particle at a time: GCC 12 does not vectorise it (a store under a
 /// condition to every third double has no vector form), and a version that does (the flags as
-/// template arguments, 512-bit vectors) was no faster, 3.0-3.3 ns a particle either way: the
-/// loop is bound by its 13 loads and 11 stores a particle, not by its arithmetic
-/// (docs/performance.md, "Steps in one region").
+/// template arguments, 512-bit vectors) was no faster in a microbenchmark over arrays beyond
+/// the cache, 3.0-3.3 ns a particle either way. In the step, on data the contacts left in
+/// cache, the two scalar divisions were what it waited for: they are taken a block at a time
+/// as a vector loop (inverses; trough, one thread: forces stage -3 %, docs/performance.md).
 template <bool Rolling>
 double half_kick_arrays(ParticleStore& p, std::size_t begin, std::size_t end, const HalfKick& k,
                         double dt) {
@@ -165,19 +175,25 @@ double half_kick_arrays(ParticleStore& p, std::size_t begin, std::size_t end, co
   const double h = a.h, g0 = a.g0, g1 = a.g1, g2 = a.g2;
   const bool drift = dt > 0.0, clear = k.clear_forces;
   double max_v2 = 0.0;
-  for (std::size_t i = begin; i < end; ++i) {
-    const std::size_t i3 = 3 * i;
-    const double inv_m = 1.0 / mass[i];
-    const double v0 = mul_add(h, mul_add(F[i3], inv_m, g0), V[i3]);
-    const double v1 = mul_add(h, mul_add(F[i3 + 1], inv_m, g1), V[i3 + 1]);
-    const double v2 = mul_add(h, mul_add(F[i3 + 2], inv_m, g2), V[i3 + 2]);
-    const double h_over_I = h / inertia[i];
-    double w0 = W[i3], w1 = W[i3 + 1], w2 = W[i3 + 2];
-    spin_half_kick<Rolling>(w0, w1, w2, T + i3, h_over_I, rolling[i]);
-    store_kicked(V + i3, W + i3, v0, v1, v2, w0, w1, w2);
-    if (clear) clear_forces_of(F + i3, T + i3, rolling + i);
-    if (drift) drift_by(X + i3, dt, v0, v1, v2);
-    max_v2 = std::max(max_v2, mul_add(v2, v2, mul_add(v1, v1, v0 * v0)) * per_skin[level[i]]);
+  constexpr std::size_t kBlock = 16;  // the divisions a block at a time (inverses)
+  double inv_mass[kBlock], h_inertia[kBlock];
+  for (std::size_t i0 = begin; i0 < end; i0 += kBlock) {
+    const std::size_t m = std::min(kBlock, end - i0);
+    inverses(mass + i0, inertia + i0, h, m, inv_mass, h_inertia);
+    for (std::size_t b = 0; b < m; ++b) {
+      const std::size_t i = i0 + b, i3 = 3 * i;
+      const double inv_m = inv_mass[b];
+      const double v0 = mul_add(h, mul_add(F[i3], inv_m, g0), V[i3]);
+      const double v1 = mul_add(h, mul_add(F[i3 + 1], inv_m, g1), V[i3 + 1]);
+      const double v2 = mul_add(h, mul_add(F[i3 + 2], inv_m, g2), V[i3 + 2]);
+      const double h_over_I = h_inertia[b];
+      double w0 = W[i3], w1 = W[i3 + 1], w2 = W[i3 + 2];
+      spin_half_kick<Rolling>(w0, w1, w2, T + i3, h_over_I, rolling[i]);
+      store_kicked(V + i3, W + i3, v0, v1, v2, w0, w1, w2);
+      if (clear) clear_forces_of(F + i3, T + i3, rolling + i);
+      if (drift) drift_by(X + i3, dt, v0, v1, v2);
+      max_v2 = std::max(max_v2, mul_add(v2, v2, mul_add(v1, v1, v0 * v0)) * per_skin[level[i]]);
+    }
   }
   return max_v2;
 }
@@ -230,23 +246,32 @@ double two_half_kicks_arrays(ParticleStore& p, std::size_t begin, std::size_t en
   const std::uint8_t* level = a.level;
   const double h = a.h, g0 = a.g0, g1 = a.g1, g2 = a.g2;
   double max_v2 = 0.0;
-  for (std::size_t i = begin; i < end; ++i) {
-    const std::size_t i3 = 3 * i;
-    const double inv_m = 1.0 / mass[i];
-    const double a0 = mul_add(F[i3], inv_m, g0);
-    const double a1 = mul_add(F[i3 + 1], inv_m, g1);
-    const double a2 = mul_add(F[i3 + 2], inv_m, g2);
-    const double v0 = mul_add(h, a0, mul_add(h, a0, V[i3]));
-    const double v1 = mul_add(h, a1, mul_add(h, a1, V[i3 + 1]));
-    const double v2 = mul_add(h, a2, mul_add(h, a2, V[i3 + 2]));
-    const double h_over_I = h / inertia[i];
-    double w0 = W[i3], w1 = W[i3 + 1], w2 = W[i3 + 2];
-    spin_half_kick<Rolling>(w0, w1, w2, T + i3, h_over_I, rolling[i]);  // this step's
-    spin_half_kick<Rolling>(w0, w1, w2, T + i3, h_over_I, rolling[i]);  // the next step's
-    store_kicked(V + i3, W + i3, v0, v1, v2, w0, w1, w2);
-    clear_forces_of(F + i3, T + i3, rolling + i);
-    drift_by(X + i3, dt, v0, v1, v2);
-    max_v2 = std::max(max_v2, mul_add(v2, v2, mul_add(v1, v1, v0 * v0)) * per_skin[level[i]]);
+  // The two divisions a particle, a block at a time as a vector loop: one at a time, they
+  // were what the loop waited for (scalar divisions issue every few cycles; a vector one
+  // divides four or eight at once, with the same correctly rounded quotients).
+  constexpr std::size_t kBlock = 16;
+  double inv_mass[kBlock], h_inertia[kBlock];
+  for (std::size_t i0 = begin; i0 < end; i0 += kBlock) {
+    const std::size_t m = std::min(kBlock, end - i0);
+    inverses(mass + i0, inertia + i0, h, m, inv_mass, h_inertia);
+    for (std::size_t b = 0; b < m; ++b) {
+      const std::size_t i = i0 + b, i3 = 3 * i;
+      const double inv_m = inv_mass[b];
+      const double a0 = mul_add(F[i3], inv_m, g0);
+      const double a1 = mul_add(F[i3 + 1], inv_m, g1);
+      const double a2 = mul_add(F[i3 + 2], inv_m, g2);
+      const double v0 = mul_add(h, a0, mul_add(h, a0, V[i3]));
+      const double v1 = mul_add(h, a1, mul_add(h, a1, V[i3 + 1]));
+      const double v2 = mul_add(h, a2, mul_add(h, a2, V[i3 + 2]));
+      const double h_over_I = h_inertia[b];
+      double w0 = W[i3], w1 = W[i3 + 1], w2 = W[i3 + 2];
+      spin_half_kick<Rolling>(w0, w1, w2, T + i3, h_over_I, rolling[i]);  // this step's
+      spin_half_kick<Rolling>(w0, w1, w2, T + i3, h_over_I, rolling[i]);  // the next step's
+      store_kicked(V + i3, W + i3, v0, v1, v2, w0, w1, w2);
+      clear_forces_of(F + i3, T + i3, rolling + i);
+      drift_by(X + i3, dt, v0, v1, v2);
+      max_v2 = std::max(max_v2, mul_add(v2, v2, mul_add(v1, v1, v0 * v0)) * per_skin[level[i]]);
+    }
   }
   return max_v2;
 }
