@@ -182,9 +182,13 @@ std::optional<std::pair<double, double>> EtaEstimator::eta_range_s() const {
 std::string format_duration(double s) {
   if (!std::isfinite(s) || s < 0) return "?";
   if (s > kLongestShown_s) return "more than 100 days";
-  if (s < 60) return fmt::format("{:.0f} s", s);
-  if (s < 3600) return fmt::format("{:.0f} min {:02.0f} s", std::floor(s / 60), std::fmod(s, 60));
-  return fmt::format("{:.0f} h {:02.0f} min", std::floor(s / 3600), std::fmod(s, 3600) / 60);
+  // Rounded to the unit shown first, then split: 1559.7 s is "26 min 00 s", not "25 min 60 s".
+  const double whole_s = std::round(s);
+  if (whole_s < 60) return fmt::format("{:.0f} s", whole_s);
+  if (whole_s < 3600)
+    return fmt::format("{:.0f} min {:02.0f} s", std::floor(whole_s / 60), std::fmod(whole_s, 60));
+  const double whole_min = std::round(s / 60);
+  return fmt::format("{:.0f} h {:02.0f} min", std::floor(whole_min / 60), std::fmod(whole_min, 60));
 }
 
 }  // namespace burden::app

@@ -180,6 +180,10 @@ TEST(Eta, DurationsStayReadable) {
   EXPECT_EQ(format_duration(42.0), "42 s");
   EXPECT_EQ(format_duration(185.0), "3 min 05 s");
   EXPECT_EQ(format_duration(7800.0), "2 h 10 min");
+  // Rounded before the split: no "60" in the last place.
+  EXPECT_EQ(format_duration(1559.7), "26 min 00 s");
+  EXPECT_EQ(format_duration(59.6), "1 min 00 s");
+  EXPECT_EQ(format_duration(7199.0), "2 h 00 min");
   EXPECT_EQ(format_duration(1e300), "more than 100 days");
   EXPECT_EQ(format_duration(NAN), "?");
 }
