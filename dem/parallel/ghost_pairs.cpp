@@ -1,0 +1,102 @@
+#include "dem/parallel/ghost_pairs.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <numeric>
+#include <tuple>
+
+#include "dem/neighbor/cell_index.hpp"
+#include "dem/neighbor/partner_filter.hpp"
+#include "dem/particles/particle_skin.hpp"
+
+namespace burden::dem {
+namespace {
+
+constexpr std::int64_t kParallelMin = 4096;  // owned particles: below this one thread
+
+/// A listed pair's history by its ids, sorted: what the next build looks up.
+struct HeldHistory {
+  ParticleId owned, ghost;
+  Vec3 history;
+  bool operator<(const HeldHistory& o) const {
+    return std::tie(owned, ghost) < std::tie(o.owned, o.ghost);
+  }
+};
+
+}  // namespace
+
+void GhostPairs::build(const ParticleStore& owned, const ParticleStore& ghosts) {
+  if (!(skin_ >= 0.0) || !std::isfinite(skin_))
+    throw InputError("ghost pairs: the skin must be a finite length >= 0 m");
+  // The histories worth keeping (a pair that never touched holds zero) by their ids.
+  std::vector<HeldHistory> held;
+  for (std::size_t e = 0; e < history_.size(); ++e)
+    if (history_[e] != Vec3::Zero()) held.push_back({owned_id_[e], ghost_id_[e], history_[e]});
+  std::sort(held.begin(), held.end());
+
+  const std::size_t n = owned.size(), m = ghosts.size();
+  offsets_.assign(n + 1, 0);
+  partner_.clear();
+  history_.clear();
+  owned_id_.clear();
+  ghost_id_.clear();
+  if (n == 0 || m == 0) return;
+
+  // The ghosts binned in cells of their widest reach: a query then visits a few cells.
+  std::vector<double> ghost_reach(m);
+  double widest = 0.0;
+  for (std::size_t j = 0; j < m; ++j) {
+    ghost_reach[j] = particle_reach(ghosts, j, skin_);
+    widest = std::max(widest, ghost_reach[j]);
+  }
+  CellIndex cells;
+  const double edge = std::max(2.0 * widest, 1e-9);
+  cells.build(ghosts, edge, edge, nullptr);
+  const std::vector<Index>& order = cells.order();
+
+  // Rows in the owned store's order, each row's ghosts in ghost order: the list does not
+  // depend on the thread count. Counted, then written, both threaded by rows.
+  const auto rows = static_cast<std::int64_t>(n);
+  const auto visit_partners = [&](std::size_t i, auto&& take) {
+    const double reach_i = particle_reach(owned, i, skin_);
+    const Vec3& xi = owned.x[i];
+    cells.for_each_cell_near(xi, (reach_i + widest) * (1.0 + 1e-9), [&](Index k0, Index k1) {
+      for (Index k = k0; k < k1; ++k) {
+        const Index j = order[k];
+        if (within_reach(xi, ghosts.x[j], reach_i, ghost_reach[j])) take(j);
+      }
+    });
+  };
+  std::vector<std::vector<Index>> row_partners(n);
+#pragma omp parallel for schedule(dynamic, 256) if (rows >= kParallelMin)
+  for (std::int64_t i = 0; i < rows; ++i) {
+    std::vector<Index>& mine = row_partners[static_cast<std::size_t>(i)];
+    visit_partners(static_cast<std::size_t>(i), [&](Index j) { mine.push_back(j); });
+    std::sort(mine.begin(), mine.end());
+  }
+  for (std::size_t i = 0; i < n; ++i)
+    offsets_[i + 1] = offsets_[i] + static_cast<Index>(row_partners[i].size());
+  const std::size_t entries = offsets_[n];
+  partner_.resize(entries);
+  history_.assign(entries, Vec3::Zero());
+  owned_id_.resize(entries);
+  ghost_id_.resize(entries);
+#pragma omp parallel for schedule(static) if (rows >= kParallelMin)
+  for (std::int64_t i = 0; i < rows; ++i) {
+    const auto r = static_cast<std::size_t>(i);
+    Index e = offsets_[r];
+    for (const Index j : row_partners[r]) {
+      partner_[e] = j;
+      owned_id_[e] = owned.id[r];
+      ghost_id_[e] = ghosts.id[j];
+      const HeldHistory key{owned.id[r], ghosts.id[j], Vec3::Zero()};
+      const auto it = std::lower_bound(held.begin(), held.end(), key);
+      if (it != held.end() && it->owned == key.owned && it->ghost == key.ghost)
+        history_[e] = it->history;
+      ++e;
+    }
+  }
+}
+
+}  // namespace burden::dem
