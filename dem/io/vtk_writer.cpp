@@ -60,6 +60,18 @@ class AppendedVtp {
   std::string block_;
 };
 
+/// The particles' point data, in the order write_particles_vtp writes it: (VTK type, name,
+/// components). The .pvtp index repeats it, and a reader matches the pieces against it.
+struct ArrayHeader {
+  const char* type;
+  const char* name;
+  int components;
+};
+constexpr ArrayHeader kParticlePointData[] = {
+    {"Float64", "velocity", 3}, {"Float64", "angular_velocity", 3}, {"Float64", "radius", 1},
+    {"Float64", "diameter", 1}, {"UInt64", "id", 1},                {"Float64", "alpha", 1},
+    {"Int32", "material", 1},   {"Float64", "mass", 1}};
+
 bool little_endian() {
   const std::uint16_t one = 1;
   unsigned char first;
@@ -87,6 +99,7 @@ void write_particles_vtp(const std::string& path, const ParticleStore& p) {
       "NumberOfStrips=\"0\" NumberOfPolys=\"0\">\n",
       n));
   vtp.raw_xml("      <PointData Scalars=\"diameter\" Vectors=\"velocity\">\n");
+  // In the order of kParticlePointData.
   vtp.vec3_array("velocity", p.v);
   vtp.vec3_array("angular_velocity", p.omega);
   vtp.array("Float64", "radius", 1, p.radius);
@@ -105,6 +118,26 @@ void write_particles_vtp(const std::string& path, const ParticleStore& p) {
   vtp.close("Verts");
   vtp.raw_xml("    </Piece>\n");
   write_file_atomic(path, vtp.finish());
+}
+
+void write_particles_pvtp(const std::string& path, const std::vector<std::string>& pieces) {
+  std::string out;
+  out += "<?xml version=\"1.0\"?>\n";
+  out += "<VTKFile type=\"PPolyData\" version=\"1.0\" byte_order=\"LittleEndian\" "
+         "header_type=\"UInt64\">\n";
+  out += "  <PPolyData GhostLevel=\"0\">\n";
+  out += "    <PPointData Scalars=\"diameter\" Vectors=\"velocity\">\n";
+  for (const ArrayHeader& a : kParticlePointData)
+    out += fmt::format(
+        "      <PDataArray type=\"{}\" Name=\"{}\" NumberOfComponents=\"{}\"/>\n", a.type,
+        a.name, a.components);
+  out += "    </PPointData>\n";
+  out += "    <PPoints>\n";
+  out += "      <PDataArray type=\"Float64\" Name=\"Points\" NumberOfComponents=\"3\"/>\n";
+  out += "    </PPoints>\n";
+  for (const std::string& piece : pieces) out += fmt::format("    <Piece Source=\"{}\"/>\n", piece);
+  out += "  </PPolyData>\n</VTKFile>\n";
+  write_file_atomic(path, out);
 }
 
 void write_walls_vtp(const std::string& path, const std::vector<WallSurface>& surfaces) {

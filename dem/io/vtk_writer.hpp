@@ -16,6 +16,12 @@ namespace burden::dem {
 /// radius, diameter, id (UInt64), alpha, material (Int32), mass. Written atomically.
 void write_particles_vtp(const std::string& path, const ParticleStore& p);
 
+/// The parallel index of one snapshot written in pieces (a piece per MPI rank, each by
+/// write_particles_vtp): a .pvtp that names the point-data arrays and lists the pieces, which
+/// ParaView opens as one data set. `pieces`: the piece files, relative to the .pvtp's folder.
+/// Written atomically.
+void write_particles_pvtp(const std::string& path, const std::vector<std::string>& pieces);
+
 /// One wall mesh (world coordinates) tagged with its wall index, for write_walls_vtp.
 struct WallSurface {
   const TriangleMesh* mesh = nullptr;

@@ -188,6 +188,54 @@ TEST(VtkWriter, EmptyStoreIsValid) {
   EXPECT_TRUE(f.bytes.at("Points").empty());
 }
 
+TEST(VtkWriter, ParallelIndexNamesThePiecesAndTheirArrays) {
+  // A snapshot in two pieces (two ranks' particles) and its .pvtp: the index lists the pieces,
+  // and every array it declares is one the pieces hold, with the same type and components,
+  // in the same order (ParaView takes the pieces' arrays by the index's declarations).
+  const fs::path dir = fresh_dir("vtk_pieces");
+  const ParticleStore all = random_store(50, 3);
+  ParticleStore a = all, b = all;
+  a.remove_if([](std::size_t i) { return i >= 20; });
+  b.remove_if([](std::size_t i) { return i < 20; });
+  write_particles_vtp((dir / "particles_10_0.vtp").string(), a);
+  write_particles_vtp((dir / "particles_10_1.vtp").string(), b);
+  const std::string index = (dir / "particles_10.pvtp").string();
+  write_particles_pvtp(index, {"particles_10_0.vtp", "particles_10_1.vtp"});
+  const std::string xml = read_file_bytes(index);
+  const auto tags = check_xml_nesting(xml);
+  ASSERT_GE(tags.size(), 3u);
+  EXPECT_EQ(tags[0], "VTKFile");
+  EXPECT_EQ(tags[1], "PPolyData");
+  EXPECT_NE(xml.find("type=\"PPolyData\""), std::string::npos);
+  const std::regex source("<Piece Source=\"([^\"]*)\"/>");
+  std::vector<std::string> pieces;
+  for (auto it = std::sregex_iterator(xml.begin(), xml.end(), source); it != std::sregex_iterator();
+       ++it)
+    pieces.push_back((*it)[1].str());
+  EXPECT_EQ(pieces, (std::vector<std::string>{"particles_10_0.vtp", "particles_10_1.vtp"}));
+  // Declared arrays (name, type, components) in order, against a piece's own DataArrays.
+  const auto declared = [](const std::string& text, const std::string& element) {
+    std::vector<std::string> out;
+    const std::regex re("<" + element +
+                        " type=\"([^\"]*)\" Name=\"([^\"]*)\" NumberOfComponents=\"([^\"]*)\"");
+    for (auto it = std::sregex_iterator(text.begin(), text.end(), re);
+         it != std::sregex_iterator(); ++it)
+      out.push_back((*it)[2].str() + ":" + (*it)[1].str() + ":" + (*it)[3].str());
+    return out;
+  };
+  const VtpFile piece = read_vtp((dir / "particles_10_0.vtp").string());
+  std::vector<std::string> in_piece = declared(piece.head, "DataArray");
+  in_piece.erase(std::remove_if(in_piece.begin(), in_piece.end(),
+                                [](const std::string& a) {
+                                  return a.rfind("connectivity:", 0) == 0 ||
+                                         a.rfind("offsets:", 0) == 0;
+                                }),
+                 in_piece.end());
+  EXPECT_EQ(declared(xml, "PDataArray"), in_piece);  // point data, then Points
+  EXPECT_EQ(read_vtp((dir / "particles_10_1.vtp").string()).piece_attr("NumberOfPoints"), "30");
+  EXPECT_FALSE(fs::exists(index + ".tmp"));
+}
+
 TEST(VtkWriter, WallMeshesReadBackEqual) {
   const fs::path dir = fresh_dir("vtk_walls");
   TriangleMesh a, b;
