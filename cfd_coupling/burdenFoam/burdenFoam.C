@@ -20,6 +20,30 @@
 
 namespace {
 
+/// The coupled step's wall time by part (issue 11: where the coupling's cost goes), charged
+/// between marks as the DEM's StageTimes does.
+class PartClock {
+ public:
+  using Clock = std::chrono::steady_clock;
+  enum Part { dem, particles_to_gas, gas_solve, gas_to_particles, output, count };
+  void mark(Part p) {
+    const Clock::time_point now = Clock::now();
+    seconds_[p] += std::chrono::duration<double>(now - last_).count();
+    last_ = now;
+  }
+  std::vector<std::pair<std::string, double>> parts() const {
+    static const char* const names[count] = {"dem", "particles_to_gas", "gas_solve",
+                                             "gas_to_particles", "output"};
+    std::vector<std::pair<std::string, double>> out;
+    for (int k = 0; k < count; ++k) out.emplace_back(names[k], seconds_[k]);
+    return out;
+  }
+
+ private:
+  double seconds_[count] = {};
+  Clock::time_point last_ = Clock::now();
+};
+
 // The DEM's state in each time folder burdenFoam writes: what a restart from it reads.
 const char* const kDemCheckpoint = "burdenCheckpoint.bin";
 
@@ -100,6 +124,7 @@ int main(int argc, char* argv[]) {
   // summary.json of the DEM in `burden run`'s layout, in the (undecomposed) case folder.
   const std::string summaryPath = runTime.globalPath() / "summary.json";
 
+  PartClock clock;
   Info << "\nStarting time loop\n" << endl;
   label subSteps = min(label(coupling.interval), demStepsLeft());
   double dtStep = subSteps * dem->time_step_s();
@@ -108,8 +133,11 @@ int main(int argc, char* argv[]) {
     ++runTime;
     Info << "Time = " << runTime.timeName() << nl << endl;
 
+    clock.mark(PartClock::output);
     dem->advance(subSteps);
+    clock.mark(PartClock::dem);
     cloud.collect(voidfraction, dtStep);
+    clock.mark(PartClock::particles_to_gas);
 
     while (pimple.loop()) {
 #include "UEqn.H"
@@ -121,8 +149,10 @@ int main(int argc, char* argv[]) {
         turbulence->correct();
       }
     }
+    clock.mark(PartClock::gas_solve);
     cloud.finish_step(U, dtStep);
     cloud.hand_back(U, p, nuGas);
+    clock.mark(PartClock::gas_to_particles);
 
     if (runTime.writeTime()) {
       burden::coupling::write_particle_cloud(mesh, *dem, cloud);
@@ -132,7 +162,7 @@ int main(int argc, char* argv[]) {
         mkDir(timeDir);
         dem->write_particles_csv(timeDir / "burdenParticles.csv");
         dem->write_checkpoint(timeDir / kDemCheckpoint);
-        dem->write_summary(summaryPath, "running", wallSeconds());
+        dem->write_summary(summaryPath, "running", wallSeconds(), clock.parts());
       }
     }
     runTime.write();
@@ -145,9 +175,15 @@ int main(int argc, char* argv[]) {
   }
   if (Pstream::master()) {
     // The charging run's instruments (postProcessing/burden/) in the gas case, as burden run.
+    clock.mark(PartClock::output);
     dem->finish(runTime.globalPath());
-    dem->write_summary(summaryPath, "completed", wallSeconds());
+    dem->write_summary(summaryPath, "completed", wallSeconds(), clock.parts());
   }
+  // Where the coupled loop's time went, as `burden run` ends its log with its stages.
+  Info << "coupled wall time by part:";
+  for (const auto& [name, seconds] : clock.parts())
+    Info << " " << name.c_str() << " " << seconds << " s";
+  Info << nl;
   Info << "DEM summary: " << summaryPath << nl << "End\n" << endl;
   return 0;
 }

@@ -174,11 +174,15 @@ void DemBridge::write_particles_csv(const std::string& path) const {
 }
 
 void DemBridge::write_summary(const std::string& path, const std::string& status,
-                              double wall_time_s) const {
+                              double wall_time_s,
+                              const std::vector<std::pair<std::string, double>>& parts) const {
   dem::RunSummary s(path);
   app::fill_case_summary(s, impl_->a, status, impl_->charging_pieces);
   s.set("coupled", true);
   s.set("wall_time_s", wall_time_s);
+  nlohmann::json by_part = nlohmann::json::object();
+  for (const auto& [name, seconds] : parts) by_part[name] = seconds;
+  if (!parts.empty()) s.set("coupled_wall_time_by_part_s", by_part);
   s.save();
 }
 

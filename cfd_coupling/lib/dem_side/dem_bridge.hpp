@@ -14,6 +14,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace burden::coupling {
@@ -59,7 +60,10 @@ class DemBridge {
   void finish(const std::string& case_dir);
   /// summary.json in `burden run`'s layout (the keys a DEM-only run writes, with the charging
   /// run's pieces where the case has one) plus `coupled`.
-  void write_summary(const std::string& path, const std::string& status, double wall_time_s) const;
+  /// `parts`: the coupled loop's wall time by part (name, seconds), written as
+  /// `coupled_wall_time_by_part_s`.
+  void write_summary(const std::string& path, const std::string& status, double wall_time_s,
+                     const std::vector<std::pair<std::string, double>>& parts = {}) const;
 
   /// The DEM state now (particles with their coupling arrays, contact histories, feeder,
   /// sinks, instruments), as `burden run` checkpoints it (docs/restart.md), for a restart of
