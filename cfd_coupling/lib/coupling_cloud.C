@@ -114,7 +114,11 @@ label ParticleLocator::walk(label start, const point& p) const {
         exit_face = f;
       }
     }
-    if (exit_face < 0) return mesh_.pointInCell(p, c) ? c : -1;
+    // Beyond none of its faces' planes: inside the cell (polyMesh's FACE_PLANES test). Its
+    // tet-decomposition test on top of this (pointInCell's default) was a tenth of the
+    // coupled demo's run time: seven points a particle (the divided void fraction), every
+    // fluid step.
+    if (exit_face < 0) return c;
     if (exit_face >= mesh_.nInternalFaces()) return -1;  // boundary or processor face
     c = own[exit_face] == c ? nei[exit_face] : own[exit_face];
   }
