@@ -87,22 +87,30 @@ template <bool Rolling>
 // kick), so any K is stable, and the impulse it applied recorded. ω += h T/I, then eq. (6)'s
 // rolling torque −M ω̂ (M = p.rolling_torque), limited so that it stops the spin but never
 // reverses it.
+// inv_m = 1 / m and h_over_I = h / I given (computed a block at a time: inverses, below).
 [[gnu::always_inline]] inline void half_kick_one(ParticleStore& p, std::size_t i,
-                                                 const HalfKick& k) {
-  const double inv_m = 1.0 / p.mass[i];
+                                                 const HalfKick& k, double inv_m,
+                                                 double h_over_I) {
   const double h = k.h;
   Vec3& v = p.v[i];
   const Vec3& F = p.force[i];
   if (k.drag) {
-    const Vec3 a = (F + p.extra_force[i]) * inv_m + k.g;
+    // Each multiply-add written out (mul_add): left to the compiler, which of them it fused
+    // depended on the loop the function was inlined into, and a particle's bits on the path.
+    const Vec3& E = p.extra_force[i];
+    const Vec3& u = p.drag_u[i];
     const double K = p.drag_K[i];
-    if (K > 0) {
-      const double c = h * K * inv_m;
-      const Vec3 v_new = (v + h * a + c * p.drag_u[i]) / (1.0 + c);
-      p.drag_impulse[i] += h * K * (p.drag_u[i] - v_new);
-      v = v_new;
-    } else {
-      v += h * a;
+    const double c = h * K * inv_m, hK = h * K;
+    Vec3& impulse = p.drag_impulse[i];
+    for (int d = 0; d < 3; ++d) {
+      const double a = mul_add(F[d] + E[d], inv_m, k.g[d]);
+      if (K > 0) {
+        const double v_new = mul_add(c, u[d], mul_add(h, a, v[d])) / (1.0 + c);
+        impulse[d] = mul_add(hK, u[d] - v_new, impulse[d]);
+        v[d] = v_new;
+      } else {
+        v[d] = mul_add(h, a, v[d]);
+      }
     }
   } else {
     // Written per component: the compiler keeps it in registers (Eigen's expression here was
@@ -111,7 +119,6 @@ template <bool Rolling>
     v[1] = mul_add(h, mul_add(F[1], inv_m, k.g[1]), v[1]);
     v[2] = mul_add(h, mul_add(F[2], inv_m, k.g[2]), v[2]);
   }
-  const double h_over_I = h / p.inertia[i];
   Vec3& w = p.omega[i];
   const Vec3& T = p.torque[i];
   w[0] = mul_add(h_over_I, T[0], w[0]);
@@ -129,6 +136,10 @@ template <bool Rolling>
       }
     }
   }
+}
+[[gnu::always_inline]] inline void half_kick_one(ParticleStore& p, std::size_t i,
+                                                 const HalfKick& k) {
+  half_kick_one(p, i, k, 1.0 / p.mass[i], k.h / p.inertia[i]);
 }
 
 /// 1 / mass and h / inertia of m <= 16 particles: a loop the compiler vectorises.
@@ -198,6 +209,28 @@ double half_kick_arrays(ParticleStore& p, std::size_t begin, std::size_t end, co
   return max_v2;
 }
 
+/// One particle's half kick with the coupling drag (half_kick_one), the forces cleared where
+/// `k` says so, then with `dt` > 0 the drift; returns its (|v| / m)² (half_kick_range).
+[[gnu::always_inline]] inline double coupled_kick(ParticleStore& p, std::size_t i,
+                                                  const HalfKick& k, double inv_m,
+                                                  double h_over_I, double dt) {
+  half_kick_one(p, i, k, inv_m, h_over_I);
+  if (k.clear_forces) {
+    p.force[i].setZero();
+    p.torque[i].setZero();
+    p.rolling_torque[i] = 0.0;
+  }
+  Vec3& x = p.x[i];
+  const Vec3& v = p.v[i];
+  if (dt > 0.0) {
+    x[0] = mul_add(dt, v[0], x[0]);
+    x[1] = mul_add(dt, v[1], x[1]);
+    x[2] = mul_add(dt, v[2], x[2]);
+  }
+  return mul_add(v[2], v[2], mul_add(v[1], v[1], v[0] * v[0])) *
+         kInverseSquaredSkinMultiple[p.skin_level[i]];
+}
+
 /// The half kick of the particles [begin, end), then with `dt` > 0 the drift x += dt v;
 /// returns the largest (|v| / m)² after the kick, m = s / s_0 the particle's skin in base
 /// skins (particle_skin.hpp): how fast a particle uses up its skin, for the rebuild test.
@@ -210,22 +243,13 @@ inline double half_kick_range(ParticleStore& p, std::size_t begin, std::size_t e
     return k.rolling ? half_kick_arrays<true>(p, begin, end, k, dt)
                      : half_kick_arrays<false>(p, begin, end, k, dt);
   double max_v2 = 0.0;
-  for (std::size_t i = begin; i < end; ++i) {
-    half_kick_one(p, i, k);
-    if (k.clear_forces) {
-      p.force[i].setZero();
-      p.torque[i].setZero();
-      p.rolling_torque[i] = 0.0;
-    }
-    Vec3& x = p.x[i];
-    const Vec3& v = p.v[i];
-    if (dt > 0.0) {
-      x[0] = mul_add(dt, v[0], x[0]);
-      x[1] = mul_add(dt, v[1], x[1]);
-      x[2] = mul_add(dt, v[2], x[2]);
-    }
-    max_v2 = std::max(max_v2, mul_add(v[2], v[2], mul_add(v[1], v[1], v[0] * v[0])) *
-                                  kInverseSquaredSkinMultiple[p.skin_level[i]]);
+  constexpr std::size_t kBlock = 16;  // the divisions a block at a time (inverses)
+  double inv_mass[kBlock], h_inertia[kBlock];
+  for (std::size_t i0 = begin; i0 < end; i0 += kBlock) {
+    const std::size_t m = std::min(kBlock, end - i0);
+    inverses(p.mass.data() + i0, p.inertia.data() + i0, k.h, m, inv_mass, h_inertia);
+    for (std::size_t b = 0; b < m; ++b)
+      max_v2 = std::max(max_v2, coupled_kick(p, i0 + b, k, inv_mass[b], h_inertia[b], dt));
   }
   return max_v2;
 }
@@ -285,9 +309,26 @@ inline double half_kicks_across_steps(ParticleStore& p, std::size_t begin, std::
     return second.rolling ? two_half_kicks_arrays<true>(p, begin, end, second, dt)
                           : two_half_kicks_arrays<false>(p, begin, end, second, dt);
   double max_v2 = 0.0;
-  for (std::size_t i = begin; i < end; ++i) {
-    half_kick_range(p, i, i + 1, second, 0.0);
-    max_v2 = std::max(max_v2, half_kick_range(p, i, i + 1, next, dt));
+  if (!second.drag || !next.drag) {
+    for (std::size_t i = begin; i < end; ++i) {
+      half_kick_range(p, i, i + 1, second, 0.0);
+      max_v2 = std::max(max_v2, half_kick_range(p, i, i + 1, next, dt));
+    }
+    return max_v2;
+  }
+  // With the coupling drag: particle by particle, both kicks, the divisions a block at a time
+  // (inverses; the two kicks' h differ only in a caller's test).
+  constexpr std::size_t kBlock = 16;
+  double inv_mass[kBlock], h_inertia[kBlock], inv_mass_next[kBlock], h_inertia_next[kBlock];
+  for (std::size_t i0 = begin; i0 < end; i0 += kBlock) {
+    const std::size_t m = std::min(kBlock, end - i0);
+    inverses(p.mass.data() + i0, p.inertia.data() + i0, second.h, m, inv_mass, h_inertia);
+    inverses(p.mass.data() + i0, p.inertia.data() + i0, next.h, m, inv_mass_next, h_inertia_next);
+    for (std::size_t b = 0; b < m; ++b) {
+      coupled_kick(p, i0 + b, second, inv_mass[b], h_inertia[b], 0.0);
+      max_v2 = std::max(max_v2,
+                        coupled_kick(p, i0 + b, next, inv_mass_next[b], h_inertia_next[b], dt));
+    }
   }
   return max_v2;
 }
