@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "dem/contact/contact_settings.hpp"
+#include "dem/simulation/contact_eval.hpp"
 #include "dem/core/capacity.hpp"
 #include "dem/core/work_split.hpp"
 
@@ -151,123 +152,6 @@ void balance_rows(const NeighborList& list, const WallSet& walls, const Particle
   split_by_cost(n, static_cast<int>(chunks), [&](std::size_t i) { return s.row_cost[i]; },
                 s.chunk);
   chunk_reach(list, s);
-}
-
-/// The Vec3 array as plain doubles, three per entry (no padding): an index 3 i + d is what a
-/// vector gather takes. Null for an empty array (no Vec3 to ask for its data).
-inline const double* as_doubles(const std::vector<Vec3>& a) {
-  static_assert(sizeof(Vec3) == 3 * sizeof(double));
-  return a.empty() ? nullptr : a.front().data();
-}
-
-/// What the batch evaluation reads: the store's arrays, the pair table, the pair histories.
-struct ContactInputs {
-  const double* x;      // positions, 3 per particle (as_doubles)
-  const double* v;      // velocities
-  const double* omega;  // angular velocities
-  const double* radius;
-  const double* mass;
-  const double* alpha;
-  const int* material;
-  const PairTable* pairs;
-  const double* history;  // tangential displacements, 3 per history slot
-  double dt;
-};
-
-/// Eqs. (3)-(6) for the m contacts of a batch: normal and tangential force on i, the torques
-/// on i and j, eq. (6)'s rolling magnitudes, and the pair's updated history. One iteration per
-/// contact without calls or branches the compiler cannot turn into selects (the contact laws
-/// are written so), so that the loop runs several contacts per vector instruction; the
-/// contacts of a batch are distinct pairs, so no iteration reads what another writes.
-template <class Normal, class Tangential, class Rolling>
-void evaluate_contacts(const ContactInputs& in, ContactBatch& b, std::size_t m) {
-  const Index* bi = b.i.data();
-  const Index* bj = b.j.data();
-  const Index* bs = b.s.data();
-  double* fx = b.fx.data();
-  double* fy = b.fy.data();
-  double* fz = b.fz.data();
-  double* tix = b.tix.data();
-  double* tiy = b.tiy.data();
-  double* tiz = b.tiz.data();
-  double* tjx = b.tjx.data();
-  double* tjy = b.tjy.data();
-  double* tjz = b.tjz.data();
-  double* rolling_i = b.rolling_i.data();
-  double* rolling_j = b.rolling_j.data();
-  double* hx = b.hx.data();
-  double* hy = b.hy.data();
-  double* hz = b.hz.data();
-  const double* X = in.x;
-  const double* V = in.v;
-  const double* W = in.omega;
-  const double* Hist = in.history;
-  const double* Rad = in.radius;
-  const double* M = in.mass;
-  const double* Alpha = in.alpha;
-  const int* Mat = in.material;
-  const PairTable& pairs = *in.pairs;
-  const double dt = in.dt;
-#pragma omp simd
-  for (std::size_t c = 0; c < m; ++c) {
-    const Index i = bi[c], j = bj[c];
-    const std::size_t i3 = 3 * std::size_t(i), j3 = 3 * std::size_t(j);
-    // Plain scalars throughout: an array (or anything whose address is taken) would be kept
-    // per lane in memory.
-    const double dx = X[i3] - X[j3], dy = X[i3 + 1] - X[j3 + 1], dz = X[i3 + 2] - X[j3 + 2];
-    const double ri = Rad[i], rj = Rad[j];
-    const double sum_r = ri + rj;
-    const double dist = std::sqrt(dx * dx + dy * dy + dz * dz);
-    const double inv_dist = 1.0 / dist;
-    const double nx = dx * inv_dist, ny = dy * inv_dist, nz = dz * inv_dist;
-    const double overlap = sum_r - dist;
-    // Contact point splits the overlap in proportion to the radii.
-    const double inv_sum_r = 1.0 / sum_r;
-    const double ri_c = ri - overlap * ri * inv_sum_r;
-    const double rj_c = rj - overlap * rj * inv_sum_r;
-    // v_rel = v_i - v_j - (r_i,c ω_i + r_j,c ω_j) × n
-    const double sx = ri_c * W[i3] + rj_c * W[j3];
-    const double sy = ri_c * W[i3 + 1] + rj_c * W[j3 + 1];
-    const double sz = ri_c * W[i3 + 2] + rj_c * W[j3 + 2];
-    const double vx = V[i3] - V[j3] - (sy * nz - sz * ny);
-    const double vy = V[i3 + 1] - V[j3 + 1] - (sz * nx - sx * nz);
-    const double vz = V[i3 + 2] - V[j3 + 2] - (sx * ny - sy * nx);
-    const double v_n = vx * nx + vy * ny + vz * nz;
-    const double m_eff = M[i] * M[j] / (M[i] + M[j]);
-    const double R_eff = ri * rj * inv_sum_r;
-    const contact::PairParams& pp = pairs(Mat[i], Mat[j]);
-    const contact::NormalResult nr = Normal::eval(pp, overlap, v_n, m_eff, R_eff);
-    double ftx = 0.0, fty = 0.0, ftz = 0.0;
-    if constexpr (Tangential::has_history) {
-      const std::size_t e3 = 3 * std::size_t(bs[c]);  // slot 0: a contact just begun
-      const contact::TangentialResult t = contact::tangential_force(
-          Tangential::law(pp, nr, m_eff), {nx, ny, nz},
-          {vx - v_n * nx, vy - v_n * ny, vz - v_n * nz}, {Hist[e3], Hist[e3 + 1], Hist[e3 + 2]},
-          dt);
-      // Stored by the accumulation loop: a scatter here would keep the loop scalar.
-      hx[c] = t.history.x;
-      hy[c] = t.history.y;
-      hz[c] = t.history.z;
-      ftx = t.force.x;
-      fty = t.force.y;
-      ftz = t.force.z;
-    }
-    fx[c] = nr.force * nx + ftx;
-    fy[c] = nr.force * ny + fty;
-    fz[c] = nr.force * nz + ftz;
-    // Torques −r_c n × F_t on both (the normal force has no arm).
-    const double cx = ny * ftz - nz * fty, cy = nz * ftx - nx * ftz, cz = nx * fty - ny * ftx;
-    tix[c] = -ri_c * cx;
-    tiy[c] = -ri_c * cy;
-    tiz[c] = -ri_c * cz;
-    tjx[c] = -rj_c * cx;
-    tjy[c] = -rj_c * cy;
-    tjz[c] = -rj_c * cz;
-    if constexpr (Rolling::enabled) {
-      rolling_i[c] = Rolling::magnitude(Alpha[i], nr);
-      rolling_j[c] = Rolling::magnitude(Alpha[j], nr);
-    }
-  }
 }
 
 /// The distance test over the listed pairs [first, last) (at most a batch), run as one flat
@@ -639,31 +523,16 @@ std::uint64_t force_loop(ForceLoopInput& in, ForceScratch& s) {
   return steps;
 }
 
-template <class Normal, class Tangential>
-ForceLoopFn pick_rolling(const std::string& rolling) {
-  if (rolling == "eq6") return &force_loop<Normal, Tangential, contact::Eq6Rolling>;
-  return &force_loop<Normal, Tangential, contact::NoRolling>;
-}
-
-template <class Normal>
-ForceLoopFn pick_tangential(const std::string& tangential, const std::string& rolling) {
-  if (tangential == "linear_history")
-    return pick_rolling<Normal, contact::LinearHistoryTangential>(rolling);
-  if (tangential == "mindlin") return pick_rolling<Normal, contact::MindlinTangential>(rolling);
-  return pick_rolling<Normal, contact::NoTangential>(rolling);
-}
+template <class Normal, class Tangential, class Rolling>
+struct ForceLoopOf {
+  static constexpr ForceLoopFn fn = &force_loop<Normal, Tangential, Rolling>;
+};
 
 }  // namespace
 
 ForceLoopFn make_force_loop(const std::string& normal, const std::string& tangential,
                             const std::string& rolling) {
-  ContactSettings c;
-  c.normal = normal;
-  c.tangential = tangential;
-  c.rolling = rolling;
-  c.validate("contact model");
-  if (normal == "hertz") return pick_tangential<contact::HertzNormal>(tangential, rolling);
-  return pick_tangential<contact::LinearNormal>(tangential, rolling);
+  return pick_contact_models<ForceLoopOf>(normal, tangential, rolling);
 }
 
 }  // namespace burden::dem
