@@ -10,7 +10,6 @@
 #include <stdexcept>
 #include <thread>
 
-#include "dem/contact/contact_settings.hpp"
 #include "dem/simulation/contact_eval.hpp"
 #include "dem/core/capacity.hpp"
 #include "dem/core/work_split.hpp"

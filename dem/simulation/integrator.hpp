@@ -151,6 +151,22 @@ inline void inverses(const double* mass, const double* inertia, double h, std::s
   }
 }
 
+/// Calls body(i, 1 / m_i, h / I_i) for each i in [begin, end), in order, the divisions taken a
+/// block of 16 at a time as a vector loop (inverses): one at a time, they were what the kicks
+/// waited for; a vector division gives the same correctly rounded quotients.
+template <class Body>
+[[gnu::always_inline]] inline void for_each_with_inverses(const double* mass, const double* inertia,
+                                                          double h, std::size_t begin,
+                                                          std::size_t end, Body&& body) {
+  constexpr std::size_t kBlock = 16;
+  double inv_mass[kBlock], h_inertia[kBlock];
+  for (std::size_t i0 = begin; i0 < end; i0 += kBlock) {
+    const std::size_t m = std::min(kBlock, end - i0);
+    inverses(mass + i0, inertia + i0, h, m, inv_mass, h_inertia);
+    for (std::size_t b = 0; b < m; ++b) body(i0 + b, inv_mass[b], h_inertia[b]);
+  }
+}
+
 /// The store's arrays a half kick reads and writes, as plain doubles (three per Vec3), and
 /// the kick's constants: what half_kick_arrays and two_half_kicks_arrays start from.
 struct KickArrays {
@@ -186,26 +202,19 @@ double half_kick_arrays(ParticleStore& p, std::size_t begin, std::size_t end, co
   const double h = a.h, g0 = a.g0, g1 = a.g1, g2 = a.g2;
   const bool drift = dt > 0.0, clear = k.clear_forces;
   double max_v2 = 0.0;
-  constexpr std::size_t kBlock = 16;  // the divisions a block at a time (inverses)
-  double inv_mass[kBlock], h_inertia[kBlock];
-  for (std::size_t i0 = begin; i0 < end; i0 += kBlock) {
-    const std::size_t m = std::min(kBlock, end - i0);
-    inverses(mass + i0, inertia + i0, h, m, inv_mass, h_inertia);
-    for (std::size_t b = 0; b < m; ++b) {
-      const std::size_t i = i0 + b, i3 = 3 * i;
-      const double inv_m = inv_mass[b];
-      const double v0 = mul_add(h, mul_add(F[i3], inv_m, g0), V[i3]);
-      const double v1 = mul_add(h, mul_add(F[i3 + 1], inv_m, g1), V[i3 + 1]);
-      const double v2 = mul_add(h, mul_add(F[i3 + 2], inv_m, g2), V[i3 + 2]);
-      const double h_over_I = h_inertia[b];
-      double w0 = W[i3], w1 = W[i3 + 1], w2 = W[i3 + 2];
-      spin_half_kick<Rolling>(w0, w1, w2, T + i3, h_over_I, rolling[i]);
-      store_kicked(V + i3, W + i3, v0, v1, v2, w0, w1, w2);
-      if (clear) clear_forces_of(F + i3, T + i3, rolling + i);
-      if (drift) drift_by(X + i3, dt, v0, v1, v2);
-      max_v2 = std::max(max_v2, mul_add(v2, v2, mul_add(v1, v1, v0 * v0)) * per_skin[level[i]]);
-    }
-  }
+  for_each_with_inverses(mass, inertia, h, begin, end, [&](std::size_t i, double inv_m,
+                                                          double h_over_I) {
+    const std::size_t i3 = 3 * i;
+    const double v0 = mul_add(h, mul_add(F[i3], inv_m, g0), V[i3]);
+    const double v1 = mul_add(h, mul_add(F[i3 + 1], inv_m, g1), V[i3 + 1]);
+    const double v2 = mul_add(h, mul_add(F[i3 + 2], inv_m, g2), V[i3 + 2]);
+    double w0 = W[i3], w1 = W[i3 + 1], w2 = W[i3 + 2];
+    spin_half_kick<Rolling>(w0, w1, w2, T + i3, h_over_I, rolling[i]);
+    store_kicked(V + i3, W + i3, v0, v1, v2, w0, w1, w2);
+    if (clear) clear_forces_of(F + i3, T + i3, rolling + i);
+    if (drift) drift_by(X + i3, dt, v0, v1, v2);
+    max_v2 = std::max(max_v2, mul_add(v2, v2, mul_add(v1, v1, v0 * v0)) * per_skin[level[i]]);
+  });
   return max_v2;
 }
 
@@ -243,14 +252,10 @@ inline double half_kick_range(ParticleStore& p, std::size_t begin, std::size_t e
     return k.rolling ? half_kick_arrays<true>(p, begin, end, k, dt)
                      : half_kick_arrays<false>(p, begin, end, k, dt);
   double max_v2 = 0.0;
-  constexpr std::size_t kBlock = 16;  // the divisions a block at a time (inverses)
-  double inv_mass[kBlock], h_inertia[kBlock];
-  for (std::size_t i0 = begin; i0 < end; i0 += kBlock) {
-    const std::size_t m = std::min(kBlock, end - i0);
-    inverses(p.mass.data() + i0, p.inertia.data() + i0, k.h, m, inv_mass, h_inertia);
-    for (std::size_t b = 0; b < m; ++b)
-      max_v2 = std::max(max_v2, coupled_kick(p, i0 + b, k, inv_mass[b], h_inertia[b], dt));
-  }
+  for_each_with_inverses(p.mass.data(), p.inertia.data(), k.h, begin, end,
+                         [&](std::size_t i, double inv_m, double h_over_I) {
+                           max_v2 = std::max(max_v2, coupled_kick(p, i, k, inv_m, h_over_I, dt));
+                         });
   return max_v2;
 }
 
@@ -270,33 +275,23 @@ double two_half_kicks_arrays(ParticleStore& p, std::size_t begin, std::size_t en
   const std::uint8_t* level = a.level;
   const double h = a.h, g0 = a.g0, g1 = a.g1, g2 = a.g2;
   double max_v2 = 0.0;
-  // The two divisions a particle, a block at a time as a vector loop: one at a time, they
-  // were what the loop waited for (scalar divisions issue every few cycles; a vector one
-  // divides four or eight at once, with the same correctly rounded quotients).
-  constexpr std::size_t kBlock = 16;
-  double inv_mass[kBlock], h_inertia[kBlock];
-  for (std::size_t i0 = begin; i0 < end; i0 += kBlock) {
-    const std::size_t m = std::min(kBlock, end - i0);
-    inverses(mass + i0, inertia + i0, h, m, inv_mass, h_inertia);
-    for (std::size_t b = 0; b < m; ++b) {
-      const std::size_t i = i0 + b, i3 = 3 * i;
-      const double inv_m = inv_mass[b];
-      const double a0 = mul_add(F[i3], inv_m, g0);
-      const double a1 = mul_add(F[i3 + 1], inv_m, g1);
-      const double a2 = mul_add(F[i3 + 2], inv_m, g2);
-      const double v0 = mul_add(h, a0, mul_add(h, a0, V[i3]));
-      const double v1 = mul_add(h, a1, mul_add(h, a1, V[i3 + 1]));
-      const double v2 = mul_add(h, a2, mul_add(h, a2, V[i3 + 2]));
-      const double h_over_I = h_inertia[b];
-      double w0 = W[i3], w1 = W[i3 + 1], w2 = W[i3 + 2];
-      spin_half_kick<Rolling>(w0, w1, w2, T + i3, h_over_I, rolling[i]);  // this step's
-      spin_half_kick<Rolling>(w0, w1, w2, T + i3, h_over_I, rolling[i]);  // the next step's
-      store_kicked(V + i3, W + i3, v0, v1, v2, w0, w1, w2);
-      clear_forces_of(F + i3, T + i3, rolling + i);
-      drift_by(X + i3, dt, v0, v1, v2);
-      max_v2 = std::max(max_v2, mul_add(v2, v2, mul_add(v1, v1, v0 * v0)) * per_skin[level[i]]);
-    }
-  }
+  for_each_with_inverses(mass, inertia, h, begin, end, [&](std::size_t i, double inv_m,
+                                                          double h_over_I) {
+    const std::size_t i3 = 3 * i;
+    const double a0 = mul_add(F[i3], inv_m, g0);
+    const double a1 = mul_add(F[i3 + 1], inv_m, g1);
+    const double a2 = mul_add(F[i3 + 2], inv_m, g2);
+    const double v0 = mul_add(h, a0, mul_add(h, a0, V[i3]));
+    const double v1 = mul_add(h, a1, mul_add(h, a1, V[i3 + 1]));
+    const double v2 = mul_add(h, a2, mul_add(h, a2, V[i3 + 2]));
+    double w0 = W[i3], w1 = W[i3 + 1], w2 = W[i3 + 2];
+    spin_half_kick<Rolling>(w0, w1, w2, T + i3, h_over_I, rolling[i]);  // this step's
+    spin_half_kick<Rolling>(w0, w1, w2, T + i3, h_over_I, rolling[i]);  // the next step's
+    store_kicked(V + i3, W + i3, v0, v1, v2, w0, w1, w2);
+    clear_forces_of(F + i3, T + i3, rolling + i);
+    drift_by(X + i3, dt, v0, v1, v2);
+    max_v2 = std::max(max_v2, mul_add(v2, v2, mul_add(v1, v1, v0 * v0)) * per_skin[level[i]]);
+  });
   return max_v2;
 }
 
@@ -309,27 +304,20 @@ inline double half_kicks_across_steps(ParticleStore& p, std::size_t begin, std::
     return second.rolling ? two_half_kicks_arrays<true>(p, begin, end, second, dt)
                           : two_half_kicks_arrays<false>(p, begin, end, second, dt);
   double max_v2 = 0.0;
-  if (!second.drag || !next.drag) {
+  if (!second.drag || !next.drag || second.h != next.h) {
     for (std::size_t i = begin; i < end; ++i) {
       half_kick_range(p, i, i + 1, second, 0.0);
       max_v2 = std::max(max_v2, half_kick_range(p, i, i + 1, next, dt));
     }
     return max_v2;
   }
-  // With the coupling drag: particle by particle, both kicks, the divisions a block at a time
-  // (inverses; the two kicks' h differ only in a caller's test).
-  constexpr std::size_t kBlock = 16;
-  double inv_mass[kBlock], h_inertia[kBlock], inv_mass_next[kBlock], h_inertia_next[kBlock];
-  for (std::size_t i0 = begin; i0 < end; i0 += kBlock) {
-    const std::size_t m = std::min(kBlock, end - i0);
-    inverses(p.mass.data() + i0, p.inertia.data() + i0, second.h, m, inv_mass, h_inertia);
-    inverses(p.mass.data() + i0, p.inertia.data() + i0, next.h, m, inv_mass_next, h_inertia_next);
-    for (std::size_t b = 0; b < m; ++b) {
-      coupled_kick(p, i0 + b, second, inv_mass[b], h_inertia[b], 0.0);
-      max_v2 = std::max(max_v2,
-                        coupled_kick(p, i0 + b, next, inv_mass_next[b], h_inertia_next[b], dt));
-    }
-  }
+  // With the coupling drag (and one h, as the step has it): particle by particle, both kicks,
+  // on the same 1/m and h/I.
+  for_each_with_inverses(p.mass.data(), p.inertia.data(), second.h, begin, end,
+                         [&](std::size_t i, double inv_m, double h_over_I) {
+                           coupled_kick(p, i, second, inv_m, h_over_I, 0.0);
+                           max_v2 = std::max(max_v2, coupled_kick(p, i, next, inv_m, h_over_I, dt));
+                         });
   return max_v2;
 }
 
