@@ -1,7 +1,9 @@
 // The cell index's stable key sort (dem/neighbor/key_sort.hpp) against std::stable_sort:
 // every size from empty to several blocks per thread, keys that need one to six radix passes,
 // many equal keys (the stability), and 1 to 5 threads (the blocks and merge rounds, a lone
-// last run included).
+// last run included). The thread counts go from the most down: LLVM 14's libomp leaks two thread
+// descriptors each time a process's hot team grows past its first size (a region of 2 threads,
+// then one of 5), which the sanitizer stage reports as a leak of the test's.
 #include "dem/neighbor/key_sort.hpp"
 
 #include <gtest/gtest.h>
@@ -40,7 +42,7 @@ TEST(KeySort, StableAndTheSameForAnyThreadCount) {
       std::vector<std::uint64_t> keys(n);
       for (auto& k : keys) k = range == ~std::uint64_t(0) ? rng() : rng() % range;
       const Sorted want = reference(keys);
-      for (int threads = 1; threads <= 5; ++threads) {
+      for (int threads = 5; threads >= 1; --threads) {
         std::vector<std::uint64_t> k = keys, k_tmp{99};
         std::vector<std::uint32_t> v(n), v_tmp;
         std::iota(v.begin(), v.end(), 0u);
@@ -61,7 +63,7 @@ TEST(KeySort, NearlySortedInputWithTheNewAtTheEnd) {
   for (int moved = 0; moved < 500; ++moved) keys[rng() % 19000] += rng() % 400;
   for (std::size_t k = 19000; k < keys.size(); ++k) keys[k] = rng() % 6000;
   const Sorted want = reference(keys);
-  for (int threads = 1; threads <= 4; ++threads) {
+  for (int threads = 4; threads >= 1; --threads) {
     std::vector<std::uint64_t> k = keys, k_tmp;
     std::vector<std::uint32_t> v(keys.size()), v_tmp;
     std::iota(v.begin(), v.end(), 0u);
