@@ -8,6 +8,7 @@
 #include <limits>
 
 #include "dem/particles/particle_skin.hpp"
+#include "dem/simulation/domain.hpp"
 #include "dem/simulation/force_loop.hpp"
 #include "dem/simulation/pair_table.hpp"
 
@@ -143,10 +144,28 @@ void Simulation::build_lists(const std::vector<char>* remove) {
   drift_bound_ = {};  // nothing moved
 }
 
-void Simulation::rebuild() { build_lists(mark_for_sinks()); }
+void Simulation::rebuild() { rebuild_with(mark_for_sinks()); }
+
+void Simulation::rebuild_with(const std::vector<char>* sink_flags) {
+  if (!domain_) {
+    build_lists(sink_flags);
+    return;
+  }
+  if (!sink_flags) remove_.assign(particles_.size(), 0);
+  domain_->migrate(particles_, neighbors_, walls_, remove_);
+  build_lists(&remove_);
+  domain_->exchange_ghosts(particles_, neighbors_, walls_);
+}
 
 std::size_t Simulation::flush_sinks() {
   const std::vector<char>* remove = mark_for_sinks();
+  if (domain_ && initialised_) {
+    // Collective: every rank rebuilds, whether its sinks took anything or not.
+    const std::size_t taken =
+        remove ? static_cast<std::size_t>(std::count(remove->begin(), remove->end(), char(1))) : 0;
+    rebuild_with(remove);
+    return taken;
+  }
   if (!remove || std::find(remove->begin(), remove->end(), char(1)) == remove->end()) return 0;
   const std::size_t before = particles_.size();
   if (initialised_)
@@ -260,6 +279,65 @@ std::uint64_t Simulation::steps_to_reach(double t_s) const {
   return static_cast<std::uint64_t>(std::floor(std::min(u, kMost)));
 }
 
+NeighborList::Drift Simulation::drift_over_ranks() {
+  const ParticleStore& p = particles_;
+  NeighborList::DriftPart part;
+  neighbors_.drift_box(p, 0, p.size(), part);
+  // The box's lower corner as a maximum of its negative: one reduction for all of it.
+  std::vector<double> m;
+  for (int d = 0; d < 3; ++d) m.push_back(-part.lo[d]);
+  for (int d = 0; d < 3; ++d) m.push_back(part.hi[d]);
+  m.insert(m.end(), part.absolute_sq.begin(), part.absolute_sq.end());
+  domain_->max(m);
+  for (int d = 0; d < 3; ++d) {
+    part.lo[d] = -m[d];
+    part.hi[d] = m[3 + d];
+  }
+  std::copy(m.begin() + 6, m.end(), part.absolute_sq.begin());
+  const Vec3 centre = NeighborList::drift_centre(&part, 1);
+  neighbors_.drift_spread(p, 0, p.size(), centre, part);
+  std::vector<double> spread(part.spread_sq.begin(), part.spread_sq.end());
+  domain_->max(spread);
+  std::copy(spread.begin(), spread.end(), part.spread_sq.begin());
+  return NeighborList::drift_of(&part, 1, centre);
+}
+
+void Simulation::second_half_kick() {
+  ParticleStore& p = particles_;
+  const std::size_t n = p.size();
+  const HalfKick kick = half_kick();
+  const int threads = n >= kMinParticlesPerThreadedLoop ? omp_get_max_threads() : 1;
+#pragma omp parallel num_threads(threads)
+  {
+    const auto t = static_cast<std::size_t>(omp_get_thread_num());
+    const auto team = static_cast<std::size_t>(omp_get_num_threads());
+    half_kick_range(p, n * t / team, n * (t + 1) / team, kick, 0.0);
+  }
+}
+
+void Simulation::domain_step() {
+  StageTimes& clock = stage_times_;
+  const double max_speed_per_skin = kick_and_drift();
+  time_s_ += dt_;
+  walls_.update(time_s_);
+  clock.mark(Stage::integrate);
+  domain_->move_ghosts(particles_);
+  // The rebuild test on every rank's measures, so that all decide alike: the drift bounds
+  // advance by the fastest particle of any rank, and the exact passes are taken over all.
+  std::vector<double> m{max_speed_per_skin, neighbors_.built_for(particles_) ? 0.0 : 1.0};
+  domain_->max(m);
+  bool due = m[1] > 0.0 || rebuild_due_;
+  if (check_drift_bound(m[0]) != DriftCheck::holds && !due)
+    due = !take_exact_drift(drift_over_ranks());
+  rebuild_due_ = false;
+  if (due) rebuild();
+  clock.mark(Stage::neighbor);
+  compute_forces(false);
+  domain_->add_ghost_forces(particles_, kernel_->pairs, dt_);
+  second_half_kick();
+  clock.mark(Stage::forces);
+}
+
 Simulation::Advanced Simulation::advance(std::uint64_t max_steps) {
   StageTimes& clock = stage_times_;
   const std::uint64_t batch = std::max<std::uint64_t>(1, std::min(max_steps, steps_between_hooks()));
@@ -270,6 +348,14 @@ Simulation::Advanced Simulation::advance(std::uint64_t max_steps) {
   absorb_insertions();
   clock.mark(Stage::neighbor);
   Advanced done{0, particles_.size()};
+  if (domain_) {
+    domain_step();
+    ++steps_;
+    done.steps = 1;
+    for (auto& h : post_step_) h.call(*this);
+    clock.mark(Stage::instruments);
+    return done;
+  }
   // One parallel region for the batch's steps where the lists are current (most steps): first
   // half kick and drift, the rebuild test (with the exact drift passes where the bounds cannot
   // tell), contacts, second half kick, and again. Where the lists are not current (the first

@@ -26,6 +26,7 @@
 namespace burden::dem {
 
 struct ForceScratch;  // dem/simulation/force_loop.hpp
+class Domain;         // dem/simulation/domain.hpp
 
 struct SimulationSettings {
   double time_step_s = 0.0;  // 0: computed, 1/25 of the shortest contact duration
@@ -97,6 +98,13 @@ class Simulation {
   /// step but the last (at least 1): a hook acting once time() + Δt/2 >= t_s, as the run loop's
   /// writes and the instruments' samples do, can wait that many steps. With a margin of a step.
   std::uint64_t steps_to_reach(double t_s) const;
+  /// Runs the steps on the ranks of `domain` (dem/parallel/domain_decomposition.hpp): the
+  /// particles here are this rank's own, every step is collective (each rank calls advance()
+  /// alike), the rebuild test decides on the measures of all ranks, a rebuild migrates and
+  /// exchanges ghosts, the ghosts' contact forces join the owned ones before the second half
+  /// kick. One step per advance(), outside the fused region. nullptr: one process, as before.
+  void set_domain(std::shared_ptr<Domain> domain) { domain_ = std::move(domain); }
+  const Domain* domain() const { return domain_.get(); }
   /// Wall seconds by stage since the start of the run (the caller charges its output).
   StageTimes& stage_times() { return stage_times_; }
   const StageTimes& stage_times() const { return stage_times_; }
@@ -168,6 +176,16 @@ class Simulation {
   std::uint64_t fused_steps(std::uint64_t steps);
   /// Rebuilds the neighbor list and wall candidates, deleting what the sinks flag.
   void rebuild();
+  /// The same with the sinks' flags (or nullptr) given: with a domain, the migration before
+  /// the build and the ghosts after it.
+  void rebuild_with(const std::vector<char>* sink_flags);
+  /// One step on the ranks of domain_ (set_domain).
+  void domain_step();
+  /// NeighborList::drift over all ranks' particles, bit for bit what one rank holding them
+  /// all would measure (minima and maxima are exact in any order).
+  NeighborList::Drift drift_over_ranks();
+  /// The second half kick on its own (the domain step's: after the ghosts' forces).
+  void second_half_kick();
   /// Runs the sinks: their flags (one per particle), or nullptr without sinks.
   const std::vector<char>* mark_for_sinks();
   /// Neighbor list (re-sorting the store, deleting the flagged) and wall candidates.
@@ -206,6 +224,7 @@ class Simulation {
   StageTimes stage_times_;
   struct ForceKernel;
   std::unique_ptr<ForceKernel> kernel_;
+  std::shared_ptr<Domain> domain_;
 };
 
 }  // namespace burden::dem

@@ -1,6 +1,9 @@
 #pragma once
 // Small builders shared by the verification tests: one sinter-like material, one wall
 // material, and a Simulation with chosen sub-models.
+#include <functional>
+#include <random>
+
 #include "dem/simulation/simulation.hpp"
 
 namespace burden::dem::testing {
@@ -74,5 +77,42 @@ inline NewParticle sphere(const Vec3& x, double r, const Vec3& v = Vec3::Zero(),
 
 constexpr int kSinter = 0;
 constexpr int kSteel = 1;
+
+/// The decomposition tests' flow: `count` particles (radii 5-8 mm, eq. (6) rolling friction)
+/// on a jittered lattice over a 0.4 x 0.12 m steel box floor, thrown along and across at up to
+/// 1 m/s, so that they fall, collide, slide on the floor and cross any cut of the box. The same
+/// particles, ids and walls on every call; `keep(k)` says which of them this store takes (a
+/// rank's share), ids staying those of the whole set.
+inline TestSetup box_flow_setup() {
+  TestSetup s;
+  s.min_radius_m = 0.005;
+  s.max_radius_m = 0.008;
+  s.rolling = "eq6";
+  s.time_step_s = 1e-5;
+  return s;
+}
+inline void add_box_flow(Simulation& sim, int count, const std::function<bool(int)>& keep) {
+  const double lx = 0.4, ly = 0.12;
+  sim.walls().add_plane({Vec3::Zero(), Vec3(0, 0, 1)}, kSteel);
+  sim.walls().add_plane({Vec3::Zero(), Vec3(1, 0, 0)}, kSteel);
+  sim.walls().add_plane({Vec3(lx, 0, 0), Vec3(-1, 0, 0)}, kSteel);
+  sim.walls().add_plane({Vec3::Zero(), Vec3(0, 1, 0)}, kSteel);
+  sim.walls().add_plane({Vec3(0, ly, 0), Vec3(0, -1, 0)}, kSteel);
+  std::mt19937_64 rng(2026);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const double pitch = 0.018;
+  const int nx = static_cast<int>(lx / pitch) - 1, ny = static_cast<int>(ly / pitch) - 1;
+  for (int k = 0; k < count; ++k) {
+    const int ix = k % nx, iy = (k / nx) % ny, iz = k / (nx * ny);
+    NewParticle q = sphere(Vec3((ix + 1) * pitch + 0.001 * u(rng), (iy + 1) * pitch + 0.001 * u(rng),
+                                0.0085 + iz * pitch + 0.001 * u(rng)),
+                           0.0065 + 0.0015 * u(rng), Vec3(u(rng), 0.3 * u(rng), 0.2 * u(rng)));
+    q.rolling_friction = 4.0;
+    const ParticleId id = static_cast<ParticleId>(k);
+    if (!keep(k)) continue;
+    sim.particles().add(q);
+    sim.particles().id.back() = id;
+  }
+}
 
 }  // namespace burden::dem::testing

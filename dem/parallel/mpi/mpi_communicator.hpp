@@ -7,24 +7,24 @@
 #include <string>
 #include <vector>
 
-#include "dem/parallel/bisection.hpp"
+#include "dem/parallel/communicator.hpp"
 
 namespace burden::dem::parallel {
 
-class MpiCommunicator final : public Reduction {
+class MpiCommunicator final : public Communicator {
  public:
   /// The ranks of `comm` (MPI_Init must have run).
   explicit MpiCommunicator(MPI_Comm comm = MPI_COMM_WORLD);
 
-  int rank() const { return rank_; }
-  int size() const { return size_; }
+  int rank() const override { return rank_; }
+  int size() const override { return size_; }
 
   void sum(std::vector<double>& values) const override;
   void max(std::vector<double>& values) const override;
 
   /// Sends send[r] to rank r, for every rank r, and returns what each rank sent to this one,
   /// by rank (send[rank()] comes back as it is). Collective; empty buffers cost no message.
-  std::vector<std::string> exchange(const std::vector<std::string>& send) const;
+  std::vector<std::string> exchange(const std::vector<std::string>& send) const override;
 
  private:
   MPI_Comm comm_;

@@ -1,0 +1,231 @@
+#include "dem/parallel/domain_decomposition.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+
+#include "dem/core/state_stream.hpp"
+#include "dem/parallel/exchange_plan.hpp"
+#include "dem/parallel/particle_packing.hpp"
+#include "dem/particles/particle_skin.hpp"
+
+namespace burden::dem::parallel {
+namespace {
+
+/// A pair's history as it travels with a migrating particle: seen by `a`.
+struct SentHistory {
+  ParticleId a = 0, b = 0;
+  Vec3 history = Vec3::Zero();
+};
+
+std::string source_name(int rank, const char* what) {
+  return fmt::format("rank {} ({})", rank, what);
+}
+
+}  // namespace
+
+DomainDecomposition::DomainDecomposition(std::shared_ptr<const Communicator> comm,
+                                         const std::string& normal,
+                                         const std::string& tangential,
+                                         const std::string& rolling)
+    : comm_(std::move(comm)), contacts_(make_ghost_contacts(normal, tangential, rolling)) {
+  if (!comm_) throw InputError("domain decomposition: no communicator");
+}
+
+Vec3 DomainDecomposition::held_history(ParticleId a, ParticleId b) const {
+  if (auto it = held_.find({a, b}); it != held_.end()) return it->second;
+  // The same spring seen from the other particle: the tangential displacement turned round.
+  if (auto it = held_.find({b, a}); it != held_.end()) return -it->second;
+  return Vec3::Zero();
+}
+
+void DomainDecomposition::cut_if_unbalanced(const ParticleStore& p,
+                                            const std::vector<char>& remove) {
+  // Work per particle: one each for now (the force loop's row costs are the plan).
+  std::vector<double> work(p.size());
+  for (std::size_t i = 0; i < p.size(); ++i) work[i] = remove[i] ? 0.0 : 1.0;
+  if (cut_) {
+    counters_.last_imbalance = imbalance(cells_, p.x.data(), work.data(), p.size(), *comm_);
+    if (counters_.last_imbalance <= kRecutImbalance) return;
+  }
+  cells_ = Bisection::build(p.x.data(), work.data(), p.size(), comm_->size(), *comm_);
+  cut_ = true;
+  ++counters_.cuts;
+  counters_.last_imbalance = imbalance(cells_, p.x.data(), work.data(), p.size(), *comm_);
+}
+
+void DomainDecomposition::migrate(ParticleStore& p, const NeighborList& list,
+                                  const WallSet& walls, std::vector<char>& remove) {
+  const int self = comm_->rank(), ranks = comm_->size();
+  const std::size_t n = p.size();
+  remove.resize(n, 0);
+  held_.clear();
+  departed_.clear();
+  arrived_walls_.clear();
+  ++counters_.rebuilds;
+
+  // The histories held now, by the pairs' ids: the owned list's (seen by the row's particle)
+  // and the ghost pairs' (seen by the owned one). Rows are store indices: nothing re-sorted
+  // the store since the last build.
+  const std::vector<Index>& off = list.offsets();
+  const std::vector<Index>& partner = list.partner();
+  for (std::size_t i = 0; i < std::min(list.rows(), n); ++i)
+    for (Index k = off[i]; k < off[i + 1]; ++k)
+      if (const Vec3 h = list.history_at(k); h != Vec3::Zero())
+        held_[{p.id[i], p.id[partner[k]]}] = h;
+  if (ghost_pairs_) {
+    const std::vector<Index>& g_off = ghost_pairs_->offsets();
+    const std::vector<Index>& g_partner = ghost_pairs_->partner();
+    const std::vector<Vec3>& g_history = ghost_pairs_->history();
+    for (std::size_t i = 0; i + 1 < g_off.size() && i < n; ++i)
+      for (Index e = g_off[i]; e < g_off[i + 1]; ++e)
+        if (g_history[e] != Vec3::Zero()) held_[{p.id[i], ghosts_.id[g_partner[e]]}] = g_history[e];
+  }
+
+  cut_if_unbalanced(p, remove);
+  // Where each particle goes (a particle a sink took stays, to be deleted here).
+  std::vector<std::vector<Index>> leaving(static_cast<std::size_t>(ranks));
+  std::unordered_map<ParticleId, int> going_to;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (remove[i]) continue;
+    const int to = cells_.owner(p.x[i]);
+    if (to == self) continue;
+    leaving[static_cast<std::size_t>(to)].push_back(static_cast<Index>(i));
+    going_to[p.id[i]] = to;
+  }
+  std::vector<std::vector<SentHistory>> histories(static_cast<std::size_t>(ranks));
+  for (const auto& [key, h] : held_) {
+    const auto a = going_to.find(key.a), b = going_to.find(key.b);
+    if (a != going_to.end()) histories[static_cast<std::size_t>(a->second)].push_back({key.a, key.b, h});
+    if (b != going_to.end() && (a == going_to.end() || a->second != b->second))
+      histories[static_cast<std::size_t>(b->second)].push_back({key.a, key.b, h});
+  }
+  std::vector<std::vector<WallContactHistory>> wall_histories(static_cast<std::size_t>(ranks));
+  if (!going_to.empty())
+    for (const WallContactHistory& w : walls.contact_history())
+      if (const auto to = going_to.find(w.particle); to != going_to.end())
+        wall_histories[static_cast<std::size_t>(to->second)].push_back(w);
+
+  std::vector<std::string> send(static_cast<std::size_t>(ranks));
+  for (int r = 0; r < ranks; ++r) {
+    if (r == self) continue;
+    const auto u = static_cast<std::size_t>(r);
+    StateWriter w;
+    w.text(pack_particles(p, leaving[u]));
+    w.array(histories[u]);
+    w.array(wall_histories[u]);
+    send[u] = w.release();
+    counters_.migrated += leaving[u].size();
+    counters_.migration_bytes += send[u].size();
+    for (const Index i : leaving[u]) {
+      remove[i] = 1;
+      departed_.insert(p.id[i]);
+    }
+  }
+  const std::vector<std::string> received = comm_->exchange(send);
+  for (int r = 0; r < ranks; ++r) {
+    const auto u = static_cast<std::size_t>(r);
+    if (r == self || received[u].empty()) continue;
+    const std::string source = source_name(r, "migration");
+    StateReader in(received[u], source);
+    const std::string particles = in.text();
+    std::vector<SentHistory> h;
+    std::vector<WallContactHistory> wh;
+    in.array(h);
+    in.array(wh);
+    unpack_particles(particles, p, source);
+    for (const SentHistory& s : h) held_[{s.a, s.b}] = s.history;
+    arrived_walls_.insert(arrived_walls_.end(), wh.begin(), wh.end());
+  }
+  remove.resize(p.size(), 0);
+}
+
+void DomainDecomposition::exchange_ghosts(const ParticleStore& p, NeighborList& list,
+                                          WallSet& walls) {
+  const int self = comm_->rank(), ranks = comm_->size();
+  const std::size_t n = p.size();
+  if (!ghost_pairs_) ghost_pairs_ = std::make_unique<GhostPairs>(list.skin());
+  // The reach of any listed pair beyond a particle's own radius: the largest radius and the
+  // largest skin over all ranks.
+  std::vector<double> largest{0.0, 0.0};
+  for (std::size_t i = 0; i < n; ++i) {
+    largest[0] = std::max(largest[0], p.radius[i]);
+    largest[1] = std::max(largest[1], particle_skin(list.skin(), p.skin_level[i]));
+  }
+  comm_->max(largest);
+  ghost_send_ = ghost_lists(p, n, cells_, self, largest[0] + largest[1]);
+  std::vector<std::string> send(static_cast<std::size_t>(ranks));
+  for (int r = 0; r < ranks; ++r)
+    if (r != self) {
+      send[static_cast<std::size_t>(r)] = pack_particles(p, ghost_send_[static_cast<std::size_t>(r)]);
+      counters_.ghost_bytes += send[static_cast<std::size_t>(r)].size();
+    }
+  const std::vector<std::string> received = comm_->exchange(send);
+  ghosts_ = ParticleStore();
+  if (p.coupled()) ghosts_.enable_coupling();
+  ghost_first_.assign(static_cast<std::size_t>(ranks), 0);
+  ghost_count_.assign(static_cast<std::size_t>(ranks), 0);
+  for (int r = 0; r < ranks; ++r) {
+    const auto u = static_cast<std::size_t>(r);
+    ghost_first_[u] = ghosts_.size();
+    if (r != self && !received[u].empty())
+      ghost_count_[u] = unpack_particles(received[u], ghosts_, source_name(r, "ghosts"));
+  }
+  ghost_pairs_->build(p, ghosts_);
+
+  // The pairs that changed sides: their new entries (zero after the lists' own carry) take
+  // the history held by ids, where a particle of the pair arrived or a ghost left from here.
+  if (!held_.empty()) {
+    const std::vector<Index>& previous = list.previous_row();
+    const auto arrived = [&](Index i) {
+      return i >= previous.size() || previous[i] == NeighborList::kNoRow;
+    };
+    const std::vector<Index>& off = list.offsets();
+    const std::vector<Index>& partner = list.partner();
+    for (std::size_t i = 0; i < std::min(list.rows(), n); ++i)
+      for (Index k = off[i]; k < off[i + 1]; ++k) {
+        const Index j = partner[k];
+        if (!arrived(static_cast<Index>(i)) && !arrived(j)) continue;
+        if (list.history_at(k) != Vec3::Zero()) continue;
+        if (const Vec3 h = held_history(p.id[i], p.id[j]); h != Vec3::Zero()) list.set_history(k, h);
+      }
+    const std::vector<Index>& g_off = ghost_pairs_->offsets();
+    const std::vector<Index>& g_partner = ghost_pairs_->partner();
+    std::vector<Vec3>& g_history = ghost_pairs_->history();
+    for (std::size_t i = 0; i + 1 < g_off.size(); ++i)
+      for (Index e = g_off[i]; e < g_off[i + 1]; ++e) {
+        const ParticleId ghost = ghosts_.id[g_partner[e]];
+        if (g_history[e] != Vec3::Zero()) continue;
+        if (!arrived(static_cast<Index>(i)) && departed_.count(ghost) == 0) continue;
+        g_history[e] = held_history(p.id[i], ghost);
+      }
+  }
+  if (!arrived_walls_.empty()) walls.restore_contact_history(arrived_walls_);
+  held_.clear();
+  departed_.clear();
+  arrived_walls_.clear();
+}
+
+void DomainDecomposition::move_ghosts(const ParticleStore& p) {
+  const int self = comm_->rank(), ranks = comm_->size();
+  if (ranks == 1 || ghost_send_.empty()) return;  // no rebuild yet: no ghosts
+  std::vector<std::string> send(static_cast<std::size_t>(ranks));
+  for (int r = 0; r < ranks; ++r)
+    if (r != self) {
+      send[static_cast<std::size_t>(r)] = pack_ghost_motion(p, ghost_send_[static_cast<std::size_t>(r)]);
+      counters_.motion_bytes += send[static_cast<std::size_t>(r)].size();
+    }
+  const std::vector<std::string> received = comm_->exchange(send);
+  for (int r = 0; r < ranks; ++r) {
+    const auto u = static_cast<std::size_t>(r);
+    if (r != self && !received[u].empty())
+      unpack_ghost_motion(received[u], ghosts_, ghost_first_[u], ghost_count_[u],
+                          source_name(r, "ghost motion"));
+  }
+}
+
+void DomainDecomposition::add_ghost_forces(ParticleStore& p, const PairTable& pairs, double dt) {
+  if (ghost_pairs_ && !ghosts_.empty()) contacts_(p, ghosts_, *ghost_pairs_, pairs, dt);
+}
+
+}  // namespace burden::dem::parallel

@@ -1,0 +1,91 @@
+#pragma once
+// The DEM decomposed over ranks (issue 10; docs/parallel.md, "The step with ranks"): the
+// Domain the time loop calls. Each rank owns the particles of its recursive-bisection cell;
+// at a rebuild the particles that left it migrate with their contact histories and the
+// ghosts (copies of the particles within contact reach of another cell) are sent anew, between
+// rebuilds only the ghosts' motion travels; the contacts across a face are evaluated on both
+// sides, each keeping the force on its own particle (newton off).
+//
+// Histories across a change of side: the pair entries that hold a history (the owned list's,
+// the ghost pairs') are kept by their particles' global ids over the rebuild, those of a
+// particle that leaves travel with it, and each new entry that the lists' own carry left at
+// zero and that involves a particle that arrived or left looks its pair up there. A
+// particle's wall histories travel with it.
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <unordered_map>
+#include <unordered_set>
+#include <vector>
+
+#include "dem/parallel/bisection.hpp"
+#include "dem/parallel/communicator.hpp"
+#include "dem/parallel/ghost_contacts.hpp"
+#include "dem/parallel/ghost_pairs.hpp"
+#include "dem/simulation/domain.hpp"
+
+namespace burden::dem::parallel {
+
+class DomainDecomposition final : public Domain {
+ public:
+  /// The ranks of `comm`; the contact models by name (as make_force_loop takes them).
+  DomainDecomposition(std::shared_ptr<const Communicator> comm, const std::string& normal,
+                      const std::string& tangential, const std::string& rolling);
+
+  void max(std::vector<double>& values) override { comm_->max(values); }
+  void migrate(ParticleStore& p, const NeighborList& list, const WallSet& walls,
+               std::vector<char>& remove) override;
+  void exchange_ghosts(const ParticleStore& p, NeighborList& list, WallSet& walls) override;
+  void move_ghosts(const ParticleStore& p) override;
+  void add_ghost_forces(ParticleStore& p, const PairTable& pairs, double dt) override;
+
+  /// Re-cut when max/mean work exceeds this at a rebuild (the issue's target is 1.2).
+  static constexpr double kRecutImbalance = 1.1;
+
+  const Communicator& communicator() const { return *comm_; }
+  const Bisection& cells() const { return cells_; }
+  const ParticleStore& ghosts() const { return ghosts_; }
+  const GhostPairs* ghost_pairs() const { return ghost_pairs_.get(); }
+  /// Counters over the run: rebuilds with a migration, cuts, particles sent away, and the
+  /// bytes this rank sent (migration, ghosts at rebuilds, ghost motion between them).
+  struct Counters {
+    std::uint64_t rebuilds = 0, cuts = 0, migrated = 0;
+    std::uint64_t migration_bytes = 0, ghost_bytes = 0, motion_bytes = 0;
+    double last_imbalance = 1.0;
+  };
+  const Counters& counters() const { return counters_; }
+
+ private:
+  /// A pair's tangential history as seen by its first particle.
+  struct PairKey {
+    ParticleId a, b;
+    bool operator==(const PairKey& o) const { return a == o.a && b == o.b; }
+  };
+  struct PairKeyHash {
+    std::size_t operator()(const PairKey& k) const {
+      return std::hash<ParticleId>()(k.a) * 0x9E3779B97F4A7C15ull ^ std::hash<ParticleId>()(k.b);
+    }
+  };
+  /// The history of pair {a, b} seen by a, from held_: zero when not held.
+  Vec3 held_history(ParticleId a, ParticleId b) const;
+  void cut_if_unbalanced(const ParticleStore& p, const std::vector<char>& remove);
+
+  std::shared_ptr<const Communicator> comm_;
+  GhostContactFn contacts_;
+  Bisection cells_;
+  bool cut_ = false;
+  ParticleStore ghosts_;
+  std::unique_ptr<GhostPairs> ghost_pairs_;
+  // Per rank, the owned particles sent to it as ghosts at the last rebuild (the motion lists),
+  // and where the ghosts it sent sit in ghosts_.
+  std::vector<std::vector<Index>> ghost_send_;
+  std::vector<std::size_t> ghost_first_, ghost_count_;
+  // From migrate() to exchange_ghosts(): the histories by pair, the walls' of the particles
+  // that arrived, the ids of those that left.
+  std::unordered_map<PairKey, Vec3, PairKeyHash> held_;
+  std::vector<WallContactHistory> arrived_walls_;
+  std::unordered_set<ParticleId> departed_;
+  Counters counters_;
+};
+
+}  // namespace burden::dem::parallel

@@ -1,0 +1,48 @@
+#pragma once
+// What the time loop asks of a decomposition over ranks (issue 10; docs/parallel.md, "The step
+// with ranks"). Simulation holds at most one Domain; without one it runs the step of one
+// process, bit for bit as before. The implementation (dem/parallel/domain_decomposition.hpp)
+// owns the ghosts, their pairs with the owned particles and the talk between ranks; the
+// physics files see only this interface, with no MPI in it.
+//
+// Every method is collective: each rank calls it at the same point of the same step.
+#include <vector>
+
+#include "dem/neighbor/neighbor_list.hpp"
+#include "dem/particles/particle_store.hpp"
+#include "dem/simulation/pair_table.hpp"
+#include "dem/walls/wall_set.hpp"
+
+namespace burden::dem {
+
+class Domain {
+ public:
+  virtual ~Domain() = default;
+
+  /// Element-wise maxima over ranks, in place (the rebuild test's drift measures and speeds).
+  virtual void max(std::vector<double>& values) = 0;
+
+  /// At a rebuild, before the lists are built: the particles whose cell now belongs to another
+  /// rank are sent there with their contact histories (pairs and walls) and flagged in
+  /// `remove` (one flag per particle, the sinks' flags already in it: a particle a sink took is
+  /// not sent); the particles that arrived are appended to `p`, and `remove` grows with them.
+  /// `list` and `walls` are the lists of the last build, read for the histories.
+  virtual void migrate(ParticleStore& p, const NeighborList& list, const WallSet& walls,
+                       std::vector<char>& remove) = 0;
+
+  /// After the lists are built: the ghosts (copies of the other ranks' particles within reach)
+  /// are exchanged, their pairs with the owned particles listed, and the histories of pairs
+  /// that changed sides at this rebuild (a partner arrived, or left and came back as a ghost)
+  /// given back to their new entries in `list`, the ghost pairs and `walls`.
+  virtual void exchange_ghosts(const ParticleStore& p, NeighborList& list, WallSet& walls) = 0;
+
+  /// Every step between rebuilds, after the drift: the ghosts take their owners' new positions
+  /// and velocities.
+  virtual void move_ghosts(const ParticleStore& p) = 0;
+
+  /// Adds to p.force, .torque and .rolling_torque what the ghosts in contact exert on the owned
+  /// particles (newton off: each rank keeps the force on its own particle of a pair).
+  virtual void add_ghost_forces(ParticleStore& p, const PairTable& pairs, double dt) = 0;
+};
+
+}  // namespace burden::dem
