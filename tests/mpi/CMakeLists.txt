@@ -12,3 +12,16 @@ if(BURDEN_MPIEXEC)
                          ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=PASSIVE")
   endforeach()
 endif()
+
+# The step on ranks against one process (tests/mpi/test_mpi_step.cpp): 1 to 4 ranks.
+add_executable(test_mpi_step test_mpi_step.cpp)
+target_link_libraries(test_mpi_step PRIVATE burden_mpi)
+if(BURDEN_MPIEXEC)
+  foreach(np 1 2 3 4)
+    add_test(NAME mpi_step_${np}_ranks
+             COMMAND ${BURDEN_MPIEXEC} -np ${np} --allow-run-as-root --oversubscribe
+                     $<TARGET_FILE:test_mpi_step>)
+    set_tests_properties(mpi_step_${np}_ranks PROPERTIES TIMEOUT 300
+                         ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=PASSIVE")
+  endforeach()
+endif()

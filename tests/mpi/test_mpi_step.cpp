@@ -1,0 +1,147 @@
+// The step on real MPI ranks (mpirun -np 1 to 4): the decomposition tests' box flow
+// (tests/dem/test_support.hpp), each rank starting with every ranks-th particle (none near its
+// cell: the first rebuild migrates most of them), against the same flow run by one process on
+// rank 0. After kSteps steps every particle is owned once, and its position lies within
+// kTolerance of the one-process run (the issue asks 1e-9 m; found: 2e-14 m), its velocity
+// within kVelocityTolerance: the rank count changes the order of the force sums only (a pair
+// across a face is evaluated on both sides).
+// A roller on the floor in a lane of its own crosses from one cell to the next. Rolling, its
+// floor contact sticks: the tangential spring holds the static friction that eq. (6)'s torque
+// calls for (~3e-8 m), and a spring lost at the migration would let it slip by about that
+// much. That it stays on the one-process trajectory shows its wall spring travelled with it
+// (with the wall histories left behind, its |dx| is 1.05e-9 m on 2 ranks: 50 times kTolerance).
+// Exit status 0 only when every rank passes.
+#include <mpi.h>
+
+#include <cstdio>
+#include <map>
+#include <memory>
+#include <string>
+
+#include "../dem/test_support.hpp"
+#include "dem/core/state_stream.hpp"
+#include "dem/parallel/domain_decomposition.hpp"
+#include "dem/parallel/mpi/mpi_communicator.hpp"
+
+using namespace burden::dem;
+using namespace burden::dem::parallel;
+
+namespace {
+
+constexpr int kParticles = 700;
+constexpr std::uint64_t kSteps = 4000;
+constexpr double kTolerance = 2e-11;          // m
+constexpr double kVelocityTolerance = 1e-10;  // m/s
+constexpr ParticleId kRoller = 1000000;
+
+struct State {
+  ParticleId id;
+  Vec3 x, v;
+};
+
+void add_flow(Simulation& sim, const std::function<bool(int)>& keep, bool with_roller) {
+  testing::add_box_flow(sim, kParticles, keep);
+  if (!with_roller) return;
+  // On the floor at y = 0.112 m, beside the lattice's last row (y = 0.09 m), rolling along x
+  // without slip (omega_y = v / r), resting on the floor already (its weight's overlap).
+  const double r = 0.005, v = 2.5;
+  NewParticle s = testing::sphere(Vec3(0.19, 0.112, r - 1.5e-7), r, Vec3(v, 0, 0));
+  s.angular_velocity = Vec3(0, v / r, 0);
+  s.rolling_friction = 4.0;
+  sim.particles().add(s);
+  sim.particles().id.back() = kRoller;
+}
+
+int failures = 0;
+void expect(bool ok, int rank, const std::string& what) {
+  if (!ok) {
+    ++failures;
+    std::fprintf(stderr, "rank %d: FAILED: %s\n", rank, what.c_str());
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  MPI_Init(&argc, &argv);
+  {
+    auto comm = std::make_shared<MpiCommunicator>();
+    const int me = comm->rank(), ranks = comm->size();
+    const testing::TestSetup setup = testing::box_flow_setup();
+    Simulation sim = testing::make_simulation(setup);
+    auto domain = std::make_shared<DomainDecomposition>(comm, setup.normal, setup.tangential,
+                                                        setup.rolling);
+    sim.set_domain(domain);
+    add_flow(sim, [&](int k) { return k % ranks == me; }, me == 0);
+    int roller_owner_at_start = -1;
+    for (std::uint64_t s = 0; s < kSteps; ++s) {
+      sim.step();
+      if (s == 0)
+        for (const ParticleId id : sim.particles().id)
+          if (id == kRoller) roller_owner_at_start = me;
+    }
+    std::vector<double> owner{double(roller_owner_at_start)};
+    comm->max(owner);
+    int roller_owner_at_end = -1;
+    for (const ParticleId id : sim.particles().id)
+      if (id == kRoller) roller_owner_at_end = me;
+    std::vector<double> owner_end{double(roller_owner_at_end)};
+    comm->max(owner_end);
+
+    // Everything to rank 0.
+    std::vector<State> mine;
+    const ParticleStore& p = sim.particles();
+    for (std::size_t i = 0; i < p.size(); ++i) mine.push_back({p.id[i], p.x[i], p.v[i]});
+    StateWriter w;
+    w.array(mine);
+    std::vector<std::string> send(static_cast<std::size_t>(ranks));
+    send[0] = w.release();
+    const std::vector<std::string> got = comm->exchange(send);
+    const DomainDecomposition::Counters& c = domain->counters();
+    std::vector<double> totals{double(c.migrated), double(domain->ghost_pairs() ? domain->ghost_pairs()->pairs() : 0)};
+    comm->sum(totals);
+    std::vector<double> worst_imbalance{c.last_imbalance};
+    comm->max(worst_imbalance);
+
+    if (me == 0) {
+      std::map<ParticleId, State> all;
+      std::size_t received = 0;
+      for (int r = 0; r < ranks; ++r) {
+        StateReader in(got[static_cast<std::size_t>(r)], "rank " + std::to_string(r));
+        std::vector<State> s;
+        in.array(s);
+        received += s.size();
+        for (const State& q : s) all[q.id] = q;
+      }
+      expect(received == kParticles + 1 && all.size() == received, me,
+             "every particle owned once over the ranks");
+      Simulation alone = testing::make_simulation(setup);
+      add_flow(alone, [](int) { return true; }, true);
+      alone.run(kSteps);
+      double dx = 0.0, dv = 0.0;
+      const ParticleStore& q = alone.particles();
+      for (std::size_t i = 0; i < q.size(); ++i) {
+        const auto it = all.find(q.id[i]);
+        if (it == all.end()) continue;
+        dx = std::max(dx, (it->second.x - q.x[i]).norm());
+        dv = std::max(dv, (it->second.v - q.v[i]).norm());
+      }
+      expect(dx <= kTolerance && dv <= kVelocityTolerance, me, "positions and velocities as one process's");
+      if (ranks > 1) {
+        expect(totals[0] > 0, me, "particles migrated");
+        expect(totals[1] > 0, me, "pairs across a face");
+        expect(owner[0] != owner_end[0], me, "the roller changed ranks");
+      }
+      std::printf("%d ranks: %s (max |dx| %.3g m, |dv| %.3g m/s after %llu steps; %g migrated, "
+                  "%g ghost pairs, imbalance %.3f, roller on rank %g then %g)\n",
+                  ranks, failures == 0 ? "PASS" : "FAIL", dx, dv,
+                  static_cast<unsigned long long>(kSteps), totals[0], totals[1],
+                  worst_imbalance[0], owner[0], owner_end[0]);
+    }
+    std::vector<double> failed{double(failures)};
+    comm->sum(failed);
+    failures = int(failed[0]);
+  }
+  MPI_Finalize();
+  return failures == 0 ? 0 : 1;
+}
