@@ -79,7 +79,8 @@ constexpr int kSinter = 0;
 constexpr int kSteel = 1;
 
 /// The decomposition tests' flow: `count` particles (radii 5-8 mm, eq. (6) rolling friction)
-/// on a jittered lattice over a 0.4 x 0.12 m steel box floor, thrown along and across at up to
+/// on a jittered lattice over a 0.4 x 0.15 m steel box floor (y <= 0.116 m: the rest is a lane
+/// for the tests' own particles), thrown along and across at up to
 /// 1 m/s, so that they fall, collide, slide on the floor and cross any cut of the box. The same
 /// particles, ids and walls on every call; `keep(k)` says which of them this store takes (a
 /// rank's share), ids staying those of the whole set.
@@ -92,7 +93,7 @@ inline TestSetup box_flow_setup() {
   return s;
 }
 inline void add_box_flow(Simulation& sim, int count, const std::function<bool(int)>& keep) {
-  const double lx = 0.4, ly = 0.12;
+  const double lx = 0.4, ly = 0.15, lattice_y = 0.12;
   sim.walls().add_plane({Vec3::Zero(), Vec3(0, 0, 1)}, kSteel);
   sim.walls().add_plane({Vec3::Zero(), Vec3(1, 0, 0)}, kSteel);
   sim.walls().add_plane({Vec3(lx, 0, 0), Vec3(-1, 0, 0)}, kSteel);
@@ -101,7 +102,7 @@ inline void add_box_flow(Simulation& sim, int count, const std::function<bool(in
   std::mt19937_64 rng(2026);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   const double pitch = 0.018;
-  const int nx = static_cast<int>(lx / pitch) - 1, ny = static_cast<int>(ly / pitch) - 1;
+  const int nx = static_cast<int>(lx / pitch) - 1, ny = static_cast<int>(lattice_y / pitch) - 1;
   for (int k = 0; k < count; ++k) {
     const int ix = k % nx, iy = (k / nx) % ny, iz = k / (nx * ny);
     NewParticle q = sphere(Vec3((ix + 1) * pitch + 0.001 * u(rng), (iy + 1) * pitch + 0.001 * u(rng),

@@ -10,10 +10,17 @@
 // calls for (~3e-8 m), and a spring lost at the migration would let it slip by about that
 // much. That it stays on the one-process trajectory shows its wall spring travelled with it
 // (with the wall histories left behind, its |dx| is 1.05e-9 m on 2 ranks: 50 times kTolerance).
+// Behind it in the lane a pyramid of three slides: two spheres side by side across the lane,
+// a third in their groove, whose deceleration along x only its two pair springs can give
+// (the contact normals lie across x); they stick while it crosses, so its trajectory shows
+// the pair springs travelled too (with the pair histories left behind, its |dx| is 2e-8 m).
+// Both are put just before the first cell face the rank count gives (first_face), so that
+// they cross it early on any count.
 // Exit status 0 only when every rank passes.
 #include <mpi.h>
 
 #include <cstdio>
+#include <limits>
 #include <map>
 #include <memory>
 #include <string>
@@ -33,23 +40,52 @@ constexpr std::uint64_t kSteps = 4000;
 constexpr double kTolerance = 2e-11;          // m
 constexpr double kVelocityTolerance = 1e-10;  // m/s
 constexpr ParticleId kRoller = 1000000;
+constexpr ParticleId kPyramid = 1000001;  // and the next two: the bottom pair, the top
 
 struct State {
   ParticleId id;
   Vec3 x, v;
 };
 
-void add_flow(Simulation& sim, const std::function<bool(int)>& keep, bool with_roller) {
+/// The box flow, and with `face_x` the roller and the pyramid in the lane, 1.5 cm and 4 cm before
+/// that cell face.
+void add_flow(Simulation& sim, const std::function<bool(int)>& keep, double face_x = 0.0) {
   testing::add_box_flow(sim, kParticles, keep);
-  if (!with_roller) return;
-  // On the floor at y = 0.112 m, beside the lattice's last row (y = 0.09 m), rolling along x
-  // without slip (omega_y = v / r), resting on the floor already (its weight's overlap).
-  const double r = 0.005, v = 2.5;
-  NewParticle s = testing::sphere(Vec3(0.19, 0.112, r - 1.5e-7), r, Vec3(v, 0, 0));
+  if (!(face_x > 0.0)) return;
+  // In the lane at y = 0.133 m, beside the lattice (y <= 0.116 m), rolling along x without
+  // slip (omega_y = v / r), resting on the floor already (its weight's overlap).
+  const double r = 0.005, v = 3.0, lane = 0.133;
+  NewParticle s = testing::sphere(Vec3(face_x - 0.015, lane, r - 1.5e-7), r, Vec3(v, 0, 0));
   s.angular_velocity = Vec3(0, v / r, 0);
   s.rolling_friction = 4.0;
   sim.particles().add(s);
   sim.particles().id.back() = kRoller;
+  const double apart = 2.0 * r - 2e-7;  // the pyramid's contacts, slightly pressed
+  const Vec3 pyramid[3] = {Vec3(face_x - 0.04, lane - 0.5 * apart, r - 2e-7),
+                           Vec3(face_x - 0.04, lane + 0.5 * apart, r - 2e-7),
+                           Vec3(face_x - 0.04, lane, r - 2e-7 + std::sqrt(3.0) * 0.5 * apart)};
+  for (int k = 0; k < 3; ++k) {
+    NewParticle q = testing::sphere(pyramid[k], r, Vec3(v, 0, 0));
+    q.rolling_friction = 4.0;
+    sim.particles().add(q);
+    sim.particles().id.back() = kPyramid + k;
+  }
+}
+
+/// The first face along x past x = 0.12 m of the cells the flow's particles are cut into on
+/// `ranks` ranks (the cuts of these flows lie across x), or 0.2 m on one rank: where the roller
+/// and the pyramid are put so as to cross it early in the run, whatever the rank count.
+double first_face(const testing::TestSetup& setup, int ranks) {
+  if (ranks == 1) return 0.2;
+  Simulation sim = testing::make_simulation(setup);
+  testing::add_box_flow(sim, kParticles, [](int) { return true; });
+  const ParticleStore& p = sim.particles();
+  const std::vector<double> work(p.size(), 1.0);
+  const Bisection cells = Bisection::build(p.x.data(), work.data(), p.size(), ranks, SerialReduction());
+  double face = std::numeric_limits<double>::infinity();
+  for (const Box& b : cells.boxes())
+    if (b.hi.x() > 0.12) face = std::min(face, b.hi.x());
+  return face;
 }
 
 int failures = 0;
@@ -72,21 +108,23 @@ int main(int argc, char** argv) {
     auto domain = std::make_shared<DomainDecomposition>(comm, setup.normal, setup.tangential,
                                                         setup.rolling);
     sim.set_domain(domain);
-    add_flow(sim, [&](int k) { return k % ranks == me; }, me == 0);
-    int roller_owner_at_start = -1;
-    for (std::uint64_t s = 0; s < kSteps; ++s) {
-      sim.step();
-      if (s == 0)
-        for (const ParticleId id : sim.particles().id)
-          if (id == kRoller) roller_owner_at_start = me;
-    }
-    std::vector<double> owner{double(roller_owner_at_start)};
-    comm->max(owner);
-    int roller_owner_at_end = -1;
-    for (const ParticleId id : sim.particles().id)
-      if (id == kRoller) roller_owner_at_end = me;
-    std::vector<double> owner_end{double(roller_owner_at_end)};
-    comm->max(owner_end);
+    const double face_x = first_face(setup, ranks);
+    add_flow(sim, [&](int k) { return k % ranks == me; }, me == 0 ? face_x : 0.0);
+    // The ranks holding the roller and the pyramid's top after the first step (its rebuild
+    // cut the box) and at the end.
+    const auto owners = [&] {
+      std::vector<double> o{-1.0, -1.0};
+      for (const ParticleId id : sim.particles().id) {
+        if (id == kRoller) o[0] = me;
+        if (id == kPyramid + 2) o[1] = me;
+      }
+      comm->max(o);
+      return o;
+    };
+    sim.step();
+    const std::vector<double> owner = owners();
+    sim.run(kSteps - 1);
+    const std::vector<double> owner_end = owners();
 
     // Everything to rank 0.
     std::vector<State> mine;
@@ -113,30 +151,36 @@ int main(int argc, char** argv) {
         received += s.size();
         for (const State& q : s) all[q.id] = q;
       }
-      expect(received == kParticles + 1 && all.size() == received, me,
+      expect(received == kParticles + 4 && all.size() == received, me,
              "every particle owned once over the ranks");
       Simulation alone = testing::make_simulation(setup);
-      add_flow(alone, [](int) { return true; }, true);
+      add_flow(alone, [](int) { return true; }, face_x);
       alone.run(kSteps);
-      double dx = 0.0, dv = 0.0;
+      double dx = 0.0, dv = 0.0, dx_roller = 0.0, dx_top = 0.0;
       const ParticleStore& q = alone.particles();
       for (std::size_t i = 0; i < q.size(); ++i) {
         const auto it = all.find(q.id[i]);
         if (it == all.end()) continue;
-        dx = std::max(dx, (it->second.x - q.x[i]).norm());
+        const double d = (it->second.x - q.x[i]).norm();
+        dx = std::max(dx, d);
         dv = std::max(dv, (it->second.v - q.v[i]).norm());
+        if (q.id[i] == kRoller) dx_roller = d;
+        if (q.id[i] == kPyramid + 2) dx_top = d;
       }
       expect(dx <= kTolerance && dv <= kVelocityTolerance, me, "positions and velocities as one process's");
       if (ranks > 1) {
         expect(totals[0] > 0, me, "particles migrated");
         expect(totals[1] > 0, me, "pairs across a face");
         expect(owner[0] != owner_end[0], me, "the roller changed ranks");
+        expect(owner[1] != owner_end[1], me, "the pyramid changed ranks");
       }
       std::printf("%d ranks: %s (max |dx| %.3g m, |dv| %.3g m/s after %llu steps; %g migrated, "
-                  "%g ghost pairs, imbalance %.3f, roller on rank %g then %g)\n",
+                  "%g ghost pairs, imbalance %.3f; roller |dx| %.3g m, rank %g then %g; pyramid top "
+                  "|dx| %.3g m, rank %g then %g)\n",
                   ranks, failures == 0 ? "PASS" : "FAIL", dx, dv,
                   static_cast<unsigned long long>(kSteps), totals[0], totals[1],
-                  worst_imbalance[0], owner[0], owner_end[0]);
+                  worst_imbalance[0], dx_roller, owner[0], owner_end[0], dx_top, owner[1],
+                  owner_end[1]);
     }
     std::vector<double> failed{double(failures)};
     comm->sum(failed);
