@@ -6,6 +6,20 @@
 
 namespace burden::dem {
 
+bool may_touch_region(const InsertionRegion& region, const Vec3& x, double r,
+                      double max_new_radius_m) {
+  // In the region's frame, as RegionOccupancy takes it (the same arithmetic, the same answer).
+  const Vec3& n = region.normal;
+  const Vec3 helper = std::abs(n.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY();
+  const Vec3 e1 = n.cross(helper).normalized();
+  const Vec3 e2 = n.cross(e1);
+  const Vec3 d = x - region.centre_m;
+  const Vec3 local(d.dot(e1), d.dot(e2), d.dot(n));
+  const double reach = r + max_new_radius_m;
+  return local.z() >= region.height_min_m - reach && local.z() <= region.height_max_m + reach &&
+         std::hypot(local.x(), local.y()) <= region.radius_m + reach;
+}
+
 RegionOccupancy::RegionOccupancy(const InsertionRegion& region, const ParticleStore& p,
                                  double max_new_radius_m)
     : region_(region) {
@@ -16,15 +30,10 @@ RegionOccupancy::RegionOccupancy(const InsertionRegion& region, const ParticleSt
   e2_ = n.cross(e1_);
 
   // Pass 1: the largest radius among the particles that can touch the region.
-  auto reaches = [&](const Vec3& local, double r) {
-    const double reach = r + max_new_radius_m;
-    return local.z() >= region_.height_min_m - reach && local.z() <= region_.height_max_m + reach &&
-           std::hypot(local.x(), local.y()) <= region_.radius_m + reach;
-  };
   std::vector<std::size_t> near;
   double r_max = max_new_radius_m;
   for (std::size_t i = 0; i < p.size(); ++i)
-    if (reaches(to_local(p.x[i]), p.radius[i])) {
+    if (may_touch_region(region_, p.x[i], p.radius[i], max_new_radius_m)) {
       near.push_back(i);
       r_max = std::max(r_max, p.radius[i]);
     }

@@ -21,6 +21,11 @@ struct InsertionRegion {
   double height_max_m = 0.0;
 };
 
+/// Whether a particle at x of radius r could touch a new one of radius up to max_new_radius_m
+/// inside the region: the particles a batch must know about.
+bool may_touch_region(const InsertionRegion& region, const Vec3& x, double r,
+                      double max_new_radius_m);
+
 /// One batch's view of the region: the particles that could touch a new one, plus those placed
 /// during the batch. Build it at the start of a batch, discard it at the end.
 class RegionOccupancy {

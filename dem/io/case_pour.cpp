@@ -100,7 +100,13 @@ void Pour::attach(Simulation& sim) {
   sim.add_pre_step(
       [this, every](Simulation& sm) {
         if (sm.step_count() % every != 0) return;
-        insert_due(sm.particles(), sm.time());
+        const double max_new_radius = 0.5 * s_.sizes.max_diameter_m();
+        const double t = sm.time();
+        sm.insert_particles(
+            [this, max_new_radius](const ParticleStore& p, std::size_t i) {
+              return may_touch_region(s_.region, p.x[i], p.radius[i], max_new_radius);
+            },
+            [this, t](ParticleStore& p) { insert_due(p, t); });
       },
       [every](const Simulation& sm) { return every - sm.step_count() % every; });
 }

@@ -224,6 +224,32 @@ void DomainDecomposition::move_ghosts(const ParticleStore& p) {
   }
 }
 
+void DomainDecomposition::insert(ParticleStore& p, const Near& near,
+                                 const std::function<void(ParticleStore&)>& place) {
+  const int self = comm_->rank(), ranks = comm_->size();
+  std::vector<Index> shared;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (near(p, i)) shared.push_back(static_cast<Index>(i));
+  // Every rank's near particles to every rank (its own included, so that all stores alike
+  // hold them in rank order).
+  const std::string mine = pack_particles(p, shared);
+  const std::vector<std::string> received =
+      comm_->exchange(std::vector<std::string>(static_cast<std::size_t>(ranks), mine));
+  ParticleStore region;
+  if (p.coupled()) region.enable_coupling();
+  for (int r = 0; r < ranks; ++r)
+    unpack_particles(r == self ? mine : received[static_cast<std::size_t>(r)], region,
+                     source_name(r, "insertion"));
+  const std::size_t known = region.size();
+  region.set_next_id(p.next_id());
+  place(region);
+  std::vector<Index> kept;
+  for (std::size_t k = known; k < region.size(); ++k)
+    if ((cut_ ? cells_.owner(region.x[k]) : 0) == self) kept.push_back(static_cast<Index>(k));
+  unpack_particles(pack_particles(region, kept), p, "insertion");
+  p.set_next_id(region.next_id());
+}
+
 void DomainDecomposition::add_ghost_forces(ParticleStore& p, const PairTable& pairs, double dt) {
   if (ghost_pairs_ && !ghosts_.empty()) contacts_(p, ghosts_, *ghost_pairs_, pairs, dt);
 }

@@ -37,6 +37,8 @@ class DomainDecomposition final : public Domain {
                std::vector<char>& remove) override;
   void exchange_ghosts(const ParticleStore& p, NeighborList& list, WallSet& walls) override;
   void move_ghosts(const ParticleStore& p) override;
+  void insert(ParticleStore& p, const Near& near,
+              const std::function<void(ParticleStore&)>& place) override;
   void add_ghost_forces(ParticleStore& p, const PairTable& pairs, double dt) override;
 
   /// Re-cut when max/mean work exceeds this at a rebuild (the target is 1.2).

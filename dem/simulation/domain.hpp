@@ -6,6 +6,7 @@
 // physics files see only this interface, with no MPI in it.
 //
 // Every method is collective: each rank calls it at the same point of the same step.
+#include <functional>
 #include <vector>
 
 #include "dem/neighbor/neighbor_list.hpp"
@@ -39,6 +40,15 @@ class Domain {
   /// Every step between rebuilds, after the drift: the ghosts take their owners' new positions
   /// and velocities.
   virtual void move_ghosts(const ParticleStore& p) = 0;
+
+  /// An insertion whose outcome does not depend on the rank count: the particles for which
+  /// `near(p, i)` holds, from every rank, are copied into one store on every rank, `place`
+  /// appends the new particles to it (the same on every rank: the same random stream against
+  /// the same neighbours), and each new particle is kept by the one rank whose cell holds it,
+  /// with the global id it was given there; every rank's id counter moves past all of them.
+  using Near = std::function<bool(const ParticleStore&, std::size_t)>;
+  virtual void insert(ParticleStore& p, const Near& near,
+                      const std::function<void(ParticleStore&)>& place) = 0;
 
   /// Adds to p.force, .torque and .rolling_torque what the ghosts in contact exert on the owned
   /// particles (newton off: each rank keeps the force on its own particle of a pair).

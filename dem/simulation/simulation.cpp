@@ -175,6 +175,15 @@ std::size_t Simulation::flush_sinks() {
   return before - particles_.size();
 }
 
+void Simulation::insert_particles(
+    const std::function<bool(const ParticleStore&, std::size_t)>& near,
+    const std::function<void(ParticleStore&)>& place) {
+  if (domain_)
+    domain_->insert(particles_, near, place);
+  else
+    place(particles_);
+}
+
 void Simulation::absorb_insertions() {
   // More particles inserted since the build than this are cheaper in a full rebuild (a batch
   // is searched against the earlier batches and itself directly: quadratic in their number).
@@ -345,7 +354,9 @@ Simulation::Advanced Simulation::advance(std::uint64_t max_steps) {
   for (auto& h : pre_step_) h.call(*this);
   if (!initialised_) initialise();
   clock.mark(Stage::feed);
-  absorb_insertions();
+  // With a domain the inserted particles wait for the rebuild their store's change forces on
+  // every rank (domain_step), which sends them as ghosts where they are near a face.
+  if (!domain_) absorb_insertions();
   clock.mark(Stage::neighbor);
   Advanced done{0, particles_.size()};
   if (domain_) {

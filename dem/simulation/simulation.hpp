@@ -105,6 +105,13 @@ class Simulation {
   /// kick. One step per advance(), outside the fused region. nullptr: one process, as before.
   void set_domain(std::shared_ptr<Domain> domain) { domain_ = std::move(domain); }
   const Domain* domain() const { return domain_.get(); }
+  /// Inserts particles: `place` appends them to the store it is given. Alone, that store is
+  /// particles(); with a domain, a store of every rank's particles for which `near` holds, and
+  /// each new particle is then kept by one rank (Domain::insert): what `place` does must
+  /// depend only on those particles and its own state, the same on every rank. Collective
+  /// with a domain.
+  void insert_particles(const std::function<bool(const ParticleStore&, std::size_t)>& near,
+                        const std::function<void(ParticleStore&)>& place);
   /// Wall seconds by stage since the start of the run (the caller charges its output).
   StageTimes& stage_times() { return stage_times_; }
   const StageTimes& stage_times() const { return stage_times_; }

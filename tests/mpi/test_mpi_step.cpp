@@ -19,6 +19,7 @@
 // Exit status 0 only when every rank passes.
 #include <mpi.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <limits>
 #include <map>
@@ -27,6 +28,7 @@
 
 #include "../dem/test_support.hpp"
 #include "dem/core/state_stream.hpp"
+#include "dem/io/case_pour.hpp"
 #include "dem/parallel/domain_decomposition.hpp"
 #include "dem/parallel/mpi/mpi_communicator.hpp"
 
@@ -96,6 +98,110 @@ void expect(bool ok, int rank, const std::string& what) {
   }
 }
 
+std::size_t index_of(const Simulation& sim, ParticleId id) {
+  const auto& ids = sim.particles().id;
+  return static_cast<std::size_t>(std::find(ids.begin(), ids.end(), id) - ids.begin());
+}
+
+/// Every rank's particles to rank 0, by id (empty elsewhere); `count` gets how many arrived.
+std::map<ParticleId, State> gather(const Simulation& sim, const Communicator& comm,
+                                   std::size_t& count) {
+  std::vector<State> mine;
+  const ParticleStore& p = sim.particles();
+  for (std::size_t i = 0; i < p.size(); ++i) mine.push_back({p.id[i], p.x[i], p.v[i]});
+  StateWriter w;
+  w.array(mine);
+  std::vector<std::string> send(static_cast<std::size_t>(comm.size()));
+  send[0] = w.release();
+  const std::vector<std::string> got = comm.exchange(send);
+  std::map<ParticleId, State> all;
+  count = 0;
+  if (comm.rank() != 0) return all;
+  for (int r = 0; r < comm.size(); ++r) {
+    StateReader in(got[static_cast<std::size_t>(r)], "rank " + std::to_string(r));
+    std::vector<State> s;
+    in.array(s);
+    count += s.size();
+    for (const State& q : s) all[q.id] = q;
+  }
+  return all;
+}
+
+/// Largest |dx| and |dv| of the gathered particles against the one-process run's.
+std::pair<double, double> deviation(const std::map<ParticleId, State>& all, const Simulation& alone) {
+  double dx = 0.0, dv = 0.0;
+  const ParticleStore& q = alone.particles();
+  for (std::size_t i = 0; i < q.size(); ++i) {
+    const auto it = all.find(q.id[i]);
+    if (it == all.end()) continue;
+    dx = std::max(dx, (it->second.x - q.x[i]).norm());
+    dv = std::max(dv, (it->second.v - q.v[i]).norm());
+  }
+  return {dx, dv};
+}
+
+/// A pour over the box's middle, above a thinner flow (every cut of the box runs through its
+/// region): up to 240 particles of 10 and 13 mm, a batch every 2 ms of what is due and finds a
+/// place (185 in 3000 steps), placed against every rank's particles near the region.
+std::unique_ptr<Pour> make_pour() {
+  PourSettings s;
+  s.count = 240;
+  s.rate_per_s = 20000.0;
+  s.insert_every_steps = 200;
+  s.velocity_m_per_s = Vec3(0.3, 0.0, -0.5);
+  s.max_attempts = 1000;
+  s.density_kg_per_m3 = 3300.0;
+  s.region.centre_m = Vec3(0.2, 0.06, 0.16);
+  s.region.radius_m = 0.05;
+  s.region.normal = Vec3(0, 0, -1);
+  s.region.height_min_m = 0.0;
+  s.region.height_max_m = 0.04;
+  s.sizes = SizeDistribution({0.010, 0.013}, {0.5, 0.5}, "test pour");
+  s.rolling_friction = RollingFrictionDistribution::constant(4.0);
+  return std::make_unique<Pour>(s, 77);
+}
+
+/// The fed box on the ranks of `comm` against one process: the same particles inserted (count
+/// and ids), the same trajectories.
+void check_fed_box(const std::shared_ptr<MpiCommunicator>& comm) {
+  const int me = comm->rank(), ranks = comm->size();
+  const testing::TestSetup setup = testing::box_flow_setup();
+  constexpr int kFlow = 300;
+  constexpr std::uint64_t kFedSteps = 3000;
+  Simulation sim = testing::make_simulation(setup);
+  sim.set_domain(std::make_shared<DomainDecomposition>(comm, setup.normal, setup.tangential,
+                                                       setup.rolling));
+  testing::add_box_flow(sim, kFlow, [&](int k) { return k % ranks == me; });
+  sim.particles().set_next_id(kFlow);
+  const std::unique_ptr<Pour> pour = make_pour();
+  pour->attach(sim);
+  sim.run(kFedSteps);
+  std::size_t count = 0;
+  const std::map<ParticleId, State> all = gather(sim, *comm, count);
+  std::vector<double> inserted{double(pour->inserted()), -double(pour->inserted())};
+  comm->max(inserted);
+  expect(inserted[0] == -inserted[1], me, "every rank's pour placed as many");
+  if (me != 0) return;
+  Simulation alone = testing::make_simulation(setup);
+  testing::add_box_flow(alone, kFlow, [](int) { return true; });
+  alone.particles().set_next_id(kFlow);
+  const std::unique_ptr<Pour> pour_alone = make_pour();
+  pour_alone->attach(alone);
+  alone.run(kFedSteps);
+  const auto [dx, dv] = deviation(all, alone);
+  bool same_ids = all.size() == alone.particles().size();
+  for (const ParticleId id : alone.particles().id) same_ids &= all.count(id) == 1;
+  // Every rank's pour placed the same particles as the one process's (its count is every
+  // rank's: each places the whole batch and keeps its share).
+  expect(double(pour_alone->inserted()) == inserted[0] && inserted[0] >= 100, me,
+         "the pour inserted as many as in one process");
+  expect(count == all.size() && same_ids, me, "the same particles, each owned once");
+  expect(dx <= kTolerance && dv <= kVelocityTolerance, me, "fed: trajectories as one process's");
+  std::printf("%d ranks, fed box: %s (%g inserted, %zu particles, max |dx| %.3g m, |dv| %.3g m/s after %llu "
+              "steps)\n", ranks, failures == 0 ? "PASS" : "FAIL", inserted[0], count, dx, dv,
+              static_cast<unsigned long long>(kFedSteps));
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -126,15 +232,8 @@ int main(int argc, char** argv) {
     sim.run(kSteps - 1);
     const std::vector<double> owner_end = owners();
 
-    // Everything to rank 0.
-    std::vector<State> mine;
-    const ParticleStore& p = sim.particles();
-    for (std::size_t i = 0; i < p.size(); ++i) mine.push_back({p.id[i], p.x[i], p.v[i]});
-    StateWriter w;
-    w.array(mine);
-    std::vector<std::string> send(static_cast<std::size_t>(ranks));
-    send[0] = w.release();
-    const std::vector<std::string> got = comm->exchange(send);
+    std::size_t received = 0;
+    const std::map<ParticleId, State> all = gather(sim, *comm, received);
     const DomainDecomposition::Counters& c = domain->counters();
     std::vector<double> totals{double(c.migrated), double(domain->ghost_pairs() ? domain->ghost_pairs()->pairs() : 0)};
     comm->sum(totals);
@@ -142,31 +241,16 @@ int main(int argc, char** argv) {
     comm->max(worst_imbalance);
 
     if (me == 0) {
-      std::map<ParticleId, State> all;
-      std::size_t received = 0;
-      for (int r = 0; r < ranks; ++r) {
-        StateReader in(got[static_cast<std::size_t>(r)], "rank " + std::to_string(r));
-        std::vector<State> s;
-        in.array(s);
-        received += s.size();
-        for (const State& q : s) all[q.id] = q;
-      }
       expect(received == kParticles + 4 && all.size() == received, me,
              "every particle owned once over the ranks");
       Simulation alone = testing::make_simulation(setup);
       add_flow(alone, [](int) { return true; }, face_x);
       alone.run(kSteps);
-      double dx = 0.0, dv = 0.0, dx_roller = 0.0, dx_top = 0.0;
-      const ParticleStore& q = alone.particles();
-      for (std::size_t i = 0; i < q.size(); ++i) {
-        const auto it = all.find(q.id[i]);
-        if (it == all.end()) continue;
-        const double d = (it->second.x - q.x[i]).norm();
-        dx = std::max(dx, d);
-        dv = std::max(dv, (it->second.v - q.v[i]).norm());
-        if (q.id[i] == kRoller) dx_roller = d;
-        if (q.id[i] == kPyramid + 2) dx_top = d;
-      }
+      const auto [dx, dv] = deviation(all, alone);
+      const auto strayed = [&](ParticleId id) {
+        return (all.at(id).x - alone.particles().x[index_of(alone, id)]).norm();
+      };
+      const double dx_roller = strayed(kRoller), dx_top = strayed(kPyramid + 2);
       expect(dx <= kTolerance && dv <= kVelocityTolerance, me, "positions and velocities as one process's");
       if (ranks > 1) {
         expect(totals[0] > 0, me, "particles migrated");
@@ -182,6 +266,7 @@ int main(int argc, char** argv) {
                   worst_imbalance[0], dx_roller, owner[0], owner_end[0], dx_top, owner[1],
                   owner_end[1]);
     }
+    check_fed_box(comm);
     std::vector<double> failed{double(failures)};
     comm->sum(failed);
     failures = int(failed[0]);
