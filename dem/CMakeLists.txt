@@ -28,3 +28,8 @@ target_compile_options(burden_app PRIVATE -Wall -Wextra)
 set_target_properties(burden_app PROPERTIES POSITION_INDEPENDENT_CODE ON)
 add_executable(burden ${CMAKE_CURRENT_SOURCE_DIR}/app/main.cpp)
 target_link_libraries(burden PRIVATE burden_app)
+# Under mpirun the run is decomposed over the ranks (dem/app/ranks.hpp, docs/parallel.md).
+if(TARGET burden_mpi)
+  target_link_libraries(burden PRIVATE burden_mpi)
+  target_compile_definitions(burden PRIVATE BURDEN_WITH_MPI=1)
+endif()

@@ -4,7 +4,9 @@
 
 #include <algorithm>
 
+#include "dem/app/ranks.hpp"
 #include "dem/app/version.hpp"
+#include "dem/parallel/domain_decomposition.hpp"
 
 namespace burden::app {
 
@@ -28,39 +30,71 @@ void fill_case_summary(RunSummary& s, AssembledCase& a, const std::string& statu
                     {"rolling", contact.rolling}});
   if (contact.normal == "linear")
     s.set("contact.normal_stiffness_N_per_m", contact.normal_stiffness_N_per_m);
-  s.set("particles.in_system", sim.particles().size());
+  // What each rank holds of the particles, summed over the ranks (on one rank: as it is). The
+  // insertions are every rank's alike (each places the whole batch and keeps its share).
+  rusage usage{};
+  const double peak_rss =
+      getrusage(RUSAGE_SELF, &usage) == 0 ? double(usage.ru_maxrss) * 1024.0 : 0.0;  // KiB
+  const dem::Simulation::MemoryParts parts = sim.memory_parts();
+  std::vector<double> t{double(sim.particles().size()),
+                        double(a.deleted_count()),
+                        MassLedger::in_system_kg(sim.particles()),
+                        a.deleted_mass_kg(),
+                        a.out_of_domain_mass_kg(),
+                        sim.kinetic_energy(),
+                        sim.potential_energy(),
+                        sim.contact_elastic_energy(),
+                        double(sim.neighbors().pairs()),
+                        double(sim.particles_bytes()),
+                        double(parts.neighbor_list),
+                        double(parts.walls),
+                        double(parts.contact_scratch),
+                        peak_rss,
+                        double(std::max(a.peak_particles, sim.particles().size()))};
+  ranks().sum(t);
+  s.set("particles.in_system", static_cast<std::uint64_t>(t[0]));
   s.set("particles.inserted", a.inserted_count());
-  s.set("particles.deleted", a.deleted_count());
+  s.set("particles.deleted", static_cast<std::uint64_t>(t[1]));
   s.set("mass_kg.inserted", a.inserted_mass_kg());
-  s.set("mass_kg.in_system", MassLedger::in_system_kg(sim.particles()));
-  s.set("mass_kg.deleted", a.deleted_mass_kg());
-  s.set("mass_kg.out_of_domain", a.out_of_domain_mass_kg());
-  s.set("energy_J.kinetic", sim.kinetic_energy());
-  s.set("energy_J.potential", sim.potential_energy());
-  s.set("energy_J.contact_elastic", sim.contact_elastic_energy());
+  s.set("mass_kg.in_system", t[2]);
+  s.set("mass_kg.deleted", t[3]);
+  s.set("mass_kg.out_of_domain", t[4]);
+  s.set("energy_J.kinetic", t[5]);
+  s.set("energy_J.potential", t[6]);
+  s.set("energy_J.contact_elastic", t[7]);
   // Neighbor-list work, as LIGGGHTS reports "Neighbor list builds": full rebuilds (with the
   // re-sort and the sinks' deletions) and insertion batches added in place.
   s.set("neighbor.builds", sim.neighbors().builds());
   s.set("neighbor.appends", sim.neighbors().appends());
-  s.set("neighbor.pairs", sim.neighbors().pairs());
+  s.set("neighbor.pairs", static_cast<std::uint64_t>(t[8]));
   // As LIGGGHTS' "Per MPI rank memory usage", by part: bytes held (capacity) per particle.
-  const double per = sim.particles().empty() ? 0.0 : 1.0 / double(sim.particles().size());
-  const dem::Simulation::MemoryParts parts = sim.memory_parts();
-  s.set("memory.bytes_per_particle", double(sim.bytes() + sim.particles_bytes()) * per);
+  const double per = t[0] > 0 ? 1.0 / t[0] : 0.0;
+  s.set("memory.bytes_per_particle", (t[9] + t[10] + t[11] + t[12]) * per);
   s.set("memory.by_part_bytes_per_particle",
-        {{"particles", double(sim.particles_bytes()) * per},
-         {"neighbor_list", double(parts.neighbor_list) * per},
-         {"walls", double(parts.walls) * per},
-         {"contact_scratch", double(parts.contact_scratch) * per}});
-  // Beside it what the operating system counts: the process's peak resident set (libraries,
+        {{"particles", t[9] * per},
+         {"neighbor_list", t[10] * per},
+         {"walls", t[11] * per},
+         {"contact_scratch", t[12] * per}});
+  // Beside it what the operating system counts: the processes' peak resident sets (libraries,
   // meshes, output buffers and the allocator's slack included), per particle at the most
   // particles in the system at once.
-  rusage usage{};
-  const double peak_rss =
-      getrusage(RUSAGE_SELF, &usage) == 0 ? double(usage.ru_maxrss) * 1024.0 : 0.0;  // KiB
-  const std::size_t most = std::max(a.peak_particles, sim.particles().size());
-  s.set("memory.peak_rss_bytes", peak_rss);
-  s.set("memory.peak_rss_bytes_per_particle", most > 0 ? peak_rss / double(most) : 0.0);
+  s.set("memory.peak_rss_bytes", t[13]);
+  s.set("memory.peak_rss_bytes_per_particle", t[14] > 0 ? t[13] / t[14] : 0.0);
+  if (ranks().many()) {
+    // The decomposition's own figures (docs/parallel.md): migrations, bytes sent, balance.
+    const auto* d = dynamic_cast<const dem::parallel::DomainDecomposition*>(sim.domain());
+    const dem::parallel::DomainDecomposition::Counters c = d ? d->counters()
+                                                             : dem::parallel::DomainDecomposition::Counters{};
+    std::vector<double> m{double(c.migrated), double(c.migration_bytes), double(c.ghost_bytes),
+                          double(c.motion_bytes), double(d ? d->ghosts().size() : 0)};
+    ranks().sum(m);
+    s.set("mpi", {{"ranks", ranks().size()},
+                  {"cuts", c.cuts},
+                  {"imbalance", c.last_imbalance},
+                  {"migrated", m[0]},
+                  {"bytes_sent", {{"migration", m[1]}, {"ghosts", m[2]}, {"ghost_motion", m[3]}}},
+                  {"ghosts", m[4]}});
+  }
   if (a.charging) {
     // The charging run's own ledger replaces the one above (same numbers, more detail).
     const nlohmann::json pieces =

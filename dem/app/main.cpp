@@ -9,12 +9,20 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <functional>
 #include <new>
 #include <string>
 #include <vector>
 
+#ifdef BURDEN_WITH_MPI
+#include <mpi.h>
+
+#include "dem/parallel/mpi/mpi_communicator.hpp"
+#endif
+
 #include "dem/app/commands.hpp"
+#include "dem/app/ranks.hpp"
 #include "dem/app/fatal_errors.hpp"
 #include "dem/app/run_folder.hpp"
 #include "dem/app/run_limits.hpp"
@@ -24,6 +32,48 @@
 #include "dem/io/atomic_file.hpp"
 
 namespace {
+
+/// How many ranks the launcher started (Open MPI's mpirun, or a PMI/PMIx launcher); 1 alone.
+int launched_ranks() {
+  for (const char* name : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_SIZE"})
+    if (const char* v = std::getenv(name)) return std::max(1, std::atoi(v));
+  return 1;
+}
+
+/// MPI for the life of the process when the launcher started several ranks (docs/parallel.md);
+/// without mpirun nothing of MPI runs and `burden` behaves as a serial program.
+class MpiSession {
+ public:
+  MpiSession(int& argc, char**& argv) {
+#ifdef BURDEN_WITH_MPI
+    if (launched_ranks() <= 1) return;
+    int provided = 0;  // MPI is called from the thread that started it only
+    MPI_Init_thread(&argc, &argv, MPI_THREAD_FUNNELED, &provided);
+    active_ = true;
+    burden::app::ranks().set(std::make_shared<burden::dem::parallel::MpiCommunicator>());
+#else
+    (void)argc, (void)argv;
+#endif
+  }
+  ~MpiSession() {
+#ifdef BURDEN_WITH_MPI
+    if (active_) MPI_Finalize();
+#endif
+  }
+  /// A rank that failed ends the job: the others would wait for it at the next collective.
+  int finish(int code) const {
+#ifdef BURDEN_WITH_MPI
+    if (active_ && code != 0) {
+      spdlog::default_logger()->flush();
+      MPI_Abort(MPI_COMM_WORLD, code);
+    }
+#endif
+    return code;
+  }
+
+ private:
+  bool active_ = false;
+};
 
 /// Every failure ends in one of the documented exit codes (commands.hpp), with the log flushed;
 /// nothing escapes as an abort.
@@ -65,6 +115,12 @@ int main(int argc, char** argv) {
   auto logger = spdlog::stderr_color_mt("burden");
   spdlog::set_default_logger(logger);
   spdlog::set_pattern("[%H:%M:%S] [%^%l%$] %v");
+  const MpiSession mpi(argc, argv);
+  if (ranks().many() && !ranks().root()) {
+    // The root logs the run; another rank speaks only of its own trouble.
+    spdlog::set_pattern(fmt::format("[%H:%M:%S] [rank {}] [%^%l%$] %v", ranks().rank()));
+    spdlog::set_level(spdlog::level::warn);
+  }
 
   CLI::App cli{"burden: DEM simulator of blast-furnace top charging"};
   cli.set_version_flag("--version", std::string("burden ") + kBurdenVersion);
@@ -152,7 +208,7 @@ int main(int argc, char** argv) {
     return cli_code == 0 ? kExitOk : kExitInputError;
   }
 
-  return run_guarded([&]() -> int {
+  return mpi.finish(run_guarded([&]() -> int {
     if (*run_cmd) return run.restart_dir.empty() ? run_command(run) : restart_command(run);
     if (*check_cmd) return check_command(check_case, check_overrides);
     if (*export_cmd) return export_liggghts_command(export_case, export_dir, export_overrides);
@@ -160,5 +216,5 @@ int main(int argc, char** argv) {
     if (*compare_cmd) return report_command("compare", compare_cmd->remaining());
     if (*render_cmd) return render_command(render_cmd->remaining());
     return kExitFailure;
-  });
+  }));
 }

@@ -16,6 +16,7 @@
 #include "dem/app/assemble.hpp"
 #include "dem/app/case_summary.hpp"
 #include "dem/app/performance_log.hpp"
+#include "dem/app/ranks.hpp"
 #include "dem/app/restart.hpp"
 #include "dem/app/commands.hpp"
 #include "dem/app/eta.hpp"
@@ -100,8 +101,11 @@ void fill_summary(RunSummary& s, AssembledCase& a, const Progress& progress,
                   const nlohmann::json& charging_pieces = nullptr) {
   fill_case_summary(s, a, status, charging_pieces);
   s.set("wall_time_s", progress.wall_s());
-  s.set("particle_steps", progress.particle_steps());
-  s.set("particle_steps_per_s", progress.particle_steps_per_s());
+  // Every rank's particle-steps (collective, as fill_case_summary is).
+  std::vector<double> done{progress.particle_steps()};
+  ranks().sum(done);
+  s.set("particle_steps", done[0]);
+  s.set("particle_steps_per_s", progress.wall_s() > 0 ? done[0] / progress.wall_s() : 0.0);
   nlohmann::json stages = nlohmann::json::object();
   for (int k = 0; k < static_cast<int>(dem::Stage::count); ++k)
     stages[std::string(dem::kStageNames[k])] =
@@ -116,7 +120,7 @@ void fill_summary(RunSummary& s, AssembledCase& a, const Progress& progress,
                    {"wait_policy", policy ? policy : "runtime default"},
                    {"spin_count", spins ? spins : "runtime default"},
                    {"spin_choice", choice ? choice : "set by the user"}});
-  s.save();
+  if (ranks().root()) s.save();  // the root writes the run folder
 }
 
 /// Where the wall time went, as LIGGGHTS' end-of-run breakdown: seconds and share by stage.
@@ -220,6 +224,20 @@ int record_failure(AssembledCase& a, RunSummary& summary, const Progress& progre
   spdlog::error("run failed: {}", reason);
   summary.set("error", reason);
   summary.set("exit_code", exit_code);
+  if (ranks().many()) {
+    // One rank failing cannot wait for the others' totals (main() ends the job): the root says
+    // why in summary.json as it stands.
+    if (ranks().root()) {
+      summary.set("status", "failed");
+      try {
+        write_json_atomic(summary.path(), summary.data());
+      } catch (const WriteError& e) {
+        spdlog::critical("summary.json not updated: {}", e.what());
+      }
+    }
+    spdlog::default_logger()->flush();
+    return exit_code;
+  }
   try {
     fill_summary(summary, a, progress, "failed", snapshots);
   } catch (const WriteError&) {
@@ -247,8 +265,10 @@ constexpr double kMaxWaitForRestartPoint_s = 10.0;
 /// The time loop and its outputs, from step 0 or (with `resume`) from a restored checkpoint.
 /// Returns the exit code; a write failure or running out of memory ends in status "failed"
 /// with the reason in summary.json.
-int run_loop(AssembledCase& a, RunFolder& folder, const RunProgressState* resume) {
-  const fs::path root = folder.root();
+/// `folder`: the run folder, on the root rank only (nullptr on the others, which write nothing
+/// and pass the root's path in `root`).
+int run_loop(AssembledCase& a, RunFolder* folder, const fs::path& root,
+             const RunProgressState* resume) {
   Simulation& sim = *a.sim;
   const RunSettings& run = a.cf.run;
   const double end_time_s = a.end_time_s();
@@ -268,16 +288,18 @@ int run_loop(AssembledCase& a, RunFolder& folder, const RunProgressState* resume
                                    run.checkpoint_interval_s, kCheckpointsKept);
     const bool checkpointing = run.checkpoint_every_steps > 0 || run.checkpoint_interval_s > 0;
     const double performance_start_s = resume ? resume->performance_start_s : sim.time();
+    // The root's log (the other ranks write nothing).
     std::unique_ptr<PerformanceLog> performance =
-        resume ? std::make_unique<PerformanceLog>(root, performance_start_s, kProgressInterval_s,
-                                                  sim.step_count(), resume->cpu_s)
-               : std::make_unique<PerformanceLog>(root, performance_start_s, kProgressInterval_s);
+        !ranks().root() ? nullptr
+        : resume ? std::make_unique<PerformanceLog>(root, performance_start_s, kProgressInterval_s,
+                                                    sim.step_count(), resume->cpu_s)
+                 : std::make_unique<PerformanceLog>(root, performance_start_s, kProgressInterval_s);
     double next_write_s = run.write_interval_s > 0 ? run.write_interval_s : end_time_s;
     if (resume) {
       snapshots.restore(resume->particle_snapshots, resume->wall_snapshots);
       checkpoints.restore(resume->schedule_last_step, resume->schedule_last_time_s);
       next_write_s = resume->next_write_s;
-      performance->restore_stage_times(sim.stage_times());
+      if (performance) performance->restore_stage_times(sim.stage_times());
       spdlog::info("continuing {} from t = {} s (step {}) to t = {} s", a.cf.file.string(),
                    sim.time(), sim.step_count(), end_time_s);
     } else {
@@ -300,7 +322,10 @@ int run_loop(AssembledCase& a, RunFolder& folder, const RunProgressState* resume
     // Stop within half a step of the end time (t accumulates dt, so compare with a margin).
     while (true) {
       if (sim.initialised() && sim.time() + 0.5 * sim.time_step() >= end_time_s) break;
-      if (StopSignals::received()) {
+      // On several ranks a stop is decided together, every step (without checkpoints there is
+      // no restart point to run on to).
+      if (ranks().many() && ranks().max(StopSignals::received()) > 0) break;
+      if (!ranks().many() && StopSignals::received()) {
         // Checkpoints restart exactly only where the neighbor list was just rebuilt
         // (docs/restart.md): run on to the next such step, within bounds.
         if (at_restart_point) {
@@ -336,8 +361,8 @@ int run_loop(AssembledCase& a, RunFolder& folder, const RunProgressState* resume
       a.peak_particles = std::max({a.peak_particles, advanced.particles, sim.particles().size()});
       progress.after_steps(advanced.particles, advanced.steps - 1);
       progress.after_steps(sim.particles().size(), 1);
-      performance->after_step(sim, progress.particle_steps(), progress.wall_s());
-      folder.commit();  // the new run has started: an earlier run's outputs can go
+      if (performance) performance->after_step(sim, progress.particle_steps(), progress.wall_s());
+      if (folder) folder->commit();  // the new run has started: an earlier run's outputs can go
       written_now = false;
       if (sim.time() + 0.5 * sim.time_step() >= next_write_s) {
         snapshots.write(sim);
@@ -350,11 +375,12 @@ int run_loop(AssembledCase& a, RunFolder& folder, const RunProgressState* resume
       // A due checkpoint waits for the next exact restart point.
       if (checkpointing && at_restart_point && checkpoints.due(sim.time(), sim.step_count()))
         spdlog::debug("checkpoint {}", checkpoint(true));
-      progress.maybe_print(a);
+      if (ranks().root()) progress.maybe_print(a);
       sim.stage_times().mark(dem::Stage::output);  // from the end of the step to here
     }
-    const int signal = StopSignals::received();
-    performance->finish(sim, progress.particle_steps(), progress.wall_s());
+    const int signal =
+        ranks().many() ? static_cast<int>(ranks().max(StopSignals::received())) : StopSignals::received();
+    if (performance) performance->finish(sim, progress.particle_steps(), progress.wall_s());
     // Before the sinks are flushed below: the checkpoint holds the run as it goes on.
     if (stop_at_restart_point || (checkpointing && !signal && at_restart_point)) {
       spdlog::info("checkpoint written: {}", checkpoint(false));
@@ -368,15 +394,15 @@ int run_loop(AssembledCase& a, RunFolder& folder, const RunProgressState* resume
     snapshot_count = snapshots.count();
     // The instruments' CSVs are written whether the run completed or was interrupted: what was
     // measured so far is kept.
-    const nlohmann::json pieces = finish_instruments(a, root);
+    const nlohmann::json pieces = ranks().root() ? finish_instruments(a, root) : nlohmann::json();
     if (signal) summary.set("stop_signal", StopSignals::name(signal));
     fill_summary(summary, a, progress, signal ? "interrupted" : "completed", snapshot_count,
                  pieces);
     spdlog::info("{} at t = {:.4f} s after {} steps, {} particles, {:.3g} particle-steps/s; "
                  "summary: {}",
                  signal ? "interrupted (" + StopSignals::name(signal) + ")" : "done", sim.time(),
-                 sim.step_count(), sim.particles().size(), progress.particle_steps_per_s(),
-                 summary.path());
+                 sim.step_count(), summary.data()["particles"]["in_system"].get<std::uint64_t>(),
+                 summary.data()["particle_steps_per_s"].get<double>(), summary.path());
     log_stage_times(sim.stage_times(), progress.wall_s());
     return signal ? StopSignals::exit_code(signal) : kExitOk;
   } catch (const WriteError& e) {
@@ -404,7 +430,14 @@ int run_command(const RunOptions& o) {
   auto a = std::make_unique<AssembledCase>(assemble_case(o.case_path, o.overrides));
   check_particles_fit(*a, usable_memory_bytes());
   check_steps(*a);
+  decompose_for_ranks(*a);  // what cannot run on several ranks is refused here
   const std::string case_name = case_file_path(o.case_path).parent_path().filename().string();
+  if (!ranks().root()) {
+    // The other ranks run the source case's assembly (the root's copy is the same case) and
+    // write nothing.
+    a->case_name = case_name;
+    return run_loop(*a, nullptr, fs::path(o.out_dir), nullptr);
+  }
   RunFolder folder(o.case_path, o.out_dir, o.force);
   if (!o.out_dir.empty()) {
     a.reset();  // one case in memory at a time
@@ -412,9 +445,10 @@ int run_command(const RunOptions& o) {
     spdlog::info("case copied to {}", o.out_dir);
   }
   a->case_name = case_name;
+  decompose_for_ranks(*a);
   RunLog log(folder.root() / "burden.log");
   warn_unassembled_sections(a->cf);
-  return run_loop(*a, folder, nullptr);
+  return run_loop(*a, &folder, folder.root(), nullptr);
 }
 
 /// Refuses a restart that would only repeat what the run already did: its checkpoint, or the
@@ -442,6 +476,10 @@ void check_something_to_continue(const fs::path& root, const RestartPoint& point
 
 int restart_command(const RunOptions& o) {
   StopSignals signals;
+  if (ranks().many())
+    throw InputError(fmt::format(
+        "--restart {}: checkpoints are not yet written or read on several MPI ranks "
+        "(docs/parallel.md); continue the run without mpirun", o.restart_dir));
   for (const std::string& set : o.overrides)
     if (!restart_may_override(set))
       throw InputError(fmt::format(
@@ -468,7 +506,7 @@ int restart_command(const RunOptions& o) {
   RunLog log(folder.root() / "burden.log", true);
   spdlog::info("restarting from {} (t = {} s, step {})", point.file, c.time_s, c.step_count);
   warn_unassembled_sections(a->cf);
-  return run_loop(*a, folder, &progress);
+  return run_loop(*a, &folder, folder.root(), &progress);
 }
 
 }  // namespace burden::app

@@ -4,6 +4,7 @@
 
 #include <set>
 
+#include "dem/app/ranks.hpp"
 #include "dem/io/atomic_file.hpp"
 
 namespace burden::app {
@@ -11,12 +12,18 @@ namespace burden::app {
 Snapshots::Snapshots(std::filesystem::path dir, const AssembledCase& a)
     : dir_(std::move(dir)), case_(a),
       particles_((dir_ / "particles.pvd").string()), walls_((dir_ / "walls.pvd").string()) {
-  std::filesystem::create_directories(dir_);
+  if (ranks().root()) std::filesystem::create_directories(dir_);  // the others write nothing
 }
 
 void Snapshots::write(const Simulation& sim) {
+  // On several ranks the root writes every rank's particles, as one process would (collective).
+  dem::ParticleStore gathered;
+  if (ranks().many()) {
+    gathered = gather_to_root(sim.particles());
+    if (!ranks().root()) return;
+  }
   const std::string pname = fmt::format("particles_{}.vtp", sim.step_count());
-  write_particles_vtp((dir_ / pname).string(), sim.particles());
+  write_particles_vtp((dir_ / pname).string(), ranks().many() ? gathered : sim.particles());
   add_or_remove(particles_, sim.time(), pname);
   if (case_.wall_display.empty()) return;
   // Meshes at their current pose: the wall set's world mesh, or the display mesh of a primitive

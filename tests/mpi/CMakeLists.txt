@@ -25,3 +25,14 @@ if(BURDEN_MPIEXEC)
                          ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=PASSIVE")
   endforeach()
 endif()
+
+# `mpirun -np 2 burden run` on the trough case against one process, and a charging case
+# refused under mpirun (tests/mpi/run_ranks.py).
+find_package(Python3 COMPONENTS Interpreter REQUIRED)
+if(BURDEN_MPIEXEC)
+  add_test(NAME mpi_burden_run_2_ranks
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/run_ranks.py
+                   $<TARGET_FILE:burden> ${BURDEN_MPIEXEC} ${PROJECT_SOURCE_DIR}
+                   ${CMAKE_CURRENT_BINARY_DIR}/work_run_ranks)
+  set_tests_properties(mpi_burden_run_2_ranks PROPERTIES TIMEOUT 600)
+endif()

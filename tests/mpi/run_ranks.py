@@ -1,0 +1,90 @@
+#!/usr/bin/env python3
+"""`mpirun -np 2 burden run CASE` against `burden run CASE` (issue 10, docs/parallel.md).
+
+The inclined trough (pour, planes, domain sink) to 0.05 s on one process and on 2 ranks: the
+same particles inserted, in the system and deleted, the same masses to round-off, kinetic and
+potential energy within 1e-9 relative (the rank count changes the order of the force sums
+only), the root's snapshot holding every particle, nothing written by the other rank but what
+the root writes, and summary.json's mpi block. Then a charging case under mpirun is refused
+before any work with exit code 2, naming the case file and the section.
+Usage: run_ranks.py BURDEN MPIRUN SOURCE_DIR WORK_DIR
+"""
+import json
+import os
+import re
+import shutil
+import subprocess
+import sys
+
+
+def run(cmd, env):
+    p = subprocess.run(cmd, env=env, capture_output=True, text=True, timeout=600)
+    return p.returncode, p.stdout + p.stderr
+
+
+def main():
+    burden, mpirun, source, work = sys.argv[1:5]
+    trough = os.path.join(source, "bench", "cases", "trough")
+    shutil.rmtree(work, ignore_errors=True)
+    os.makedirs(work)
+    env = dict(os.environ, OMP_NUM_THREADS="1", OMP_WAIT_POLICY="PASSIVE")
+    args = ["run", trough, "--set", "simulation.end_time_s=0.05", "--set", "simulation.threads=1",
+            "--set", "simulation.write_interval_s=0.025"]
+    failures = []
+    one, two = os.path.join(work, "one"), os.path.join(work, "two")
+    code, log = run([burden] + args + ["--out", one], env)
+    if code != 0:
+        sys.exit("one process failed:\n" + log)
+    launch = [mpirun, "-np", "2", "--allow-run-as-root", "--oversubscribe"]
+    code, log = run(launch + [burden] + args + ["--out", two], env)
+    if code != 0:
+        sys.exit("2 ranks failed:\n" + log)
+    a = json.load(open(os.path.join(one, "summary.json")))
+    b = json.load(open(os.path.join(two, "summary.json")))
+    if a["particles"] != b["particles"]:
+        failures.append(f"particles {a['particles']} vs {b['particles']}")
+    if a["particles"]["inserted"] < 500:
+        failures.append(f"only {a['particles']['inserted']} inserted: the test needs a fed flow")
+    for key in ("inserted", "in_system", "deleted", "out_of_domain"):
+        x, y = a["mass_kg"][key], b["mass_kg"][key]
+        if abs(x - y) > 1e-12 * max(1.0, abs(x)):
+            failures.append(f"mass_kg.{key} {x!r} vs {y!r}")
+    for key in ("kinetic", "potential"):
+        x, y = a["energy_J"][key], b["energy_J"][key]
+        if abs(x - y) > 1e-9 * abs(x):
+            failures.append(f"energy_J.{key} {x!r} vs {y!r} (relative {abs(x - y) / abs(x):.2e})")
+    if a["steps"] != b["steps"] or b["status"] != "completed":
+        failures.append(f"steps {a['steps']} vs {b['steps']}, status {b['status']}")
+    mpi = b.get("mpi", {})
+    if mpi.get("ranks") != 2 or not mpi.get("migrated", 0) > 0 or not mpi.get("ghosts", 0) > 0:
+        failures.append(f"summary.json mpi block: {mpi}")
+    # The root's snapshots hold every rank's particles, as one process's do.
+    for run_dir in (one, two):
+        vtk = os.path.join(run_dir, "VTK")
+        last = max((f for f in os.listdir(vtk) if re.match(r"particles_\d+\.vtp$", f)),
+                   key=lambda f: int(re.findall(r"\d+", f)[0]))
+        points = int(re.search(rb'NumberOfPoints="(\d+)"', open(os.path.join(vtk, last), 'rb').read()).group(1))
+        if points != b["particles"]["in_system"]:
+            failures.append(f"{run_dir}/VTK/{last}: {points} points, {b['particles']['in_system']} in the system")
+    if sorted(os.listdir(one)) != sorted(os.listdir(two)):
+        failures.append(f"run folders differ: {sorted(os.listdir(one))} vs {sorted(os.listdir(two))}")
+
+    # What cannot run on ranks yet is refused before any work, with the key named.
+    demo = os.path.join(source, "cases", "demo")
+    refused = os.path.join(work, "refused")
+    code, log = run(launch + [burden, "run", demo, "--out", refused], env)
+    if code != 2 or "[furnace]/[charging]" not in log or "case.toml" not in log:
+        failures.append(f"charging case under mpirun: exit {code}, log:\n{log[-800:]}")
+    if os.path.exists(refused):
+        failures.append("the refused run touched its --out folder")
+
+    for f in failures:
+        print("FAILED:", f)
+    print(f"2 ranks vs one process: {'PASS' if not failures else 'FAIL'} "
+          f"(KE {a['energy_J']['kinetic']!r} vs {b['energy_J']['kinetic']!r}, "
+          f"{b['particles']['in_system']} particles, mpi {mpi})")
+    sys.exit(1 if failures else 0)
+
+
+if __name__ == "__main__":
+    main()
