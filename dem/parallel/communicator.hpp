@@ -16,6 +16,11 @@ class Communicator : public Reduction {
   /// Sends send[r] to rank r, for every rank r, and returns what each rank sent to this one,
   /// by rank (send[rank()] comes back as it is). Collective.
   virtual std::vector<std::string> exchange(const std::vector<std::string>& send) const = 0;
+  /// As exchange(), where every rank knows already how many bytes each other rank sends it
+  /// (`expected[r]`; 0: nothing, and nothing is sent either): the sizes do not travel. A
+  /// buffer longer than expected is an error. Collective.
+  virtual std::vector<std::string> exchange_known(const std::vector<std::string>& send,
+                                                  const std::vector<std::size_t>& expected) const = 0;
 };
 
 /// One rank: reductions do nothing and a buffer sent comes back to its sender.
@@ -26,6 +31,10 @@ class SerialCommunicator final : public Communicator {
   void sum(std::vector<double>&) const override {}
   void max(std::vector<double>&) const override {}
   std::vector<std::string> exchange(const std::vector<std::string>& send) const override {
+    return send;
+  }
+  std::vector<std::string> exchange_known(const std::vector<std::string>& send,
+                                          const std::vector<std::size_t>&) const override {
     return send;
   }
 };

@@ -209,13 +209,18 @@ void DomainDecomposition::exchange_ghosts(const ParticleStore& p, NeighborList& 
 void DomainDecomposition::move_ghosts(const ParticleStore& p) {
   const int self = comm_->rank(), ranks = comm_->size();
   if (ranks == 1 || ghost_send_.empty()) return;  // no rebuild yet: no ghosts
+  // Both sides know the sizes from the rebuild: a list of none sends nothing, and a rank
+  // expects 3 vectors for each ghost it took from another.
   std::vector<std::string> send(static_cast<std::size_t>(ranks));
-  for (int r = 0; r < ranks; ++r)
-    if (r != self) {
-      send[static_cast<std::size_t>(r)] = pack_ghost_motion(p, ghost_send_[static_cast<std::size_t>(r)]);
-      counters_.motion_bytes += send[static_cast<std::size_t>(r)].size();
-    }
-  const std::vector<std::string> received = comm_->exchange(send);
+  std::vector<std::size_t> expected(static_cast<std::size_t>(ranks), 0);
+  for (int r = 0; r < ranks; ++r) {
+    const auto u = static_cast<std::size_t>(r);
+    if (r == self) continue;
+    if (!ghost_send_[u].empty()) send[u] = pack_ghost_motion(p, ghost_send_[u]);
+    if (ghost_count_[u] > 0) expected[u] = ghost_motion_bytes(ghost_count_[u]);
+    counters_.motion_bytes += send[u].size();
+  }
+  const std::vector<std::string> received = comm_->exchange_known(send, expected);
   for (int r = 0; r < ranks; ++r) {
     const auto u = static_cast<std::size_t>(r);
     if (r != self && !received[u].empty())

@@ -58,9 +58,19 @@ void GhostPairs::build(const ParticleStore& owned, const ParticleStore& ghosts) 
   // Rows in the owned store's order, each row's ghosts in ghost order: the list does not
   // depend on the thread count. Counted, then written, both threaded by rows.
   const auto rows = static_cast<std::int64_t>(n);
+  // The ghosts' box: an owned particle farther from it than its reach and the widest ghost's
+  // has no partner, and most owned particles are far from every face (no cell lookup then).
+  Vec3 box_lo = ghosts.x[0], box_hi = ghosts.x[0];
+  for (std::size_t j = 1; j < m; ++j) {
+    box_lo = box_lo.cwiseMin(ghosts.x[j]);
+    box_hi = box_hi.cwiseMax(ghosts.x[j]);
+  }
   const auto visit_partners = [&](std::size_t i, auto&& take) {
     const double reach_i = particle_reach(owned, i, skin_);
     const Vec3& xi = owned.x[i];
+    const Vec3 outside = (box_lo - xi).cwiseMax(xi - box_hi).cwiseMax(0.0);
+    const double beyond = (reach_i + widest) * (1.0 + 1e-9);
+    if (outside.squaredNorm() > beyond * beyond) return;
     cells.for_each_cell_near(xi, (reach_i + widest) * (1.0 + 1e-9), [&](Index k0, Index k1) {
       for (Index k = k0; k < k1; ++k) {
         const Index j = order[k];

@@ -52,7 +52,7 @@ std::size_t unpack_particles(const std::string& bytes, ParticleStore& p,
     });
     r.finish();
   }
-  p.arrays_changed();
+  p.arrays_appended();  // the store's own particles are where they were
   return static_cast<std::size_t>(n);
 }
 
@@ -67,6 +67,10 @@ std::string pack_ghost_motion(const ParticleStore& p, const std::vector<Index>& 
   StateWriter w;
   w.array(motion);
   return w.release();
+}
+
+std::size_t ghost_motion_bytes(std::size_t n) {
+  return sizeof(std::uint64_t) + 3 * n * sizeof(Vec3);  // StateWriter::array: count, entries
 }
 
 std::size_t unpack_ghost_motion(const std::string& bytes, ParticleStore& p, std::size_t first,

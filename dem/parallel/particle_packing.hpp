@@ -23,6 +23,9 @@ std::size_t unpack_particles(const std::string& bytes, ParticleStore& p,
 /// particles `which` (a ghost list of the last rebuild), in that order.
 std::string pack_ghost_motion(const ParticleStore& p, const std::vector<Index>& which);
 
+/// The bytes pack_ghost_motion writes for n particles (the receiver knows n from the rebuild).
+std::size_t ghost_motion_bytes(std::size_t n);
+
 /// Writes the state of pack_ghost_motion over the ghosts [first, first + n) of `p` — the block
 /// the same list filled at the rebuild — and returns n. Throws InputError naming `source` when
 /// the buffer does not hold the block's n entries.

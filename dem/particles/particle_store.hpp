@@ -80,6 +80,10 @@ class ParticleStore {
     ++generation_;
     ++layout_;
   }
+  /// After particles were appended to every array directly (all arrays to one size, the
+  /// earlier entries untouched): as an insertion, the lists built for the prefix stay valid
+  /// for it (NeighborList::can_append), so their history carries by index, not by id.
+  void arrays_appended() { ++generation_; }
 
   void reserve(std::size_t n);
   ParticleId next_id() const { return next_id_; }

@@ -49,6 +49,20 @@ std::vector<std::string> MpiCommunicator::exchange(const std::vector<std::string
   for (int r = 0; r < size_; ++r) out_bytes[r] = send[r].size();
   check(MPI_Alltoall(out_bytes.data(), 1, MPI_UINT64_T, in_bytes.data(), 1, MPI_UINT64_T, comm_),
         "MPI_Alltoall (buffer sizes)");
+  return send_and_receive(send, in_bytes);
+}
+
+std::vector<std::string> MpiCommunicator::exchange_known(
+    const std::vector<std::string>& send, const std::vector<std::size_t>& expected) const {
+  if (static_cast<int>(send.size()) != size_ || static_cast<int>(expected.size()) != size_)
+    throw std::invalid_argument(fmt::format("MpiCommunicator::exchange_known: {} buffers and {} "
+                                            "sizes for {} ranks", send.size(), expected.size(),
+                                            size_));
+  return send_and_receive(send, std::vector<std::uint64_t>(expected.begin(), expected.end()));
+}
+
+std::vector<std::string> MpiCommunicator::send_and_receive(
+    const std::vector<std::string>& send, const std::vector<std::uint64_t>& in_bytes) const {
   std::vector<std::string> received(size_);
   std::vector<MPI_Request> requests;
   constexpr int kTag = 7401;

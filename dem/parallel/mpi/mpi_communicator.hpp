@@ -4,6 +4,7 @@
 // (docs/parallel.md); it is built only where CMake finds MPI (library burden_mpi).
 #include <mpi.h>
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -25,8 +26,13 @@ class MpiCommunicator final : public Communicator {
   /// Sends send[r] to rank r, for every rank r, and returns what each rank sent to this one,
   /// by rank (send[rank()] comes back as it is). Collective; empty buffers cost no message.
   std::vector<std::string> exchange(const std::vector<std::string>& send) const override;
+  std::vector<std::string> exchange_known(const std::vector<std::string>& send,
+                                          const std::vector<std::size_t>& expected) const override;
 
  private:
+  /// The messages of both: receive in_bytes[r] from each rank r, send each non-empty buffer.
+  std::vector<std::string> send_and_receive(const std::vector<std::string>& send,
+                                            const std::vector<std::uint64_t>& in_bytes) const;
   MPI_Comm comm_;
   int rank_ = 0;
   int size_ = 1;
