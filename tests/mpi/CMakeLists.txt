@@ -1,30 +1,28 @@
-# The decomposition's exchange on real ranks: mpirun -np 1, 2 and 3 (oversubscribed on a
-# 2-core machine; as root in containers, hence --allow-run-as-root).
-add_executable(test_mpi_exchange test_mpi_exchange.cpp)
-target_link_libraries(test_mpi_exchange PRIVATE burden_mpi)
+# Tests on real MPI ranks (oversubscribed on a 2-core machine; as root in containers, hence
+# --allow-run-as-root).
 find_program(BURDEN_MPIEXEC NAMES mpirun mpiexec)
-if(BURDEN_MPIEXEC)
-  foreach(np 1 2 3)
-    add_test(NAME mpi_exchange_${np}_ranks
-             COMMAND ${BURDEN_MPIEXEC} -np ${np} --allow-run-as-root --oversubscribe
-                     $<TARGET_FILE:test_mpi_exchange>)
-    set_tests_properties(mpi_exchange_${np}_ranks PROPERTIES TIMEOUT 120
-                         ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=PASSIVE")
-  endforeach()
-endif()
 
-# The step on ranks against one process (tests/mpi/test_mpi_step.cpp): 1 to 4 ranks.
-add_executable(test_mpi_step test_mpi_step.cpp)
-target_link_libraries(test_mpi_step PRIVATE burden_mpi)
-if(BURDEN_MPIEXEC)
-  foreach(np 1 2 3 4)
-    add_test(NAME mpi_step_${np}_ranks
+# An MPI test program tests/mpi/<name>.cpp, run as ctest <label>_<np>_ranks for each rank
+# count given, one thread per rank.
+function(burden_mpi_test name label timeout)
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE burden_mpi)
+  if(NOT BURDEN_MPIEXEC)
+    return()
+  endif()
+  foreach(np ${ARGN})
+    add_test(NAME ${label}_${np}_ranks
              COMMAND ${BURDEN_MPIEXEC} -np ${np} --allow-run-as-root --oversubscribe
-                     $<TARGET_FILE:test_mpi_step>)
-    set_tests_properties(mpi_step_${np}_ranks PROPERTIES TIMEOUT 300
+                     $<TARGET_FILE:${name}>)
+    set_tests_properties(${label}_${np}_ranks PROPERTIES TIMEOUT ${timeout}
                          ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=PASSIVE")
   endforeach()
-endif()
+endfunction()
+
+# The decomposition's exchange (tests/mpi/test_mpi_exchange.cpp): 1 to 3 ranks.
+burden_mpi_test(test_mpi_exchange mpi_exchange 120 1 2 3)
+# The step on ranks against one process (tests/mpi/test_mpi_step.cpp): 1 to 4 ranks.
+burden_mpi_test(test_mpi_step mpi_step 300 1 2 3 4)
 
 # `mpirun -np 2 burden run` on the trough case against one process, and a charging case
 # refused under mpirun (tests/mpi/run_ranks.py).
