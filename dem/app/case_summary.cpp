@@ -88,9 +88,35 @@ void fill_case_summary(RunSummary& s, AssembledCase& a, const std::string& statu
     std::vector<double> m{double(c.migrated), double(c.migration_bytes), double(c.ghost_bytes),
                           double(c.motion_bytes), double(d ? d->ghosts().size() : 0)};
     ranks().sum(m);
+    // The balance as it was, beside the estimate the cuts follow: each stage's seconds, the
+    // largest and the mean over the ranks, and the imbalance of the ranks' own work (every
+    // stage but comm, where a rank waits for the others).
+    const dem::StageTimes& clock = sim.stage_times();
+    nlohmann::json by_stage;
+    double busy = 0.0;
+    std::vector<double> stage_sum;
+    for (int k = 0; k < static_cast<int>(dem::Stage::count); ++k) {
+      stage_sum.push_back(clock.seconds(static_cast<dem::Stage>(k)));
+      if (static_cast<dem::Stage>(k) != dem::Stage::comm) busy += stage_sum.back();
+    }
+    stage_sum.push_back(busy);
+    std::vector<double> stage_max;
+    for (const double v : stage_sum) stage_max.push_back(ranks().max(v));
+    ranks().sum(stage_sum);
+    for (int k = 0; k < static_cast<int>(dem::Stage::count); ++k)
+      by_stage[std::string(dem::kStageNames[k])] = {
+          {"max", stage_max[k]}, {"mean", stage_sum[k] / ranks().size()}};
+    const double busy_max = stage_max.back(), busy_mean = stage_sum.back() / ranks().size();
     s.set("mpi", {{"ranks", ranks().size()},
                   {"cuts", c.cuts},
+                  // The estimate the cuts follow (calibrated by the measured time) at the
+                  // last rebuild, the ranks' measured work over the last window of about
+                  // half a second, and over the whole run (below, from the stages).
                   {"imbalance", c.last_imbalance},
+                  {"imbalance_last_window", c.measured_imbalance},
+                  {"wall_time_by_stage_s", by_stage},
+                  {"busy_s", {{"max", busy_max}, {"mean", busy_mean}}},
+                  {"measured_imbalance", busy_mean > 0 ? busy_max / busy_mean : 1.0},
                   {"migrated", m[0]},
                   {"bytes_sent", {{"migration", m[1]}, {"ghosts", m[2]}, {"ghost_motion", m[3]}}},
                   {"ghosts", m[4]}});

@@ -17,7 +17,7 @@ namespace {
 // Then the wall seconds by stage (dem/simulation/stage_times.hpp), cumulative like wall_s.
 constexpr const char* kHeader =
     "time_s,steps,particles,particle_steps,wall_s,cpu_s,neighbor_builds,wall_feed_s,"
-    "wall_integrate_s,wall_neighbor_s,wall_forces_s,wall_instruments_s,wall_output_s";
+    "wall_integrate_s,wall_neighbor_s,wall_forces_s,wall_instruments_s,wall_output_s,wall_comm_s";
 constexpr int kFirstStageColumn = 7;
 
 std::vector<std::string> split_csv_line(const std::string& line) {

@@ -8,6 +8,7 @@
 #include "dem/parallel/exchange_plan.hpp"
 #include "dem/parallel/particle_packing.hpp"
 #include "dem/particles/particle_skin.hpp"
+#include "dem/simulation/force_loop.hpp"
 
 namespace burden::dem::parallel {
 namespace {
@@ -39,14 +40,67 @@ Vec3 DomainDecomposition::held_history(ParticleId a, ParticleId b) const {
   return Vec3::Zero();
 }
 
-void DomainDecomposition::cut_if_unbalanced(const ParticleStore& p,
-                                            const std::vector<char>& remove) {
-  // Work per particle: one each for now (the force loop's row costs are the plan).
-  std::vector<double> work(p.size());
-  for (std::size_t i = 0; i < p.size(); ++i) work[i] = remove[i] ? 0.0 : 1.0;
+std::vector<double> DomainDecomposition::particle_work(const ParticleStore& p,
+                                                        const NeighborList& list,
+                                                        const WallSet& walls,
+                                                        const std::vector<char>& remove) const {
+  // The force loop's estimate of each row (its kicks, listed pairs, contacts and wall
+  // candidates at the list's build: row_cost), plus its pairs with ghosts, which this rank
+  // evaluates for its own side. A particle the list does not hold yet (inserted since the
+  // build) counts as a bare row. On the trough, counts alone left the downstream rank (the
+  // dense layer on the bottom: contacts, wall candidates) with twice the work of the other.
+  const std::size_t n = p.size(), rows = std::min(list.rows(), n);
+  std::vector<double> work;
+  estimate_row_costs(list, walls, p, 0, rows, work);
+  work.resize(n, row_cost::kRow);
+  if (ghost_pairs_) {
+    const std::vector<Index>& off = ghost_pairs_->offsets();
+    const std::vector<Index>& partner = ghost_pairs_->partner();
+    for (std::size_t i = 0; i + 1 < off.size() && i < n; ++i)
+      for (Index e = off[i]; e < off[i + 1]; ++e) {
+        const Index j = partner[e];
+        const double sum_r = p.radius[i] + ghosts_.radius[j];
+        const bool touching = (p.x[i] - ghosts_.x[j]).squaredNorm() < sum_r * sum_r;
+        work[i] += row_cost::kPair + (touching ? row_cost::kContact : 0.0);
+      }
+  }
+  for (std::size_t i = 0; i < n; ++i)
+    if (remove[i]) work[i] = 0.0;
+  return work;
+}
+
+void DomainDecomposition::cut_if_unbalanced(const ParticleStore& p, const NeighborList& list,
+                                            const WallSet& walls,
+                                            const std::vector<char>& remove,
+                                            const WorkSoFar& done) {
+  std::vector<double> work = particle_work(p, list, walls, remove);
+  // The interval this rebuild ends: the rows of the last build, worked for its steps.
+  double estimated = 0.0;
+  for (const double w : work) estimated += w;
+  estimated_in_window_ += estimated * static_cast<double>(done.steps - steps_at_rebuild_);
+  steps_at_rebuild_ = done.steps;
+  // The window's seconds and seconds per estimated unit, this rank's against all ranks'. The
+  // estimate misses what differs between a rank's particles and its coefficients (on the
+  // trough the dense layer's wall contacts cost more than it says, and one vCPU may run
+  // slower); the measured ratio corrects it rank by rank, as LAMMPS' balancing by time does.
+  // The cuts then depend on the timing: runs on ranks agree to round-off, not bit for bit.
+  const double busy = done.busy_s - busy_at_window_s_;
+  const double per_unit = estimated_in_window_ > 0 ? busy / estimated_in_window_ : 0.0;
+  std::vector<double> total{busy, per_unit, per_unit > 0 ? 1.0 : 0.0}, most{busy};
+  comm_->sum(total);
+  comm_->max(most);
+  const bool measured = most[0] >= kMeasuredWindowS && total[1] > 0;
+  if (measured) {
+    counters_.measured_imbalance = most[0] * comm_->size() / total[0];
+    calibration_ = per_unit > 0 ? per_unit * total[2] / total[1] : 1.0;
+    busy_at_window_s_ = done.busy_s;
+    estimated_in_window_ = 0.0;
+  }
+  for (double& w : work) w *= calibration_;
   if (cut_) {
     counters_.last_imbalance = imbalance(cells_, p.x.data(), work.data(), p.size(), *comm_);
-    if (counters_.last_imbalance <= kRecutImbalance) return;
+    const bool measured_over = measured && counters_.measured_imbalance > kRecutImbalance;
+    if (counters_.last_imbalance <= kRecutImbalance && !measured_over) return;
   }
   cells_ = Bisection::build(p.x.data(), work.data(), p.size(), comm_->size(), *comm_);
   cut_ = true;
@@ -55,7 +109,8 @@ void DomainDecomposition::cut_if_unbalanced(const ParticleStore& p,
 }
 
 void DomainDecomposition::migrate(ParticleStore& p, const NeighborList& list,
-                                  const WallSet& walls, std::vector<char>& remove) {
+                                  const WallSet& walls, std::vector<char>& remove,
+                                  const WorkSoFar& done) {
   const int self = comm_->rank(), ranks = comm_->size();
   const std::size_t n = p.size();
   remove.resize(n, 0);
@@ -64,15 +119,33 @@ void DomainDecomposition::migrate(ParticleStore& p, const NeighborList& list,
   arrived_walls_.clear();
   ++counters_.rebuilds;
 
-  // The histories held now, by the pairs' ids: the owned list's (seen by the row's particle)
-  // and the ghost pairs' (seen by the owned one). Rows are store indices: nothing re-sorted
-  // the store since the last build.
+  cut_if_unbalanced(p, list, walls, remove, done);
+  // Where each particle goes (a particle a sink took stays, to be deleted here).
+  std::vector<std::vector<Index>> leaving(static_cast<std::size_t>(ranks));
+  std::unordered_map<ParticleId, int> going_to;
+  std::vector<char> leaves(n, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (remove[i]) continue;
+    const int to = cells_.owner(p.x[i]);
+    if (to == self) continue;
+    leaving[static_cast<std::size_t>(to)].push_back(static_cast<Index>(i));
+    going_to[p.id[i]] = to;
+    leaves[i] = 1;
+  }
+
+  // The histories that may change sides, by the pairs' ids: the owned list's pairs with a
+  // particle that leaves (seen by the row's particle; it goes with the leaver, and comes back
+  // to the partner that stays if the leaver is its ghost now) and every ghost pair's (seen by
+  // the owned one; the ghost may arrive here). The owned list carries the others itself.
+  // Rows are store indices: nothing re-sorted the store since the last build.
   const std::vector<Index>& off = list.offsets();
   const std::vector<Index>& partner = list.partner();
-  for (std::size_t i = 0; i < std::min(list.rows(), n); ++i)
-    for (Index k = off[i]; k < off[i + 1]; ++k)
-      if (const Vec3 h = list.history_at(k); h != Vec3::Zero())
-        held_[{p.id[i], p.id[partner[k]]}] = h;
+  if (!going_to.empty())
+    for (std::size_t i = 0; i < std::min(list.rows(), n); ++i)
+      for (Index k = off[i]; k < off[i + 1]; ++k)
+        if (leaves[i] || leaves[partner[k]])
+          if (const Vec3 h = list.history_at(k); h != Vec3::Zero())
+            held_[{p.id[i], p.id[partner[k]]}] = h;
   if (ghost_pairs_) {
     const std::vector<Index>& g_off = ghost_pairs_->offsets();
     const std::vector<Index>& g_partner = ghost_pairs_->partner();
@@ -80,18 +153,6 @@ void DomainDecomposition::migrate(ParticleStore& p, const NeighborList& list,
     for (std::size_t i = 0; i + 1 < g_off.size() && i < n; ++i)
       for (Index e = g_off[i]; e < g_off[i + 1]; ++e)
         if (g_history[e] != Vec3::Zero()) held_[{p.id[i], ghosts_.id[g_partner[e]]}] = g_history[e];
-  }
-
-  cut_if_unbalanced(p, remove);
-  // Where each particle goes (a particle a sink took stays, to be deleted here).
-  std::vector<std::vector<Index>> leaving(static_cast<std::size_t>(ranks));
-  std::unordered_map<ParticleId, int> going_to;
-  for (std::size_t i = 0; i < n; ++i) {
-    if (remove[i]) continue;
-    const int to = cells_.owner(p.x[i]);
-    if (to == self) continue;
-    leaving[static_cast<std::size_t>(to)].push_back(static_cast<Index>(i));
-    going_to[p.id[i]] = to;
   }
   std::vector<std::vector<SentHistory>> histories(static_cast<std::size_t>(ranks));
   for (const auto& [key, h] : held_) {

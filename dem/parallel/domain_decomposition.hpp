@@ -34,15 +34,19 @@ class DomainDecomposition final : public Domain {
 
   void max(std::vector<double>& values) override { comm_->max(values); }
   void migrate(ParticleStore& p, const NeighborList& list, const WallSet& walls,
-               std::vector<char>& remove) override;
+               std::vector<char>& remove, const WorkSoFar& done) override;
   void exchange_ghosts(const ParticleStore& p, NeighborList& list, WallSet& walls) override;
   void move_ghosts(const ParticleStore& p) override;
   void insert(ParticleStore& p, const Near& near,
               const std::function<void(ParticleStore&)>& place) override;
   void add_ghost_forces(ParticleStore& p, const PairTable& pairs, double dt) override;
 
-  /// Re-cut when max/mean work exceeds this at a rebuild (the target is 1.2).
+  /// Re-cut when max/mean work exceeds this at a rebuild (the target is 1.2), by the
+  /// estimate or as measured since the last cut.
   static constexpr double kRecutImbalance = 1.1;
+  /// The measured balance counts once the ranks have worked this long since the last cut
+  /// (seconds of the slowest rank): shorter windows are mostly the host's noise.
+  static constexpr double kMeasuredWindowS = 0.5;
 
   const Communicator& communicator() const { return *comm_; }
   const Bisection& cells() const { return cells_; }
@@ -53,7 +57,8 @@ class DomainDecomposition final : public Domain {
   struct Counters {
     std::uint64_t rebuilds = 0, cuts = 0, migrated = 0;
     std::uint64_t migration_bytes = 0, ghost_bytes = 0, motion_bytes = 0;
-    double last_imbalance = 1.0;
+    double last_imbalance = 1.0;      // the estimate's, at the last rebuild
+    double measured_imbalance = 1.0;  // the ranks' seconds over the last window
   };
   const Counters& counters() const { return counters_; }
 
@@ -70,9 +75,19 @@ class DomainDecomposition final : public Domain {
   };
   /// The history of pair {a, b} seen by a, from held_: zero when not held.
   Vec3 held_history(ParticleId a, ParticleId b) const;
-  void cut_if_unbalanced(const ParticleStore& p, const std::vector<char>& remove);
+  /// Estimated work of each owned particle for the cuts (row_cost units; 0 where removed).
+  std::vector<double> particle_work(const ParticleStore& p, const NeighborList& list,
+                                    const WallSet& walls, const std::vector<char>& remove) const;
+  void cut_if_unbalanced(const ParticleStore& p, const NeighborList& list, const WallSet& walls,
+                         const std::vector<char>& remove, const WorkSoFar& done);
 
   std::shared_ptr<const Communicator> comm_;
+  // The measured window (kMeasuredWindowS): this rank's seconds of work since it began and
+  // the estimated work done in them (each rebuild's estimate of the rows of the interval it
+  // ends, times that interval's steps). Their ratio against the mean over ranks calibrates
+  // the estimate to what this rank's particles cost (`calibration_`, 1 until measured).
+  double busy_at_window_s_ = 0.0, estimated_in_window_ = 0.0, calibration_ = 1.0;
+  std::uint64_t steps_at_rebuild_ = 0;
   GhostContactFn contacts_;
   Bisection cells_;
   bool cut_ = false;

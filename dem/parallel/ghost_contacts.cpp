@@ -69,11 +69,13 @@ void evaluate_and_add(ParticleStore& owned, const ParticleStore& ghosts, GhostPa
 template <class Normal, class Tangential, class Rolling>
 void ghost_contacts(ParticleStore& owned, const ParticleStore& ghosts, GhostPairs& g,
                     const PairTable& pairs, double dt) {
-  PairScratch s;
-  ContactBatch b;
+  // Kept from step to step: the batch's eighteen arrays were allocated at every step.
+  thread_local PairScratch s;
+  thread_local ContactBatch b;
   b.reserve(ContactBatch::kSize);
+  s.clear();
   const std::vector<Index>& off = g.offsets();
-  for (std::size_t i = 0; i + 1 < off.size(); ++i)
+  for (const Index i : g.rows())
     for (Index e = off[i]; e < off[i + 1]; ++e) {
       const Index j = g.partner()[e];
       const double sum_r = owned.radius[i] + ghosts.radius[j];
@@ -81,7 +83,7 @@ void ghost_contacts(ParticleStore& owned, const ParticleStore& ghosts, GhostPair
         g.history()[e] = Vec3::Zero();  // apart: the history goes, as in the owned list
         continue;
       }
-      s.row.push_back(static_cast<Index>(i));
+      s.row.push_back(i);
       s.entry.push_back(e);
       if (s.row.size() == ContactBatch::kSize)
         evaluate_and_add<Normal, Tangential, Rolling>(owned, ghosts, g, pairs, dt, s, b);

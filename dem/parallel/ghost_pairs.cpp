@@ -38,6 +38,7 @@ void GhostPairs::build(const ParticleStore& owned, const ParticleStore& ghosts) 
   const std::size_t n = owned.size(), m = ghosts.size();
   offsets_.assign(n + 1, 0);
   partner_.clear();
+  rows_.clear();
   history_.clear();
   owned_id_.clear();
   ghost_id_.clear();
@@ -85,8 +86,10 @@ void GhostPairs::build(const ParticleStore& owned, const ParticleStore& ghosts) 
     visit_partners(static_cast<std::size_t>(i), [&](Index j) { mine.push_back(j); });
     std::sort(mine.begin(), mine.end());
   }
-  for (std::size_t i = 0; i < n; ++i)
+  for (std::size_t i = 0; i < n; ++i) {
     offsets_[i + 1] = offsets_[i] + static_cast<Index>(row_partners[i].size());
+    if (!row_partners[i].empty()) rows_.push_back(static_cast<Index>(i));
+  }
   const std::size_t entries = offsets_[n];
   partner_.resize(entries);
   history_.assign(entries, Vec3::Zero());

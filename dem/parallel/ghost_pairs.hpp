@@ -28,6 +28,9 @@ class GhostPairs {
   /// CSR: the ghosts of owned particle i are partner()[offsets()[i] .. offsets()[i + 1]).
   const std::vector<Index>& offsets() const { return offsets_; }
   const std::vector<Index>& partner() const { return partner_; }
+  /// The owned rows with at least one ghost partner, ascending: most rows have none, and the
+  /// loops of every step go over these alone.
+  const std::vector<Index>& rows() const { return rows_; }
   /// The tangential spring of each listed pair as seen by the owned particle [m].
   std::vector<Vec3>& history() { return history_; }
   const std::vector<Vec3>& history() const { return history_; }
@@ -38,6 +41,7 @@ class GhostPairs {
   double skin_;
   std::vector<Index> offsets_{0};
   std::vector<Index> partner_;
+  std::vector<Index> rows_;
   std::vector<Vec3> history_;
   // Per entry of the last build: the pair's ids (owned, ghost), to carry the histories.
   std::vector<ParticleId> owned_id_, ghost_id_;

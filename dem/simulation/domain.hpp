@@ -6,6 +6,7 @@
 // physics files see only this interface, with no MPI in it.
 //
 // Every method is collective: each rank calls it at the same point of the same step.
+#include <cstdint>
 #include <functional>
 #include <vector>
 
@@ -28,8 +29,14 @@ class Domain {
   /// `remove` (one flag per particle, the sinks' flags already in it: a particle a sink took is
   /// not sent); the particles that arrived are appended to `p`, and `remove` grows with them.
   /// `list` and `walls` are the lists of the last build, read for the histories.
+  /// `done`: this rank's own work so far (it only grows): the cuts weigh each rank's
+  /// particles by what they took.
+  struct WorkSoFar {
+    double busy_s = 0.0;       // seconds of every stage but the talk between ranks
+    std::uint64_t steps = 0;
+  };
   virtual void migrate(ParticleStore& p, const NeighborList& list, const WallSet& walls,
-                       std::vector<char>& remove) = 0;
+                       std::vector<char>& remove, const WorkSoFar& done) = 0;
 
   /// After the lists are built: the ghosts (copies of the other ranks' particles within reach)
   /// are exchanged, their pairs with the owned particles listed, and the histories of pairs

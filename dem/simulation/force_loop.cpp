@@ -32,26 +32,6 @@ std::size_t ForceScratch::bytes() const {
          owner.capacity() * sizeof(Index);
 }
 
-namespace {
-
-constexpr int kMaxWallTouches = 16;
-
-// Relative cost of a row in the contact loop: a base for the row (its loads, the wall call),
-// per listed pair (the distance test), per pair in contact (model, history, accumulation),
-// per wall candidate: a plane, cylinder or cone test, or a closest point on a triangle with
-// its vertex loads. Fitted to the contact loop's time per thread and step on both bench
-// cases (the trough's planes, the rig's mesh chute; docs/performance.md, "Threads of unequal
-// speed"). It places the chunks' borders; the threads' blocks of chunks then follow their
-// measured rates (BlockShares). The two half kicks of a row (the step's first, in this loop's
-// region or in Simulation::kick_and_drift, and this loop's second, on the same blocks) stream
-// its arrays twice, ~20 units: on the trough the kicks took more of a step than the contacts
-// (perf: 31 against 27 thousand samples).
-constexpr double kRowCost = 0.5 + 20.0, kPairCost = 1.0, kContactCost = 13.0;
-constexpr double kPrimitiveCandidateCost = 4.0, kTriangleCandidateCost = 10.0;
-
-/// Estimated work of rows [first, last): the contacts counted at the positions of the list's
-/// build (each row's insertion position for an appended one), so that the blocks are a
-/// function of the run's state alone: the same after a restart as in the uninterrupted run.
 void estimate_row_costs(const NeighborList& list, const WallSet& walls, const ParticleStore& p,
                         std::size_t first, std::size_t last, std::vector<double>& cost) {
   const auto& off = list.offsets();
@@ -70,15 +50,19 @@ void estimate_row_costs(const NeighborList& list, const WallSet& walls, const Pa
       const double sum_r = R[i] + R[j];
       touching += (X[i] - X[j]).squaredNorm() < sum_r * sum_r;
     }
-    double c = kRowCost + kPairCost * double(off[i + 1] - off[i]) + kContactCost * touching;
+    double c = row_cost::kRow + row_cost::kPair * double(off[i + 1] - off[i]) + row_cost::kContact * touching;
     if (have_walls && wall_off[i + 1] != wall_off[i]) {
       const auto triangles = static_cast<double>(walls.triangle_candidates(static_cast<Index>(i)));
-      c += kPrimitiveCandidateCost * (double(wall_off[i + 1] - wall_off[i]) - triangles) +
-           kTriangleCandidateCost * triangles;
+      c += row_cost::kPrimitiveCandidate * (double(wall_off[i + 1] - wall_off[i]) - triangles) +
+           row_cost::kTriangleCandidate * triangles;
     }
     cost[i] = c;
   }
 }
+
+namespace {
+
+constexpr int kMaxWallTouches = 16;
 
 /// The owner row of each listed pair of rows [0, n).
 void list_owners(const NeighborList& list, std::size_t n, std::vector<Index>& owner) {

@@ -156,6 +156,29 @@ struct ForceLoopInput {
   std::uint64_t steps = 1;
 };
 
+/// Relative cost of a row in the contact loop: a base for the row (its loads, the wall call),
+/// per listed pair (the distance test), per pair in contact (model, history, accumulation),
+/// per wall candidate: a plane, cylinder or cone test, or a closest point on a triangle with
+/// its vertex loads. Fitted to the contact loop's time per thread and step on both bench
+/// cases (the trough's planes, the rig's mesh chute; docs/performance.md, "Threads of unequal
+/// speed"). It places the chunks' borders (the threads' blocks of chunks then follow their
+/// measured rates, BlockShares) and weighs the particles for the domain decomposition's cuts
+/// (dem/parallel). The two half kicks of a row stream its arrays twice, ~20 units: on the
+/// trough the kicks took more of a step than the contacts (perf: 31 against 27 thousand
+/// samples).
+namespace row_cost {
+constexpr double kRow = 0.5 + 20.0, kPair = 1.0, kContact = 13.0;
+constexpr double kPrimitiveCandidate = 4.0, kTriangleCandidate = 10.0;
+}  // namespace row_cost
+
+/// Estimated work (row_cost units) of rows [first, last) into cost[first, last) (cost is
+/// resized to last): the contacts counted at the positions of the list's build (each row's
+/// insertion position for an appended one), so that it is a function of the run's state
+/// alone: the same after a restart as in the uninterrupted run. The wall candidates count
+/// where the walls' candidate rows are `last`.
+void estimate_row_costs(const NeighborList& list, const WallSet& walls, const ParticleStore& p,
+                        std::size_t first, std::size_t last, std::vector<double>& cost);
+
 /// Computes all contact forces/torques into p.force/p.torque (zeroed first) and the
 /// rolling-torque magnitudes into p.rolling_torque, then applies `kick` when given. One
 /// parallel region: with `first_kick`, the first half kick and drift of each thread's block,

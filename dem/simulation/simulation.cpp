@@ -144,17 +144,27 @@ void Simulation::build_lists(const std::vector<char>* remove) {
   drift_bound_ = {};  // nothing moved
 }
 
-void Simulation::rebuild() { rebuild_with(mark_for_sinks()); }
+void Simulation::rebuild(StageTimes* clock) { rebuild_with(mark_for_sinks(), clock); }
 
-void Simulation::rebuild_with(const std::vector<char>* sink_flags) {
+void Simulation::rebuild_with(const std::vector<char>* sink_flags, StageTimes* clock) {
   if (!domain_) {
     build_lists(sink_flags);
     return;
   }
+  const auto mark = [clock](Stage s) {
+    if (clock) clock->mark(s);
+  };
   if (!sink_flags) remove_.assign(particles_.size(), 0);
-  domain_->migrate(particles_, neighbors_, walls_, remove_);
+  mark(Stage::neighbor);
+  Domain::WorkSoFar done{0.0, steps_};
+  for (int k = 0; k < static_cast<int>(Stage::count); ++k)
+    if (static_cast<Stage>(k) != Stage::comm) done.busy_s += stage_times_.seconds(static_cast<Stage>(k));
+  domain_->migrate(particles_, neighbors_, walls_, remove_, done);
+  mark(Stage::comm);
   build_lists(&remove_);
+  mark(Stage::neighbor);
   domain_->exchange_ghosts(particles_, neighbors_, walls_);
+  mark(Stage::comm);
 }
 
 std::size_t Simulation::flush_sinks() {
@@ -208,11 +218,14 @@ HalfKick Simulation::half_kick() const {
   return k;
 }
 
-double Simulation::kick_and_drift() {
+double Simulation::kick_and_drift() { return kick_pass(KickPass::first); }
+
+double Simulation::kick_pass(KickPass pass) {
   ParticleStore& p = particles_;
   const std::size_t n = p.size();
-  HalfKick kick = half_kick();
-  kick.clear_forces = true;  // the force loop that follows starts from zero
+  const HalfKick second = half_kick();
+  HalfKick first = second;
+  first.clear_forces = true;  // the force loop that follows starts from zero
   const double dt = dt_;
   // The largest speed per skin, not the displacement since the build: that would stream the
   // positions at the build through the cache every step (see rebuild_if_needed).
@@ -233,18 +246,24 @@ double Simulation::kick_and_drift() {
     auto [lo, hi] = blocks ? s.block_rows(static_cast<int>(t), n)
                            : std::pair<std::size_t, std::size_t>{n * t / team, n * (t + 1) / team};
     const double busy_from = omp_get_wtime();
-    max_v2 = half_kick_range(p, lo, hi, kick, dt);
+    switch (pass) {
+      case KickPass::first: max_v2 = half_kick_range(p, lo, hi, first, dt); break;
+      case KickPass::across_steps:
+        max_v2 = half_kicks_across_steps(p, lo, hi, second, first, dt);
+        break;
+      case KickPass::second: half_kick_range(p, lo, hi, second, 0.0); break;
+    }
     if (blocks) s.blocks.add_busy(static_cast<int>(t), omp_get_wtime() - busy_from);
   }
   return std::sqrt(max_v2);
 }
 
-void Simulation::compute_forces(bool kick) {
+void Simulation::compute_forces(bool kick, bool cleared) {
   // After the step's first half kick the accumulators are zero (kick_and_drift cleared them);
   // otherwise the force loop zeroes them itself.
   const HalfKick k = half_kick();
   ForceLoopInput in{particles_, neighbors_, walls_, kernel_->pairs, dt_, kick ? &k : nullptr,
-                    kick};
+                    cleared};
   kernel_->loop(in, kernel_->scratch);
 }
 
@@ -311,40 +330,36 @@ NeighborList::Drift Simulation::drift_over_ranks() {
   return NeighborList::drift_of(&part, 1, centre);
 }
 
-void Simulation::second_half_kick() {
-  ParticleStore& p = particles_;
-  const std::size_t n = p.size();
-  const HalfKick kick = half_kick();
-  const int threads = n >= kMinParticlesPerThreadedLoop ? omp_get_max_threads() : 1;
-#pragma omp parallel num_threads(threads)
-  {
-    const auto t = static_cast<std::size_t>(omp_get_thread_num());
-    const auto team = static_cast<std::size_t>(omp_get_num_threads());
-    half_kick_range(p, n * t / team, n * (t + 1) / team, kick, 0.0);
-  }
-}
-
-void Simulation::domain_step() {
+std::uint64_t Simulation::domain_steps(std::uint64_t steps) {
   StageTimes& clock = stage_times_;
-  const double max_speed_per_skin = kick_and_drift();
-  time_s_ += dt_;
-  walls_.update(time_s_);
-  clock.mark(Stage::integrate);
-  domain_->move_ghosts(particles_);
-  // The rebuild test on every rank's measures, so that all decide alike: the drift bounds
-  // advance by the fastest particle of any rank, and the exact passes are taken over all.
-  std::vector<double> m{max_speed_per_skin, neighbors_.built_for(particles_) ? 0.0 : 1.0};
-  domain_->max(m);
-  bool due = m[1] > 0.0 || rebuild_due_;
-  if (check_drift_bound(m[0]) != DriftCheck::holds && !due)
-    due = !take_exact_drift(drift_over_ranks());
-  rebuild_due_ = false;
-  if (due) rebuild();
-  clock.mark(Stage::neighbor);
-  compute_forces(false);
-  domain_->add_ghost_forces(particles_, kernel_->pairs, dt_);
-  second_half_kick();
-  clock.mark(Stage::forces);
+  double max_speed_per_skin = kick_and_drift();
+  for (std::uint64_t k = 0; k < steps; ++k) {
+    time_s_ += dt_;
+    walls_.update(time_s_);
+    clock.mark(Stage::integrate);
+    domain_->move_ghosts(particles_);
+    // The rebuild test on every rank's measures, so that all decide alike: the drift bounds
+    // advance by the fastest particle of any rank, and the exact passes are taken over all.
+    std::vector<double> m{max_speed_per_skin, neighbors_.built_for(particles_) ? 0.0 : 1.0};
+    domain_->max(m);
+    clock.mark(Stage::comm);
+    bool due = m[1] > 0.0 || rebuild_due_;
+    if (check_drift_bound(m[0]) != DriftCheck::holds && !due)
+      due = !take_exact_drift(drift_over_ranks());
+    rebuild_due_ = false;
+    if (due) rebuild(&clock);
+    clock.mark(Stage::neighbor);
+    // The contacts across the faces into the forces the first half kick cleared, then the
+    // owned contacts added to them; then this step's second half kick and, within the batch,
+    // the next step's first half kick and drift in the same pass (as the region without ranks
+    // does: the two kicks streamed a rank's arrays twice, a fifth of its time on the trough).
+    domain_->add_ghost_forces(particles_, kernel_->pairs, dt_);
+    compute_forces(false, true);
+    const bool last = k + 1 == steps;
+    max_speed_per_skin = kick_pass(last ? KickPass::second : KickPass::across_steps);
+    clock.mark(Stage::forces);
+  }
+  return steps;
 }
 
 Simulation::Advanced Simulation::advance(std::uint64_t max_steps) {
@@ -355,14 +370,13 @@ Simulation::Advanced Simulation::advance(std::uint64_t max_steps) {
   if (!initialised_) initialise();
   clock.mark(Stage::feed);
   // With a domain the inserted particles wait for the rebuild their store's change forces on
-  // every rank (domain_step), which sends them as ghosts where they are near a face.
+  // every rank (domain_steps), which sends them as ghosts where they are near a face.
   if (!domain_) absorb_insertions();
   clock.mark(Stage::neighbor);
   Advanced done{0, particles_.size()};
   if (domain_) {
-    domain_step();
-    ++steps_;
-    done.steps = 1;
+    done.steps = domain_steps(batch);
+    steps_ += done.steps;
     for (auto& h : post_step_) h.call(*this);
     clock.mark(Stage::instruments);
     return done;
@@ -396,7 +410,7 @@ Simulation::Advanced Simulation::advance(std::uint64_t max_steps) {
     clock.mark(Stage::neighbor);
   }
   if (!forces_done) {
-    compute_forces(true);  // and the second half kick
+    compute_forces(true, true);  // and the second half kick
     clock.mark(Stage::forces);
     ++steps_;
     ++done.steps;

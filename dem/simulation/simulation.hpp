@@ -182,17 +182,18 @@ class Simulation {
   /// bounds advanced (or the exact measures taken), its forces not computed yet.
   std::uint64_t fused_steps(std::uint64_t steps);
   /// Rebuilds the neighbor list and wall candidates, deleting what the sinks flag.
-  void rebuild();
+  void rebuild(StageTimes* clock = nullptr);
   /// The same with the sinks' flags (or nullptr) given: with a domain, the migration before
-  /// the build and the ghosts after it.
-  void rebuild_with(const std::vector<char>* sink_flags);
-  /// One step on the ranks of domain_ (set_domain).
-  void domain_step();
+  /// the build and the ghosts after it, charged to the clock's comm stage when one is given.
+  void rebuild_with(const std::vector<char>* sink_flags, StageTimes* clock = nullptr);
+  /// `steps` steps on the ranks of domain_ (set_domain), nothing between them needing the
+  /// state (advance's batch): the first half kick and drift, then per step the ghost motion,
+  /// the rebuild test over all ranks, a collective rebuild where due, the contacts across the
+  /// faces and the owned ones, and the kicks across steps. Returns `steps`.
+  std::uint64_t domain_steps(std::uint64_t steps);
   /// NeighborList::drift over all ranks' particles, bit for bit what one rank holding them
   /// all would measure (minima and maxima are exact in any order).
   NeighborList::Drift drift_over_ranks();
-  /// The second half kick on its own (the domain step's: after the ghosts' forces).
-  void second_half_kick();
   /// Runs the sinks: their flags (one per particle), or nullptr without sinks.
   const std::vector<char>* mark_for_sinks();
   /// Neighbor list (re-sorting the store, deleting the flagged) and wall candidates.
@@ -202,9 +203,15 @@ class Simulation {
   /// First half kick and drift in one pass; returns the largest |v| / m it drifted with (m:
   /// the particle's skin in base skins).
   double kick_and_drift();
+  /// Which half kicks a pass over the store gives: a step's first (and the drift), its
+  /// second, or the second and the next step's first and drift together.
+  enum class KickPass { first, second, across_steps };
+  /// That pass over every row, threaded; returns the largest |v| / m after it (0 for second).
+  double kick_pass(KickPass pass);
   HalfKick half_kick() const;
-  /// Contact forces, their reduction and (with `kick`) the second half kick.
-  void compute_forces(bool kick);
+  /// Contact forces, their reduction and (with `kick`) the second half kick; `cleared`: the
+  /// first half kick has zeroed the accumulators (otherwise the force loop does).
+  void compute_forces(bool kick, bool cleared);
   bool initialised_ = false;
   MaterialTable materials_;
   SimulationSettings settings_;

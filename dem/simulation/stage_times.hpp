@@ -17,11 +17,13 @@ enum class Stage : int {
   forces,       // contacts (pair and wall), reduction, second half kick
   instruments,  // post-step hooks: sampling
   output,       // snapshots, checkpoints, progress (the caller's)
+  comm,         // with MPI ranks: ghost motion, migration, ghost exchange, the rebuild vote
+                // (LIGGGHTS' "Comm"; a rank's wait for the others is in it)
   count
 };
 
 constexpr std::array<std::string_view, static_cast<int>(Stage::count)> kStageNames{
-    "feed", "integrate", "neighbor", "forces", "instruments", "output"};
+    "feed", "integrate", "neighbor", "forces", "instruments", "output", "comm"};
 
 class StageTimes {
  public:
