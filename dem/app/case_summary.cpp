@@ -107,6 +107,18 @@ void fill_case_summary(RunSummary& s, AssembledCase& a, const std::string& statu
       by_stage[std::string(dem::kStageNames[k])] = {
           {"max", stage_max[k]}, {"mean", stage_sum[k] / ranks().size()}};
     const double busy_max = stage_max.back(), busy_mean = stage_sum.back() / ranks().size();
+    // The comm stage by call, the largest and the mean over ranks.
+    nlohmann::json by_call;
+    for (const auto& [name, v] : {std::pair{"ghost_motion", c.seconds.motion},
+                                  {"migration", c.seconds.migration},
+                                  {"balance", c.seconds.balance},
+                                  {"ghost_exchange", c.seconds.ghosts},
+                                  {"votes", c.seconds.votes},
+                                  {"insertion", c.seconds.insertion}}) {
+      std::vector<double> sum{v};
+      ranks().sum(sum);
+      by_call[name] = {{"max", ranks().max(v)}, {"mean", sum[0] / ranks().size()}};
+    }
     s.set("mpi", {{"ranks", ranks().size()},
                   {"cuts", c.cuts},
                   // The estimate the cuts follow (calibrated by the measured time) at the
@@ -115,6 +127,7 @@ void fill_case_summary(RunSummary& s, AssembledCase& a, const std::string& statu
                   {"imbalance", c.last_imbalance},
                   {"imbalance_last_window", c.measured_imbalance},
                   {"wall_time_by_stage_s", by_stage},
+                  {"comm_s_by_call", by_call},
                   {"busy_s", {{"max", busy_max}, {"mean", busy_mean}}},
                   {"measured_imbalance", busy_mean > 0 ? busy_max / busy_mean : 1.0},
                   {"migrated", m[0]},

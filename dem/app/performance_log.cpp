@@ -66,14 +66,15 @@ PerformanceLog::PerformanceLog(const std::filesystem::path& case_root, double st
 }
 
 void PerformanceLog::after_step(const dem::Simulation& sim, double particle_steps,
-                                double wall_s) {
+                                std::size_t particles, double wall_s) {
   if (wall_s < next_wall_s_) return;
-  row(sim, particle_steps, wall_s);
+  row(sim, particle_steps, particles, wall_s);
   next_wall_s_ = wall_s + interval_s_;
 }
 
-void PerformanceLog::finish(const dem::Simulation& sim, double particle_steps, double wall_s) {
-  row(sim, particle_steps, wall_s);
+void PerformanceLog::finish(const dem::Simulation& sim, double particle_steps,
+                            std::size_t particles, double wall_s) {
+  row(sim, particle_steps, particles, wall_s);
 }
 
 double PerformanceLog::cpu_s() const { return cpu_offset_s_ + process_cpu_seconds(); }
@@ -83,8 +84,9 @@ void PerformanceLog::restore_stage_times(dem::StageTimes& times) const {
     times.set_seconds(static_cast<dem::Stage>(s), restored_stage_s_[s]);
 }
 
-void PerformanceLog::row(const dem::Simulation& sim, double particle_steps, double wall_s) {
-  out_ << dem::csv_number(sim.time()) << ',' << sim.step_count() << ',' << sim.particles().size()
+void PerformanceLog::row(const dem::Simulation& sim, double particle_steps,
+                         std::size_t particles, double wall_s) {
+  out_ << dem::csv_number(sim.time()) << ',' << sim.step_count() << ',' << particles
        << ',' << dem::csv_number(particle_steps) << ',' << dem::csv_number(wall_s) << ','
        << dem::csv_number(cpu_s()) << ',' << sim.neighbors().builds();
   for (int s = 0; s < static_cast<int>(dem::Stage::count); ++s)

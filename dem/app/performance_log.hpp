@@ -21,17 +21,21 @@ class PerformanceLog {
   /// count on from `cpu_s` (the stopped run's), wall seconds come in already continued.
   PerformanceLog(const std::filesystem::path& case_root, double start_time_s, double interval_s,
                  std::uint64_t step, double cpu_s);
-  /// After every step: particle_steps is Σ particles over the run's steps so far.
-  void after_step(const dem::Simulation& sim, double particle_steps, double wall_s);
+  /// After every step: particle_steps is Σ particles over the run's steps so far, and
+  /// `particles` those in the system now (with MPI ranks both over all ranks).
+  void after_step(const dem::Simulation& sim, double particle_steps, std::size_t particles,
+                  double wall_s);
   /// The last row, whatever the interval.
-  void finish(const dem::Simulation& sim, double particle_steps, double wall_s);
+  void finish(const dem::Simulation& sim, double particle_steps, std::size_t particles,
+              double wall_s);
   /// CPU seconds of the run so far (continued over restarts).
   double cpu_s() const;
   /// Restart: the stopped run's wall seconds by stage at its last kept row (zeros if none).
   void restore_stage_times(dem::StageTimes& times) const;
 
  private:
-  void row(const dem::Simulation& sim, double particle_steps, double wall_s);
+  void row(const dem::Simulation& sim, double particle_steps, std::size_t particles,
+           double wall_s);
   std::ofstream out_;
   double interval_s_;
   double cpu_offset_s_ = 0.0;

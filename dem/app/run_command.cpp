@@ -58,11 +58,14 @@ class Progress {
     eta_.resume(r.eta);
   }
   EtaHistory eta_history() const { return eta_.history(); }
-  /// `steps` steps with `particles` particles in the system after each.
+  /// `steps` steps with `particles` particles in the system after each (with MPI ranks,
+  /// over all ranks).
   void after_steps(std::size_t particles, std::uint64_t steps) {
     particle_steps_ += static_cast<double>(particles) * static_cast<double>(steps);
     steps_ += static_cast<double>(steps);
+    particles_ = particles;
   }
+  std::size_t particles() const { return particles_; }
   void maybe_print(const AssembledCase& a) {
     const auto now = Clock::now();
     if (std::chrono::duration<double>(now - last_).count() < kProgressInterval_s) return;
@@ -77,7 +80,7 @@ class Progress {
                             format_duration(range->second))
               : std::string();
     spdlog::info("t = {:.4f} / {:.4f} s | {} particles | {:.3g} particle-steps/s | ETA {}{}",
-                 sim.time(), end_, sim.particles().size(), particle_steps_per_s(),
+                 sim.time(), end_, particles_, particle_steps_per_s(),
                  format_duration(eta_.eta_s()), filling);
   }
   double wall_s() const { return wall_offset_s_ + seconds_since(start_); }
@@ -93,6 +96,7 @@ class Progress {
   EtaEstimator eta_;
   Clock::time_point start_, last_;
   double particle_steps_ = 0.0, steps_ = 0.0;
+  std::size_t particles_ = 0;
   double wall_offset_s_ = 0.0;
 };
 
@@ -101,11 +105,10 @@ void fill_summary(RunSummary& s, AssembledCase& a, const Progress& progress,
                   const nlohmann::json& charging_pieces = nullptr) {
   fill_case_summary(s, a, status, charging_pieces);
   s.set("wall_time_s", progress.wall_s());
-  // Every rank's particle-steps (collective, as fill_case_summary is).
-  std::vector<double> done{progress.particle_steps()};
-  ranks().sum(done);
-  s.set("particle_steps", done[0]);
-  s.set("particle_steps_per_s", progress.wall_s() > 0 ? done[0] / progress.wall_s() : 0.0);
+  // (The progress counts every rank's particles already.)
+  s.set("particle_steps", progress.particle_steps());
+  s.set("particle_steps_per_s",
+        progress.wall_s() > 0 ? progress.particle_steps() / progress.wall_s() : 0.0);
   nlohmann::json stages = nlohmann::json::object();
   for (int k = 0; k < static_cast<int>(dem::Stage::count); ++k)
     stages[std::string(dem::kStageNames[k])] =
@@ -319,12 +322,13 @@ int run_loop(AssembledCase& a, RunFolder* folder, const fs::path& root,
     bool stop_at_restart_point = false;
     int steps_after_signal = 0;
     Clock::time_point signal_at;
+    bool stop_on_ranks = false;
     // Stop within half a step of the end time (t accumulates dt, so compare with a margin).
     while (true) {
       if (sim.initialised() && sim.time() + 0.5 * sim.time_step() >= end_time_s) break;
-      // On several ranks a stop is decided together, every step (without checkpoints there is
-      // no restart point to run on to).
-      if (ranks().many() && ranks().max(StopSignals::received()) > 0) break;
+      // On several ranks a stop is decided together, after every advance (without checkpoints
+      // there is no restart point to run on to).
+      if (ranks().many() && stop_on_ranks) break;
       if (!ranks().many() && StopSignals::received()) {
         // Checkpoints restart exactly only where the neighbor list was just rebuilt
         // (docs/restart.md): run on to the next such step, within bounds.
@@ -359,9 +363,18 @@ int run_loop(AssembledCase& a, RunFolder* folder, const fs::path& root,
       at_restart_point = at_exact_restart_point(sim, builds_before);
       check_capacity(sim, capacity, memory_bytes);
       a.peak_particles = std::max({a.peak_particles, advanced.particles, sim.particles().size()});
-      progress.after_steps(advanced.particles, advanced.steps - 1);
-      progress.after_steps(sim.particles().size(), 1);
-      if (performance) performance->after_step(sim, progress.particle_steps(), progress.wall_s());
+      // The particles over all ranks and whether any rank was told to stop: one reduction
+      // per advance (a batch of steps).
+      std::vector<double> counts{static_cast<double>(advanced.particles),
+                                 static_cast<double>(sim.particles().size()),
+                                 StopSignals::received() ? 1.0 : 0.0};
+      if (ranks().many()) ranks().sum(counts);
+      stop_on_ranks = counts[2] > 0;
+      progress.after_steps(static_cast<std::size_t>(counts[0]), advanced.steps - 1);
+      progress.after_steps(static_cast<std::size_t>(counts[1]), 1);
+      if (performance)
+        performance->after_step(sim, progress.particle_steps(), progress.particles(),
+                                progress.wall_s());
       if (folder) folder->commit();  // the new run has started: an earlier run's outputs can go
       written_now = false;
       if (sim.time() + 0.5 * sim.time_step() >= next_write_s) {
@@ -380,7 +393,8 @@ int run_loop(AssembledCase& a, RunFolder* folder, const fs::path& root,
     }
     const int signal =
         ranks().many() ? static_cast<int>(ranks().max(StopSignals::received())) : StopSignals::received();
-    if (performance) performance->finish(sim, progress.particle_steps(), progress.wall_s());
+    if (performance)
+      performance->finish(sim, progress.particle_steps(), progress.particles(), progress.wall_s());
     // Before the sinks are flushed below: the checkpoint holds the run as it goes on.
     if (stop_at_restart_point || (checkpointing && !signal && at_restart_point)) {
       spdlog::info("checkpoint written: {}", checkpoint(false));

@@ -73,29 +73,33 @@ void DomainDecomposition::cut_if_unbalanced(const ParticleStore& p, const Neighb
                                             const WallSet& walls,
                                             const std::vector<char>& remove,
                                             const WorkSoFar& done) {
+  const Timed timed(counters_.seconds.balance);
+  // Weighed once a window of steps (kWindowSteps), at its first rebuild: the estimate's pass
+  // over the rows and the reductions cost a tenth of a rebuild's time on the trough when
+  // they ran at every one.
+  if (cut_ && done.steps - steps_at_window_ < kWindowSteps) return;
   std::vector<double> work = particle_work(p, list, walls, remove);
-  // The interval this rebuild ends: the rows of the last build, worked for its steps.
   double estimated = 0.0;
   for (const double w : work) estimated += w;
-  estimated_in_window_ += estimated * static_cast<double>(done.steps - steps_at_rebuild_);
-  steps_at_rebuild_ = done.steps;
-  // The window's seconds and seconds per estimated unit, this rank's against all ranks'. The
-  // estimate misses what differs between a rank's particles and its coefficients (on the
-  // trough the dense layer's wall contacts cost more than it says, and one vCPU may run
-  // slower); the measured ratio corrects it rank by rank, as LAMMPS' balancing by time does.
-  // The cuts then depend on the timing: runs on ranks agree to round-off, not bit for bit.
+  // The window's seconds, and the seconds per estimated unit and step, this rank's against
+  // all ranks' (the estimate now standing for the window's rows). The estimate misses what
+  // differs between a rank's particles and its coefficients (on the trough the dense layer's
+  // wall contacts cost more than it says, and one vCPU may run slower); the measured ratio
+  // corrects it rank by rank, as LAMMPS' balancing by time does. The cuts then depend on
+  // the timing: runs on ranks agree to round-off, not bit for bit.
+  const double steps = static_cast<double>(done.steps - steps_at_window_);
   const double busy = done.busy_s - busy_at_window_s_;
-  const double per_unit = estimated_in_window_ > 0 ? busy / estimated_in_window_ : 0.0;
+  const double per_unit = estimated > 0 && steps > 0 ? busy / (estimated * steps) : 0.0;
   std::vector<double> total{busy, per_unit, per_unit > 0 ? 1.0 : 0.0}, most{busy};
   comm_->sum(total);
   comm_->max(most);
-  const bool measured = most[0] >= kMeasuredWindowS && total[1] > 0;
+  const bool measured = cut_ && total[0] > 0 && total[1] > 0;
   if (measured) {
     counters_.measured_imbalance = most[0] * comm_->size() / total[0];
     calibration_ = per_unit > 0 ? per_unit * total[2] / total[1] : 1.0;
-    busy_at_window_s_ = done.busy_s;
-    estimated_in_window_ = 0.0;
   }
+  steps_at_window_ = done.steps;
+  busy_at_window_s_ = done.busy_s;
   for (double& w : work) w *= calibration_;
   if (cut_) {
     counters_.last_imbalance = imbalance(cells_, p.x.data(), work.data(), p.size(), *comm_);
@@ -111,6 +115,7 @@ void DomainDecomposition::cut_if_unbalanced(const ParticleStore& p, const Neighb
 void DomainDecomposition::migrate(ParticleStore& p, const NeighborList& list,
                                   const WallSet& walls, std::vector<char>& remove,
                                   const WorkSoFar& done) {
+  const Timed timed(counters_.seconds.migration);
   const int self = comm_->rank(), ranks = comm_->size();
   const std::size_t n = p.size();
   remove.resize(n, 0);
@@ -203,6 +208,7 @@ void DomainDecomposition::migrate(ParticleStore& p, const NeighborList& list,
 
 void DomainDecomposition::exchange_ghosts(const ParticleStore& p, NeighborList& list,
                                           WallSet& walls) {
+  const Timed timed(counters_.seconds.ghosts);
   const int self = comm_->rank(), ranks = comm_->size();
   const std::size_t n = p.size();
   if (!ghost_pairs_) ghost_pairs_ = std::make_unique<GhostPairs>(list.skin());
@@ -268,6 +274,7 @@ void DomainDecomposition::exchange_ghosts(const ParticleStore& p, NeighborList& 
 }
 
 void DomainDecomposition::move_ghosts(const ParticleStore& p) {
+  const Timed timed(counters_.seconds.motion);
   const int self = comm_->rank(), ranks = comm_->size();
   if (ranks == 1 || ghost_send_.empty()) return;  // no rebuild yet: no ghosts
   // Both sides know the sizes from the rebuild: a list of none sends nothing, and a rank
@@ -292,6 +299,7 @@ void DomainDecomposition::move_ghosts(const ParticleStore& p) {
 
 void DomainDecomposition::insert(ParticleStore& p, const Near& near,
                                  const std::function<void(ParticleStore&)>& place) {
+  const Timed timed(counters_.seconds.insertion);
   const int self = comm_->rank(), ranks = comm_->size();
   std::vector<Index> shared;
   for (std::size_t i = 0; i < p.size(); ++i)

@@ -11,6 +11,7 @@
 // particle that leaves travel with it, and each new entry that the lists' own carry left at
 // zero and that involves a particle that arrived or left looks its pair up there. A
 // particle's wall histories travel with it.
+#include <chrono>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -32,7 +33,10 @@ class DomainDecomposition final : public Domain {
   DomainDecomposition(std::shared_ptr<const Communicator> comm, const std::string& normal,
                       const std::string& tangential, const std::string& rolling);
 
-  void max(std::vector<double>& values) override { comm_->max(values); }
+  void max(std::vector<double>& values) override {
+    const Timed timed(counters_.seconds.votes);
+    comm_->max(values);
+  }
   void migrate(ParticleStore& p, const NeighborList& list, const WallSet& walls,
                std::vector<char>& remove, const WorkSoFar& done) override;
   void exchange_ghosts(const ParticleStore& p, NeighborList& list, WallSet& walls) override;
@@ -44,9 +48,10 @@ class DomainDecomposition final : public Domain {
   /// Re-cut when max/mean work exceeds this at a rebuild (the target is 1.2), by the
   /// estimate or as measured since the last cut.
   static constexpr double kRecutImbalance = 1.1;
-  /// The measured balance counts once the ranks have worked this long since the last cut
-  /// (seconds of the slowest rank): shorter windows are mostly the host's noise.
-  static constexpr double kMeasuredWindowS = 0.5;
+  /// The balance is weighed (estimated, measured, re-cut where due) at the first rebuild
+  /// after this many steps since it was last (a third of a second of a trough run here:
+  /// long against the host's noise, short against the flow's changes).
+  static constexpr std::uint64_t kWindowSteps = 2000;
 
   const Communicator& communicator() const { return *comm_; }
   const Bisection& cells() const { return cells_; }
@@ -57,12 +62,32 @@ class DomainDecomposition final : public Domain {
   struct Counters {
     std::uint64_t rebuilds = 0, cuts = 0, migrated = 0;
     std::uint64_t migration_bytes = 0, ghost_bytes = 0, motion_bytes = 0;
-    double last_imbalance = 1.0;      // the estimate's, at the last rebuild
+    double last_imbalance = 1.0;      // the estimate's, at the last window's end
     double measured_imbalance = 1.0;  // the ranks' seconds over the last window
+    /// Wall seconds in each collective call, the wait for the other ranks included (the
+    /// migration's include the balance: the estimate, the measured window and any re-cut).
+    struct Seconds {
+      double motion = 0.0, migration = 0.0, balance = 0.0, ghosts = 0.0, votes = 0.0,
+             insertion = 0.0;
+    } seconds;
   };
   const Counters& counters() const { return counters_; }
 
  private:
+  /// Adds the seconds of its own lifetime to a counter.
+  class Timed {
+   public:
+    explicit Timed(double& to) : to_(to), from_(std::chrono::steady_clock::now()) {}
+    ~Timed() {
+      to_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - from_).count();
+    }
+    Timed(const Timed&) = delete;
+    Timed& operator=(const Timed&) = delete;
+
+   private:
+    double& to_;
+    std::chrono::steady_clock::time_point from_;
+  };
   /// A pair's tangential history as seen by its first particle.
   struct PairKey {
     ParticleId a, b;
@@ -82,12 +107,11 @@ class DomainDecomposition final : public Domain {
                          const std::vector<char>& remove, const WorkSoFar& done);
 
   std::shared_ptr<const Communicator> comm_;
-  // The measured window (kMeasuredWindowS): this rank's seconds of work since it began and
-  // the estimated work done in them (each rebuild's estimate of the rows of the interval it
-  // ends, times that interval's steps). Their ratio against the mean over ranks calibrates
-  // the estimate to what this rank's particles cost (`calibration_`, 1 until measured).
-  double busy_at_window_s_ = 0.0, estimated_in_window_ = 0.0, calibration_ = 1.0;
-  std::uint64_t steps_at_rebuild_ = 0;
+  // The window (kWindowSteps) began at this rank's seconds of work and step count; the
+  // measured seconds per estimated unit against the mean over ranks calibrates the estimate
+  // to what this rank's particles cost (`calibration_`, 1 until measured).
+  double busy_at_window_s_ = 0.0, calibration_ = 1.0;
+  std::uint64_t steps_at_window_ = 0;
   GhostContactFn contacts_;
   Bisection cells_;
   bool cut_ = false;

@@ -32,7 +32,7 @@ class Domain {
   /// `done`: this rank's own work so far (it only grows): the cuts weigh each rank's
   /// particles by what they took.
   struct WorkSoFar {
-    double busy_s = 0.0;       // seconds of every stage but the talk between ranks
+    double busy_s = 0.0;       // seconds of the step's own work (kicks, drift, contacts)
     std::uint64_t steps = 0;
   };
   virtual void migrate(ParticleStore& p, const NeighborList& list, const WallSet& walls,

@@ -156,9 +156,10 @@ void Simulation::rebuild_with(const std::vector<char>* sink_flags, StageTimes* c
   };
   if (!sink_flags) remove_.assign(particles_.size(), 0);
   mark(Stage::neighbor);
-  Domain::WorkSoFar done{0.0, steps_};
-  for (int k = 0; k < static_cast<int>(Stage::count); ++k)
-    if (static_cast<Stage>(k) != Stage::comm) done.busy_s += stage_times_.seconds(static_cast<Stage>(k));
+  // The work between two ghost motions (kicks, drift, contacts): the part of a step the
+  // ranks must share evenly, as every step has a point where they wait for one another.
+  const Domain::WorkSoFar done{
+      stage_times_.seconds(Stage::integrate) + stage_times_.seconds(Stage::forces), steps_};
   domain_->migrate(particles_, neighbors_, walls_, remove_, done);
   mark(Stage::comm);
   build_lists(&remove_);

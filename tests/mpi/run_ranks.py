@@ -55,7 +55,22 @@ def main():
             failures.append(f"energy_J.{key} {x!r} vs {y!r} (relative {abs(x - y) / abs(x):.2e})")
     if a["steps"] != b["steps"] or b["status"] != "completed":
         failures.append(f"steps {a['steps']} vs {b['steps']}, status {b['status']}")
+    # The work done is every rank's: the same particle-steps as one process, in summary.json
+    # and in the root's performance record (its last row).
+    if a["particle_steps"] != b["particle_steps"]:
+        failures.append(f"particle_steps {a['particle_steps']!r} vs {b['particle_steps']!r}")
+    for run_dir, s in ((one, a), (two, b)):
+        rows = open(os.path.join(run_dir, "postProcessing", "burden", "performance", "0",
+                                 "performance.csv")).read().split()
+        head, last = rows[0].split(","), rows[-1].split(",")
+        if float(last[head.index("particle_steps")]) != s["particle_steps"] or \
+                int(last[head.index("particles")]) != s["particles"]["in_system"]:
+            failures.append(f"{run_dir} performance.csv last row {rows[-1]}: "
+                            f"{s['particle_steps']} particle-steps, {s['particles']['in_system']} particles")
     mpi = b.get("mpi", {})
+    stages = mpi.get("wall_time_by_stage_s", {})
+    if not stages.get("comm", {}).get("mean", 0) > 0 or "ghost_motion" not in mpi.get("comm_s_by_call", {}):
+        failures.append(f"summary.json mpi block without the comm stage: {mpi}")
     if mpi.get("ranks") != 2 or not mpi.get("migrated", 0) > 0 or not mpi.get("ghosts", 0) > 0:
         failures.append(f"summary.json mpi block: {mpi}")
     # The root's snapshots hold every rank's particles, as one process's do.
