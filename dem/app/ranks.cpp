@@ -33,7 +33,6 @@ void decompose_for_ranks(AssembledCase& a) {
         "{}: {} is not yet run decomposed over MPI ranks ({}; docs/parallel.md lists what is): "
         "run this case without mpirun, or leave {} out", file, what, key, key));
   };
-  if (a.charging) refuse("a charging case (its feeder and instruments)", "[furnace]/[charging]");
   if (a.cf.run.checkpoint_every_steps > 0 || a.cf.run.checkpoint_interval_s > 0)
     refuse("checkpointing", "simulation.checkpoint_every_steps / simulation.checkpoint_interval_s");
   const dem::ContactSettings& c = a.sim->settings().contact;
@@ -43,24 +42,15 @@ void decompose_for_ranks(AssembledCase& a) {
 
 dem::ParticleStore gather_to_root(const dem::ParticleStore& p) {
   const Ranks& r = ranks();
-  std::vector<dem::Index> all(p.size());
-  std::iota(all.begin(), all.end(), dem::Index(0));
   std::vector<std::string> send(static_cast<std::size_t>(r.size()));
-  send[0] = dem::parallel::pack_particles(p, all);
+  send[0] = dem::parallel::pack_all_particles(p);
   const std::vector<std::string> got = r.comm().exchange(send);
-  dem::ParticleStore out;
-  if (p.coupled()) out.enable_coupling();
-  if (!r.root()) return out;
-  for (int k = 0; k < r.size(); ++k)
-    dem::parallel::unpack_particles(got[static_cast<std::size_t>(k)], out,
-                                    fmt::format("rank {} (output)", k));
-  // In id order: one process holds them in cell order, which the cut changes; the ids do not.
-  std::vector<dem::Index> order(out.size());
-  std::iota(order.begin(), order.end(), dem::Index(0));
-  std::sort(order.begin(), order.end(),
-            [&](dem::Index a, dem::Index b) { return out.id[a] < out.id[b]; });
-  out.permute(order);
-  return out;
+  if (!r.root()) {
+    dem::ParticleStore none;
+    if (p.coupled()) none.enable_coupling();
+    return none;
+  }
+  return dem::parallel::unpack_in_id_order(got, p.coupled(), "output");
 }
 
 }  // namespace burden::app

@@ -25,6 +25,8 @@ constexpr const char* kProgress = "run.progress";
 constexpr const char* kEta = "run.eta";  // optional: checkpoints before 2026-12-22 lack it
 constexpr const char* kPour = "state.pour";
 constexpr const char* kCharging = "state.charging";
+// optional: checkpoints before 2026-12-24 lack it (the count then goes on from 0)
+constexpr const char* kChargingSampled = "state.charging.particles_sampled";
 constexpr const char* kDomainSink = "state.domain_sink";
 
 // The keys a restart may change, as (table, key) of the case file.
@@ -147,7 +149,10 @@ void save_run_state(const AssembledCase& a, const RunProgressState& progress, Ch
   c.run_state[kCaseName] = a.case_name;
   c.run_state[kThreads] = std::to_string(omp_get_max_threads());
   if (a.pour) c.run_state[kPour] = state_of(*a.pour);
-  if (a.charging) c.run_state[kCharging] = state_of(*a.charging);
+  if (a.charging) {
+    c.run_state[kCharging] = state_of(*a.charging);
+    c.run_state[kChargingSampled] = std::to_string(a.charging->particles_sampled());
+  }
   if (a.domain_sink) c.run_state[kDomainSink] = state_of(*a.domain_sink);
   StateWriter w;
   RunProgressState numbers = progress;
@@ -198,6 +203,8 @@ RunProgressState load_run_state(AssembledCase& a, const Checkpoint& c,
   a.case_name = required(c, kCaseName, source);
   load_part(a.pour.get(), c, kPour, source);
   load_part(a.charging.get(), c, kCharging, source);
+  if (const auto it = c.run_state.find(kChargingSampled); a.charging && it != c.run_state.end())
+    a.charging->set_particles_sampled(std::stoull(it->second));
   load_part(a.domain_sink.get(), c, kDomainSink, source);
   RunProgressState p;
   StateReader r(required(c, kProgress, source), fmt::format("{} ({})", source, kProgress));

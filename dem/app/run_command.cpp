@@ -408,7 +408,9 @@ int run_loop(AssembledCase& a, RunFolder* folder, const fs::path& root,
     snapshot_count = snapshots.count();
     // The instruments' CSVs are written whether the run completed or was interrupted: what was
     // measured so far is kept.
-    const nlohmann::json pieces = ranks().root() ? finish_instruments(a, root) : nlohmann::json();
+    // Collective on ranks (the sinks' records and the particles gather to the root, which
+    // alone writes).
+    const nlohmann::json pieces = finish_instruments(a, root);
     if (signal) summary.set("stop_signal", StopSignals::name(signal));
     fill_summary(summary, a, progress, signal ? "interrupted" : "completed", snapshot_count,
                  pieces);

@@ -8,9 +8,12 @@
 #include <functional>
 #include <vector>
 
+#include "dem/core/state_stream.hpp"
 #include "dem/instruments/csv_output.hpp"
 #include "dem/instruments/instruments_summary.hpp"
 #include "dem/instruments/outlet_feed_balance.hpp"
+#include "dem/parallel/particle_packing.hpp"
+#include "dem/simulation/domain.hpp"
 
 namespace burden::dem {
 
@@ -126,9 +129,21 @@ void ChargingRun::add_walls() {
   walls.update(sim_.time());
 }
 
-void ChargingRun::sample(const Simulation& sim) {
-  const ParticleStore& p = sim.particles();
+void ChargingRun::sample(Simulation& sim) {
   const double t = sim.time();
+  // On MPI ranks the instruments live on rank 0, which samples every rank's particles: they
+  // follow particles by id from sample to sample, and a particle changes ranks.
+  Domain* domain = sim.domain();
+  if (domain) {
+    sampled_ = parallel::unpack_in_id_order(
+        domain->gather_to_root(parallel::pack_all_particles(sim.particles())),
+        sim.particles().coupled(), "instruments");
+    if (!domain->root()) {
+      ++samples_;
+      return;
+    }
+  }
+  const ParticleStore& p = domain ? sampled_ : sim.particles();
   const ChuteFrame frame = kinematics_.frame(t);
   // Each instrument keeps its own state and only reads the store: they sample side by side,
   // one per thread at a time (serial, they were 4 % of the full rig's wall time with the
@@ -140,25 +155,52 @@ void ChargingRun::sample(const Simulation& sim) {
   if (trajectory_) instruments.push_back([&] { trajectory_->sample(p, t); });
   run_side_by_side(instruments, p.size() >= kMinParticlesForThreadedSampling);
   ++samples_;
+  particles_sampled_ += p.size();
+}
+
+void ChargingRun::gather_for_outputs() const {
+  Domain* domain = sim_.domain();
+  if (!domain) return;
+  StateWriter w;
+  sink_.save_state(w);
+  const std::vector<std::string> sinks = domain->gather_to_root(w.release());
+  gathered_sink_ = std::make_unique<StockLineSink>(settings_.sink);
+  for (std::size_t k = 0; k < sinks.size(); ++k) {
+    StateReader r(sinks[k], fmt::format("rank {} (stock-line sink)", k));
+    gathered_sink_->merge_state(r);
+  }
+  gathered_sink_->sort_records();
+  gathered_particles_ = parallel::unpack_in_id_order(
+      domain->gather_to_root(parallel::pack_all_particles(sim_.particles())),
+      sim_.particles().coupled(), "outputs");
+}
+
+const DeletionSink& ChargingRun::output_sink() const {
+  return gathered_sink_ ? *gathered_sink_ : sink_;
+}
+
+const ParticleStore& ChargingRun::output_particles() const {
+  return sim_.domain() ? gathered_particles_ : sim_.particles();
 }
 
 FeedBalance ChargingRun::feed_balance() const {
+  const DeletionSink& sink = output_sink();
   std::vector<RemovedParticle> removed;
-  removed.reserve(sink_.records().size());
-  for (const LandingRecord& r : sink_.records()) removed.push_back({r.id, r.mass_kg});
+  removed.reserve(sink.records().size());
+  for (const LandingRecord& r : sink.records()) removed.push_back({r.id, r.mass_kg});
   return dem::feed_balance(
-      removed, sim_.particles(), mass_flow_, kinematics_.frame(sim_.time()),
+      removed, output_particles(), mass_flow_, kinematics_.frame(sim_.time()),
       chute_envelope(settings_.furnace, settings_.feeder.sizes.max_diameter_m()));
 }
 
-MassLedger ChargingRun::ledger() const { return MassLedger::collect(feeder_, {&sink_}); }
+MassLedger ChargingRun::ledger() const { return MassLedger::collect(feeder_, {&output_sink()}); }
 
-double ChargingRun::imbalance_kg() const { return ledger().imbalance_kg(sim_.particles()); }
+double ChargingRun::imbalance_kg() const { return ledger().imbalance_kg(output_particles()); }
 
 LandingDistribution ChargingRun::landing() const {
   LandingDistribution d(settings_.landing);
   const double z_s = settings_.sink.z_stock_line_m;
-  for (const LandingRecord& r : sink_.records()) {
+  for (const LandingRecord& r : output_sink().records()) {
     if (r.reason != RemovalReason::landed) continue;
     // The sink removes a particle at the first neighbor-list rebuild after its centre passed
     // the stock line (every ~10-50 steps): move it back along its velocity to the crossing
@@ -173,8 +215,10 @@ LandingDistribution ChargingRun::landing() const {
 
 nlohmann::json ChargingRun::summary() const {
   using nlohmann::json;
+  gather_for_outputs();
   const MassLedger l = ledger();
-  const ParticleStore& p = sim_.particles();
+  const ParticleStore& p = output_particles();
+  const DeletionSink& sink = output_sink();
   json j = json::object();
   j["mass_kg"] = {{"inserted", l.inserted_kg},
                   {"in_system", MassLedger::in_system_kg(p)},
@@ -182,8 +226,8 @@ nlohmann::json ChargingRun::summary() const {
                   {"out_of_domain", l.out_of_domain_kg},
                   {"imbalance", l.imbalance_kg(p)}};
   j["particles"] = {{"inserted", feeder_.inserted_count()},
-                    {"deleted", sink_.deleted_count()},
-                    {"out_of_domain", sink_.out_of_domain_count()},
+                    {"deleted", sink.deleted_count()},
+                    {"out_of_domain", sink.out_of_domain_count()},
                     {"in_system", p.size()}};
   j["outlet"] = outlet_summary(&piv_, &flow_width_, &mass_flow_);
   j["outlet"].update(feed_balance().summary());
@@ -210,12 +254,18 @@ nlohmann::json ChargingRun::summary() const {
                    {"end_time_s", end_time_s_},
                    {"camera_azimuth_deg", settings_.piv.gate.centre_rad * kRadToDeg},
                    {"instrument_samples", samples_},
+                   // Σ over the samples of the particles the instruments read: all of them
+                   // (on MPI ranks rank 0 reads every rank's).
+                   {"instrument_particle_samples", particles_sampled_},
                    {"sample_interval_s", settings_.sample_interval_s}};
   return j;
 }
 
 nlohmann::json ChargingRun::finish(const std::filesystem::path& case_dir) {
   sim_.flush_sinks();  // particles past the stock line since the last rebuild
+  // On MPI ranks rank 0 holds the instruments and writes; every rank gathers (collective).
+  gather_for_outputs();
+  if (sim_.domain() && !sim_.domain()->root()) return summary();
   piv_.write_csv(case_dir);
   flow_width_.write_csv(case_dir);
   mass_flow_.write_csv(case_dir);
@@ -223,7 +273,7 @@ nlohmann::json ChargingRun::finish(const std::filesystem::path& case_dir) {
   if (trajectory_) trajectory_->write_csv(case_dir);
   landing().write_csv(case_dir);
 
-  const auto& records = sink_.records();
+  const auto& records = output_sink().records();
   const double t0 = records.empty() ? sim_.time() : records.front().time_s;
   auto out = open_csv(instrument_output_dir(case_dir, kStockLineFolder, t0), "records.csv",
                       "time_s,id,reason,x_m,y_m,z_m,radius_m,mass_kg,vx_m_per_s,vy_m_per_s,"

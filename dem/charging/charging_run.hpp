@@ -75,6 +75,10 @@ class ChargingRun {
   /// Landings so far (built from the sink's records on each call).
   LandingDistribution landing() const;
   std::size_t samples() const { return samples_; }
+  /// Σ over the samples of the particles the instruments read (checkpoints carry it beside
+  /// the state of save_state).
+  std::uint64_t particles_sampled() const { return particles_sampled_; }
+  void set_particles_sampled(std::uint64_t n) { particles_sampled_ = n; }
 
   /// Index of the first wall this run added and their display meshes in body coordinates, in
   /// the order added: chute (moving, wall_motion of the kinematics), feeder pipe, throat (the
@@ -90,7 +94,14 @@ class ChargingRun {
  private:
   ChargingRun(const ChargingSettings& settings, const CaseFile& cf, Simulation& sim);
   void add_walls();
-  void sample(const Simulation& sim);
+  void sample(Simulation& sim);
+  /// With a domain (MPI ranks): gathers every rank's sink state and particles to rank 0 for
+  /// the outputs (collective); without one, nothing. summary() and finish() call it first.
+  void gather_for_outputs() const;
+  /// The sink and particles the outputs read: the gathered ones with a domain (on rank 0),
+  /// this process's own without.
+  const DeletionSink& output_sink() const;
+  const ParticleStore& output_particles() const;
 
   ChargingSettings settings_;
   ChuteKinematics kinematics_;
@@ -106,8 +117,14 @@ class ChargingRun {
   double estimated_particles_ = 0.0;
   double next_sample_s_ = 0.0;
   std::size_t samples_ = 0;
+  std::uint64_t particles_sampled_ = 0;
   int first_wall_ = -1;
   std::vector<TriangleMesh> display_;
+  // With MPI ranks: what gather_for_outputs collected (rank 0 holds it all), and the store
+  // the instruments sampled last.
+  mutable std::unique_ptr<StockLineSink> gathered_sink_;
+  mutable ParticleStore gathered_particles_;
+  ParticleStore sampled_;
 };
 
 }  // namespace burden::dem

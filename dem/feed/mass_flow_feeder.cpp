@@ -116,7 +116,15 @@ void MassFlowFeeder::attach(Simulation& sim) {
   sim.add_pre_step(
       [this, every](Simulation& s) {
         if (s.step_count() % every != 0) return;
-        insert(s.particles(), s.time(), s.settings().gravity_m_per_s2.norm());
+        // Through the simulation: on MPI ranks the particles near the region are gathered
+        // from every rank first, so the placement is the one of one process (docs/parallel.md).
+        const double max_new_radius = 0.5 * s_.sizes.max_diameter_m();
+        const double t = s.time(), g = s.settings().gravity_m_per_s2.norm();
+        s.insert_particles(
+            [this, max_new_radius](const ParticleStore& p, std::size_t i) {
+              return may_touch_region(s_.region, p.x[i], p.radius[i], max_new_radius);
+            },
+            [this, t, g](ParticleStore& p) { insert(p, t, g); });
       },
       [every](const Simulation& s) { return every - s.step_count() % every; });
 }

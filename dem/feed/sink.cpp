@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+
 #include "dem/feed/mass_flow_feeder.hpp"
 #include "dem/simulation/simulation.hpp"
 
@@ -61,6 +63,25 @@ void DeletionSink::load_state(StateReader& r) {
   out_of_domain_.load(r);
   deleted_count_ = r.pod<std::uint64_t>();
   out_of_domain_count_ = r.pod<std::uint64_t>();
+}
+
+void DeletionSink::merge_state(StateReader& r) {
+  std::vector<LandingRecord> records;
+  r.array(records);
+  records_.insert(records_.end(), records.begin(), records.end());
+  CompensatedSum deleted, out_of_domain;
+  deleted.load(r);
+  out_of_domain.load(r);
+  deleted_.add(deleted.value());
+  out_of_domain_.add(out_of_domain.value());
+  deleted_count_ += r.pod<std::uint64_t>();
+  out_of_domain_count_ += r.pod<std::uint64_t>();
+}
+
+void DeletionSink::sort_records() {
+  std::stable_sort(records_.begin(), records_.end(), [](const LandingRecord& a, const LandingRecord& b) {
+    return a.time_s != b.time_s ? a.time_s < b.time_s : a.id < b.id;
+  });
 }
 
 void DeletionSink::attach(Simulation& sim) {

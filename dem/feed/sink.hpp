@@ -59,6 +59,13 @@ class DeletionSink {
   /// Records, booked masses and counts (checkpoints).
   void save_state(StateWriter& w) const;
   void load_state(StateReader& r);
+  /// Adds another sink's state (as save_state wrote it) to this one: its records after these,
+  /// its masses and counts to these. With MPI ranks each rank's sink takes what its own
+  /// particles did; rank 0 merges them for the outputs.
+  void merge_state(StateReader& r);
+  /// The records ordered by time, then id (the order of one process within a rebuild is the
+  /// store's, which the ranks' cut changes).
+  void sort_records();
 
  private:
   std::string name_;

@@ -328,4 +328,12 @@ void DomainDecomposition::add_ghost_forces(ParticleStore& p, const PairTable& pa
   if (ghost_pairs_ && !ghosts_.empty()) contacts_(p, ghosts_, *ghost_pairs_, pairs, dt);
 }
 
+std::vector<std::string> DomainDecomposition::gather_to_root(const std::string& mine) {
+  std::vector<std::string> send(static_cast<std::size_t>(comm_->size()));
+  send[0] = mine;
+  std::vector<std::string> got = comm_->exchange(send);
+  if (!root()) got.clear();
+  return got;
+}
+
 }  // namespace burden::dem::parallel

@@ -44,6 +44,8 @@ class DomainDecomposition final : public Domain {
   void insert(ParticleStore& p, const Near& near,
               const std::function<void(ParticleStore&)>& place) override;
   void add_ghost_forces(ParticleStore& p, const PairTable& pairs, double dt) override;
+  std::vector<std::string> gather_to_root(const std::string& mine) override;
+  bool root() const override { return comm_->rank() == 0; }
 
   /// Re-cut when max/mean work exceeds this at a rebuild (the target is 1.2), by the
   /// estimate or as measured since the last cut.

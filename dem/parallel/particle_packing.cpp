@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cstdint>
 #include <iterator>
+#include <numeric>
 
 #include "dem/core/state_stream.hpp"
 
@@ -88,6 +89,25 @@ std::size_t unpack_ghost_motion(const std::string& bytes, ParticleStore& p, std:
     p.omega[first + k] = motion[3 * k + 2];
   }
   return n;
+}
+
+std::string pack_all_particles(const ParticleStore& p) {
+  std::vector<Index> all(p.size());
+  std::iota(all.begin(), all.end(), Index(0));
+  return pack_particles(p, all);
+}
+
+ParticleStore unpack_in_id_order(const std::vector<std::string>& packs, bool coupled,
+                                 const std::string& what) {
+  ParticleStore out;
+  if (coupled) out.enable_coupling();
+  for (std::size_t k = 0; k < packs.size(); ++k)
+    unpack_particles(packs[k], out, fmt::format("rank {} ({})", k, what));
+  std::vector<Index> order(out.size());
+  std::iota(order.begin(), order.end(), Index(0));
+  std::sort(order.begin(), order.end(), [&](Index a, Index b) { return out.id[a] < out.id[b]; });
+  out.permute(order);
+  return out;
 }
 
 }  // namespace burden::dem::parallel

@@ -19,6 +19,15 @@ std::string pack_particles(const ParticleStore& p, const std::vector<Index>& whi
 std::size_t unpack_particles(const std::string& bytes, ParticleStore& p,
                              const std::string& source);
 
+/// Every particle of `p`, packed (pack_particles over all of them).
+std::string pack_all_particles(const ParticleStore& p);
+
+/// The particles of every rank's pack (as gathered on one rank) in one store, in id order:
+/// one process holds them in cell order, which the cut changes; the ids do not. `coupled`:
+/// the store has the coupling arrays. `what` names the packs in errors ("rank K (what)").
+ParticleStore unpack_in_id_order(const std::vector<std::string>& packs, bool coupled,
+                                 const std::string& what);
+
 /// The moving state of ghosts between rebuilds: position, velocity and angular velocity of the
 /// particles `which` (a ghost list of the last rebuild), in that order.
 std::string pack_ghost_motion(const ParticleStore& p, const std::vector<Index>& which);

@@ -8,6 +8,7 @@
 // Every method is collective: each rank calls it at the same point of the same step.
 #include <cstdint>
 #include <functional>
+#include <string>
 #include <vector>
 
 #include "dem/neighbor/neighbor_list.hpp"
@@ -60,6 +61,12 @@ class Domain {
   /// Adds to p.force, .torque and .rolling_torque what the ghosts in contact exert on the owned
   /// particles (newton off: each rank keeps the force on its own particle of a pair).
   virtual void add_ghost_forces(ParticleStore& p, const PairTable& pairs, double dt) = 0;
+  /// Rank 0 receives every rank's `mine`, in rank order (its own first); the other ranks get
+  /// nothing. What one rank alone writes is gathered so: the particles the charging
+  /// instruments read, the sinks' records.
+  virtual std::vector<std::string> gather_to_root(const std::string& mine) = 0;
+  /// Whether this rank is rank 0, the one that writes the run's outputs.
+  virtual bool root() const = 0;
 };
 
 }  // namespace burden::dem

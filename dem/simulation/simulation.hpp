@@ -105,6 +105,7 @@ class Simulation {
   /// kick. One step per advance(), outside the fused region. nullptr: one process, as before.
   void set_domain(std::shared_ptr<Domain> domain) { domain_ = std::move(domain); }
   const Domain* domain() const { return domain_.get(); }
+  Domain* domain() { return domain_.get(); }
   /// Inserts particles: `place` appends them to the store it is given. Alone, that store is
   /// particles(); with a domain, a store of every rank's particles for which `near` holds, and
   /// each new particle is then kept by one rank (Domain::insert): what `place` does must

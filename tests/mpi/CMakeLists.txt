@@ -24,8 +24,8 @@ burden_mpi_test(test_mpi_exchange mpi_exchange 120 1 2 3)
 # The step on ranks against one process (tests/mpi/test_mpi_step.cpp): 1 to 4 ranks.
 burden_mpi_test(test_mpi_step mpi_step 300 1 2 3 4)
 
-# `mpirun -np 2 burden run` on the trough case against one process, and a charging case
-# refused under mpirun (tests/mpi/run_ranks.py).
+# `mpirun -np 2 burden run` on the trough case against one process, and checkpoints refused
+# under mpirun (tests/mpi/run_ranks.py).
 find_package(Python3 COMPONENTS Interpreter REQUIRED)
 if(BURDEN_MPIEXEC)
   add_test(NAME mpi_burden_run_2_ranks
@@ -33,4 +33,10 @@ if(BURDEN_MPIEXEC)
                    $<TARGET_FILE:burden> ${BURDEN_MPIEXEC} ${PROJECT_SOURCE_DIR}
                    ${CMAKE_CURRENT_BINARY_DIR}/work_run_ranks)
   set_tests_properties(mpi_burden_run_2_ranks PROPERTIES TIMEOUT 600)
+  # The charging demo on 2 ranks against one process (tests/mpi/charging_ranks.py).
+  add_test(NAME mpi_charging_demo_2_ranks
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/charging_ranks.py
+                   $<TARGET_FILE:burden> ${BURDEN_MPIEXEC} ${PROJECT_SOURCE_DIR}
+                   ${CMAKE_CURRENT_BINARY_DIR}/work_charging_ranks)
+  set_tests_properties(mpi_charging_demo_2_ranks PROPERTIES TIMEOUT 900)
 endif()

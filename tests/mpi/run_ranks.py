@@ -85,11 +85,11 @@ def main():
         failures.append(f"run folders differ: {sorted(os.listdir(one))} vs {sorted(os.listdir(two))}")
 
     # What cannot run on ranks yet is refused before any work, with the key named.
-    demo = os.path.join(source, "cases", "demo")
     refused = os.path.join(work, "refused")
-    code, log = run(launch + [burden, "run", demo, "--out", refused], env)
-    if code != 2 or "[furnace]/[charging]" not in log or "case.toml" not in log:
-        failures.append(f"charging case under mpirun: exit {code}, log:\n{log[-800:]}")
+    code, log = run(launch + [burden] + args + ["--out", refused, "--set",
+                                                 "simulation.checkpoint_interval_s=0.01"], env)
+    if code != 2 or "simulation.checkpoint_interval_s" not in log or "case.toml" not in log:
+        failures.append(f"checkpoints under mpirun: exit {code}, log:\n{log[-800:]}")
     if os.path.exists(refused):
         failures.append("the refused run touched its --out folder")
 

@@ -1,0 +1,164 @@
+#!/usr/bin/env python3
+"""`mpirun -np N burden run cases/demo` (the charging demo: rotating tilted chute, mass-flow
+feeder, stock-line sink, every instrument) against one process.
+
+1. The demo to t = 0.2 s (4579 steps, snapshots every 0.05 s) on 2 ranks: every particle, by
+   id, within 1e-9 m of where one process puts it at every snapshot. Until the stream reaches
+   the chute both agree to the bit; the first impacts start the round-off that a granular flow
+   amplifies (0.2 s: ~6e-12 m, as between one and two threads; 0.25 s ~1e-9 m, 0.3 s ~1e-3
+   m), so later the two runs are two realizations of one flow, and their instruments agree
+   only within that scatter (the whole demo: surface velocity 3.130 against 3.134-3.146 m/s).
+2. So the instruments are compared on a sparse stream (1 kg/s instead of 60.2: the particles
+   meet the walls, seldom one another), over the whole demo on 3 ranks: the same particles
+   inserted and landed, the same rod impacts and PIV frames, the same bands and velocities to
+   1e-6 m and 1e-9 relative (found 2e-7 m, 2e-16), the same output files. Rank 0 samples
+   every rank's particles: instruments fed rank 0's own alone would miss those of the cells
+   of the other two.
+
+    charging_ranks.py BURDEN MPIRUN SOURCE_DIR WORK_DIR
+"""
+import json
+import os
+import re
+import shutil
+import struct
+import subprocess
+import sys
+
+
+def run(cmd, env):
+    p = subprocess.run(cmd, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    return p.returncode, p.stdout
+
+
+def read_positions(path):
+    """{id: (x, y, z)} from a burden particle snapshot (VTK XML PolyData, raw appended data
+    with UInt64 block headers, as dem/io/vtk_writer writes it)."""
+    raw = open(path, "rb").read()
+    split = raw.find(b"<AppendedData")
+    xml = raw[:split].decode("latin-1")
+    start = raw.index(b"_", raw.index(b">", split)) + 1
+    n = int(re.search(r'NumberOfPoints="(\d+)"', xml).group(1))
+
+    def block(name, fmt):
+        m = re.search(r'<DataArray type="\w+" Name="' + name + r'"[^>]*offset="(\d+)"', xml)
+        at = start + int(m.group(1))
+        size = struct.unpack_from("<Q", raw, at)[0]
+        count = size // struct.calcsize(fmt)
+        return struct.unpack_from("<" + fmt * count, raw, at + 8)
+
+    ids = block("id", "Q")
+    points = block("Points", "d")
+    assert len(ids) == n and len(points) == 3 * n, path
+    return {ids[k]: points[3 * k:3 * k + 3] for k in range(n)}
+
+
+def snapshots(run_dir):
+    vtk = os.path.join(run_dir, "VTK")
+    return sorted((int(re.findall(r"\d+", f)[0]), os.path.join(vtk, f))
+                  for f in os.listdir(vtk) if re.match(r"particles_\d+\.vtp$", f))
+
+
+def files(run_dir):
+    """The run folder's files, the time folders of the instruments' first records made
+    generic (a realization's first landing comes at its own time)."""
+    out = set()
+    for base, _, names in os.walk(run_dir):
+        for name in names:
+            rel = os.path.relpath(os.path.join(base, name), run_dir)
+            out.add(re.sub(r"/\d+(\.\d+)?/", "/TIME/", rel))
+    return out
+
+
+def main():
+    burden, mpirun, source, work = sys.argv[1:5]
+    demo = os.path.join(source, "cases", "demo")
+    shutil.rmtree(work, ignore_errors=True)
+    os.makedirs(work)
+    env = dict(os.environ, OMP_NUM_THREADS="1", OMP_WAIT_POLICY="PASSIVE")
+    one_thread = ["--set", "simulation.threads=1"]
+    failures = []
+
+    def pair(name, ranks, extra):
+        one, many = os.path.join(work, name + "_one"), os.path.join(work, f"{name}_{ranks}")
+        launch = [mpirun, "-np", str(ranks), "--allow-run-as-root", "--oversubscribe"]
+        for cmd, out in (([burden], one), (launch + [burden], many)):
+            code, log = run(cmd + ["run", demo, "--out", out] + one_thread + extra, env)
+            if code != 0:
+                sys.exit(f"{' '.join(cmd)} run {demo} failed:\n{log[-3000:]}")
+        return one, many
+
+    # 1. Trajectories.
+    one, two = pair("short", 2, ["--set", "simulation.end_time_s=0.2"])
+    worst, compared = 0.0, 0
+    for (step, a), (step_b, b) in zip(snapshots(one), snapshots(two)):
+        xa, xb = read_positions(a), read_positions(b)
+        if step != step_b or xa.keys() != xb.keys():
+            failures.append(f"snapshot {step}/{step_b}: {len(xa)} vs {len(xb)} particles, ids differ")
+            continue
+        for i, p in xa.items():
+            worst = max(worst, max(abs(u - v) for u, v in zip(p, xb[i])))
+        compared = max(compared, len(xa))
+    if compared < 1000:
+        failures.append(f"only {compared} particles at the last snapshot: the test needs the fed stream")
+    if not worst <= 1e-9:
+        failures.append(f"positions differ by {worst:.3e} m (bound 1e-9 m)")
+    print(f"to 0.2 s on 2 ranks: largest coordinate difference {worst:.3e} m over {compared} particles")
+
+    # 2. The instruments, on a sparse stream over the whole demo.
+    one, three = pair("sparse", 3, ["--set", "feed.mass_flow_kg_per_s=1.0"])
+    a = json.load(open(os.path.join(one, "summary.json")))
+    b = json.load(open(os.path.join(three, "summary.json")))
+    for s, who in ((a, "one process"), (b, "3 ranks")):
+        m = s["mass_kg"]
+        if abs(m["inserted"] - m["in_system"] - m["deleted"] - m["out_of_domain"]) > 1e-9 * m["inserted"]:
+            failures.append(f"{who}: mass ledger does not balance: {m}")
+        if s["status"] != "completed":
+            failures.append(f"{who}: status {s['status']}")
+
+    def same(what, x, y, tolerance=0.0, relative=False):
+        bound = tolerance * abs(x) if relative else tolerance
+        if not abs(x - y) <= bound:
+            failures.append(f"{what}: {x!r} (one process) vs {y!r} (3 ranks), bound {bound:.3g}")
+
+    for key in ("inserted", "deleted", "in_system", "out_of_domain"):
+        same(f"particles.{key}", a["particles"][key], b["particles"][key])
+    same("charging.instrument_samples", a["charging"]["instrument_samples"],
+         b["charging"]["instrument_samples"])
+    # The particles the instruments read over all samples: every rank's. Not to the particle:
+    # on ranks an insertion rebuilds the lists, and the stock-line sink, which acts at
+    # rebuilds, then takes a landed particle a few steps earlier (113 640 against 113 645).
+    same("charging.instrument_particle_samples", a["charging"]["instrument_particle_samples"],
+         b["charging"]["instrument_particle_samples"], 1e-3, relative=True)
+    if not a["particles"]["deleted"] > 20 or not all(r["impacts"] > 0 for r in a["rods"]):
+        failures.append(f"the sparse stream must land and hit every rod: {a['particles']}, {a['rods']}")
+    for ra, rb in zip(a["rods"], b["rods"]):
+        same(f"rod {ra['name']} impacts", ra["impacts"], rb["impacts"])
+        for k, (x, y) in enumerate(zip(ra["band_m"], rb["band_m"])):
+            same(f"rod {ra['name']} band_m[{k}]", x, y, 1e-6)
+    out_a, out_b = a["outlet"], b["outlet"]
+    same("outlet PIV frames", out_a["piv_frames"], out_b["piv_frames"])
+    for key in ("surface_velocity_m_per_s", "fraction_of_feed"):
+        same(f"outlet.{key}", out_a[key], out_b[key], 1e-9, relative=True)
+    for ca, cb in zip(a["landing"]["classes"], b["landing"]["classes"]):
+        same(f"landing {ca['diameter_m']} m mass", ca["mass_kg"], cb["mass_kg"], 1e-12, relative=True)
+        for k, (x, y) in enumerate(zip(ca["radius_band_m"], cb["radius_band_m"])):
+            same(f"landing {ca['diameter_m']} m radius_band_m[{k}]", x, y, 1e-6)
+    if files(one) != files(three):
+        failures.append(f"run folders differ: {sorted(files(one) ^ files(three))}")
+    mpi = b.get("mpi", {})
+    if mpi.get("ranks") != 3 or not mpi.get("migrated", 0) > 0:
+        failures.append(f"summary.json mpi block: {mpi}")
+
+    for f in failures:
+        print("FAILED:", f)
+    print(f"charging demo, sparse stream, 3 ranks vs one process: {'PASS' if not failures else 'FAIL'} "
+          f"(surface velocity {out_a['surface_velocity_m_per_s']!r} vs {out_b['surface_velocity_m_per_s']!r} m/s, "
+          f"landed {a['particles']['deleted']} vs {b['particles']['deleted']}, rod impacts "
+          f"{[r['impacts'] for r in a['rods']]} vs {[r['impacts'] for r in b['rods']]}, "
+          f"cuts {mpi.get('cuts')}, imbalance {mpi.get('imbalance')})")
+    sys.exit(1 if failures else 0)
+
+
+if __name__ == "__main__":
+    main()
