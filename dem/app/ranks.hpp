@@ -5,8 +5,11 @@
 // write nothing; totals for summary.json are reduced over the ranks; snapshots gather the
 // particles to the root, which writes them as one process would.
 #include <memory>
+#include <string>
 #include <vector>
 
+#include "dem/feed/sink.hpp"
+#include "dem/io/checkpoint.hpp"
 #include "dem/parallel/communicator.hpp"
 #include "dem/particles/particle_store.hpp"
 
@@ -35,12 +38,27 @@ class Ranks {
 /// The process's ranks.
 Ranks& ranks();
 
-/// On several ranks: refuses, before any work, what burden run does not yet run decomposed (the
-/// charging cases' feeder and instruments, checkpoints), naming the key and the way out; then
-/// gives the simulation its DomainDecomposition. Nothing on one rank.
+/// On several ranks: gives the simulation its DomainDecomposition. Nothing on one rank.
 void decompose_for_ranks(AssembledCase& a);
 
 /// Every rank's particles on the root, in id order; an empty store elsewhere. Collective.
 dem::ParticleStore gather_to_root(const dem::ParticleStore& p);
+
+/// On several ranks, the simulation's part of a checkpoint made whole on the root from each
+/// rank's `local` (capture_simulation): every particle in id order, the owned lists'
+/// histories and those of the pairs across faces (each pair once), every wall history. The
+/// other ranks get `local` back (they write nothing). Collective.
+dem::Checkpoint gather_checkpoint(const dem::Simulation& sim, dem::Checkpoint local);
+
+/// A sink's state for a checkpoint or the outputs: on the root its own merged with every other
+/// rank's (DeletionSink::merge_state), elsewhere its own. Collective on several ranks.
+std::string sink_state_over_ranks(const dem::DeletionSink& sink);
+
+/// Restarts a checkpoint (written on any number of ranks, or by one process) on these ranks:
+/// the root takes every particle, the others none; the first rebuild hands them to their
+/// ranks, then each rank gives its lists, pairs across faces and wall candidates their
+/// histories from the checkpoint. Not bit for bit the stopped run (the cut and the skin levels
+/// are chosen anew). Collective.
+void restore_on_ranks(dem::Simulation& sim, const dem::Checkpoint& c, const std::string& source);
 
 }  // namespace burden::app

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "dem/app/ranks.hpp"
 #include "dem/core/state_stream.hpp"
 #include "dem/io/atomic_file.hpp"
 
@@ -153,7 +154,7 @@ void save_run_state(const AssembledCase& a, const RunProgressState& progress, Ch
     c.run_state[kCharging] = state_of(*a.charging);
     c.run_state[kChargingSampled] = std::to_string(a.charging->particles_sampled());
   }
-  if (a.domain_sink) c.run_state[kDomainSink] = state_of(*a.domain_sink);
+  if (a.domain_sink) c.run_state[kDomainSink] = sink_state_over_ranks(*a.domain_sink);
   StateWriter w;
   RunProgressState numbers = progress;
   numbers.for_each_number([&](const auto& v) { w.pod(v); });

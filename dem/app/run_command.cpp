@@ -146,19 +146,20 @@ struct CheckpointContext {
   const Progress& progress;
   const Snapshots& snapshots;
   const CheckpointSchedule& schedule;
-  const PerformanceLog& performance;
+  const PerformanceLog* performance;  // the root's (none on the other ranks)
   double next_write_s;
   double performance_start_s;
 };
 
 Checkpoint make_checkpoint(AssembledCase& a, const CheckpointContext& ctx, bool scheduled) {
-  Checkpoint c = capture_simulation(*a.sim);
+  // On several ranks the checkpoint is made whole on the root (collective), as one process's.
+  Checkpoint c = gather_checkpoint(*a.sim, capture_simulation(*a.sim));
   RunProgressState r;
   r.particle_steps = ctx.progress.particle_steps();
   r.steps = ctx.progress.steps();
   r.wall_s = ctx.progress.wall_s();
   r.eta = ctx.progress.eta_history();
-  r.cpu_s = ctx.performance.cpu_s();
+  r.cpu_s = ctx.performance ? ctx.performance->cpu_s() : 0.0;
   r.next_write_s = ctx.next_write_s;
   r.performance_start_s = ctx.performance_start_s;
   r.schedule_last_step = scheduled ? c.step_count : ctx.schedule.last_step();
@@ -312,9 +313,12 @@ int run_loop(AssembledCase& a, RunFolder* folder, const fs::path& root,
     snapshot_count = snapshots.count();
     fill_summary(summary, a, progress, "running", snapshot_count);
     const auto checkpoint = [&](bool scheduled) {
-      const CheckpointContext ctx{progress, snapshots, checkpoints, *performance, next_write_s,
-                                  performance_start_s};
-      return checkpoints.write(make_checkpoint(a, ctx, scheduled), scheduled);
+      const CheckpointContext ctx{progress, snapshots, checkpoints, performance.get(),
+                                  next_write_s, performance_start_s};
+      const Checkpoint c = make_checkpoint(a, ctx, scheduled);
+      if (ranks().root()) return checkpoints.write(c, scheduled);
+      if (scheduled) checkpoints.restore(c.step_count, c.time_s);  // the same schedule
+      return std::string();
     };
     bool written_now = true;
     // A restored run stands at an exact restart point.
@@ -492,10 +496,6 @@ void check_something_to_continue(const fs::path& root, const RestartPoint& point
 
 int restart_command(const RunOptions& o) {
   StopSignals signals;
-  if (ranks().many())
-    throw InputError(fmt::format(
-        "--restart {}: checkpoints are not yet written or read on several MPI ranks "
-        "(docs/parallel.md); continue the run without mpirun", o.restart_dir));
   for (const std::string& set : o.overrides)
     if (!restart_may_override(set))
       throw InputError(fmt::format(
@@ -504,25 +504,42 @@ int restart_command(const RunOptions& o) {
           "to change anything else", set));
   RestartPoint point = find_restart_point(o.restart_dir);
   const Checkpoint& c = point.checkpoint;
-  RunFolder folder(o.restart_dir, RunFolder::Resume{});  // refuses while another run writes
-  auto a = std::make_unique<AssembledCase>(
-      assemble_for_restart(folder.case_path(), point, o.overrides));
+  // The root opens the run folder (it refuses while another run writes there); every rank
+  // reads the checkpoint and the folder's case.
+  std::unique_ptr<RunFolder> folder =
+      ranks().root() ? std::make_unique<RunFolder>(o.restart_dir, RunFolder::Resume{}) : nullptr;
+  const fs::path root = folder ? folder->root() : fs::path(o.restart_dir);
+  auto a = std::make_unique<AssembledCase>(assemble_for_restart(
+      folder ? folder->case_path() : (root / "case.toml").string(), point, o.overrides));
   const RunProgressState progress = load_run_state(*a, c, point.file);
-  check_something_to_continue(folder.root(), point, a->end_time_s());
-  const int threads = saved_threads(c);
-  if (threads > 0 && threads != omp_get_max_threads())
-    spdlog::warn("the run went with {} thread{}, the restart with {}: it goes on, but not bit "
-                 "for bit as the run would have (the force sums follow the thread count)",
-                 threads, threads == 1 ? "" : "s", omp_get_max_threads());
-  if (!restore_simulation(*a->sim, c, point.file))
-    spdlog::warn("{}: not taken at a neighbor-list rebuild; the restart goes on, but not bit "
-                 "for bit as the run would have", point.file);
+  check_something_to_continue(root, point, a->end_time_s());
+  decompose_for_ranks(*a);
+  if (ranks().many()) {
+    // The checkpoint's sinks hold the whole run: rank 0 keeps them, the others start empty.
+    if (!ranks().root()) {
+      if (a->charging) a->charging->clear_sink_state();
+      if (a->domain_sink) a->domain_sink->clear_state();
+    }
+    spdlog::info("restarting on {} ranks: the cut and the skin levels are chosen anew, so the "
+                 "run goes on to round-off, not bit for bit as it would have", ranks().size());
+    restore_on_ranks(*a->sim, c, point.file);
+  } else {
+    const int threads = saved_threads(c);
+    if (threads > 0 && threads != omp_get_max_threads())
+      spdlog::warn("the run went with {} thread{}, the restart with {}: it goes on, but not bit "
+                   "for bit as the run would have (the force sums follow the thread count)",
+                   threads, threads == 1 ? "" : "s", omp_get_max_threads());
+    if (!restore_simulation(*a->sim, c, point.file))
+      spdlog::warn("{}: not taken at a neighbor-list rebuild; the restart goes on, but not bit "
+                   "for bit as the run would have", point.file);
+  }
   check_capacity(*a->sim, particle_capacity(usable_memory_bytes()), usable_memory_bytes());
-  prune_outputs_after(folder.root(), c.step_count);
-  RunLog log(folder.root() / "burden.log", true);
+  if (!folder) return run_loop(*a, nullptr, root, &progress);
+  prune_outputs_after(folder->root(), c.step_count);
+  RunLog log(folder->root() / "burden.log", true);
   spdlog::info("restarting from {} (t = {} s, step {})", point.file, c.time_s, c.step_count);
   warn_unassembled_sections(a->cf);
-  return run_loop(*a, &folder, folder.root(), &progress);
+  return run_loop(*a, folder.get(), folder->root(), &progress);
 }
 
 }  // namespace burden::app

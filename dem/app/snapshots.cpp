@@ -46,6 +46,7 @@ void Snapshots::write(const Simulation& sim) {
 }
 
 void Snapshots::restore(PvdCollection::Entries particles, PvdCollection::Entries walls) {
+  if (!ranks().root()) return;  // the root alone writes the run folder
   std::set<std::string> listed;
   for (const auto& e : particles) listed.insert(e.second);
   for (const auto& e : walls) listed.insert(e.second);

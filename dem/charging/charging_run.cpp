@@ -290,7 +290,9 @@ nlohmann::json ChargingRun::finish(const std::filesystem::path& case_dir) {
 
 void ChargingRun::save_state(StateWriter& w) const {
   feeder_.save_state(w);
-  sink_.save_state(w);
+  // On MPI ranks every rank's sink, merged on rank 0 (collective), which writes the file.
+  gather_for_outputs();
+  output_sink().save_state(w);
   piv_.save_state(w);
   flow_width_.save_state(w);
   mass_flow_.save_state(w);

@@ -79,6 +79,9 @@ class ChargingRun {
   /// the state of save_state).
   std::uint64_t particles_sampled() const { return particles_sampled_; }
   void set_particles_sampled(std::uint64_t n) { particles_sampled_ = n; }
+  /// A restart on several ranks: the ranks but 0 drop the checkpoint's sink records and
+  /// counts, which rank 0 keeps for the whole run (its outputs merge every rank's).
+  void clear_sink_state() { sink_.clear_state(); }
 
   /// Index of the first wall this run added and their display meshes in body coordinates, in
   /// the order added: chute (moving, wall_motion of the kinematics), feeder pipe, throat (the

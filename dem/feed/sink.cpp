@@ -78,6 +78,13 @@ void DeletionSink::merge_state(StateReader& r) {
   out_of_domain_count_ += r.pod<std::uint64_t>();
 }
 
+void DeletionSink::clear_state() {
+  records_.clear();
+  deleted_ = CompensatedSum();
+  out_of_domain_ = CompensatedSum();
+  deleted_count_ = out_of_domain_count_ = 0;
+}
+
 void DeletionSink::sort_records() {
   std::stable_sort(records_.begin(), records_.end(), [](const LandingRecord& a, const LandingRecord& b) {
     return a.time_s != b.time_s ? a.time_s < b.time_s : a.id < b.id;

@@ -66,6 +66,9 @@ class DeletionSink {
   /// The records ordered by time, then id (the order of one process within a rebuild is the
   /// store's, which the ranks' cut changes).
   void sort_records();
+  /// No records, masses or counts: a restart on several ranks gives the checkpoint's (the
+  /// whole run's) to rank 0 alone.
+  void clear_state();
 
  private:
   std::string name_;

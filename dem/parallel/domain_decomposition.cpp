@@ -336,4 +336,26 @@ std::vector<std::string> DomainDecomposition::gather_to_root(const std::string& 
   return got;
 }
 
+std::vector<Domain::FaceHistory> DomainDecomposition::face_histories(const ParticleStore& p) const {
+  std::vector<FaceHistory> out;
+  if (!ghost_pairs_) return out;
+  const std::vector<Index>& off = ghost_pairs_->offsets();
+  const std::vector<Index>& partner = ghost_pairs_->partner();
+  const std::vector<Vec3>& h = ghost_pairs_->history();
+  for (const Index i : ghost_pairs_->rows())
+    for (Index e = off[i]; e < off[i + 1]; ++e)
+      if (h[e] != Vec3::Zero()) out.push_back({p.id[i], ghosts_.id[partner[e]], h[e]});
+  return out;
+}
+
+void DomainDecomposition::restore_face_histories(
+    const ParticleStore& p, const std::function<Vec3(ParticleId, ParticleId)>& held) {
+  if (!ghost_pairs_) return;
+  const std::vector<Index>& off = ghost_pairs_->offsets();
+  const std::vector<Index>& partner = ghost_pairs_->partner();
+  std::vector<Vec3>& h = ghost_pairs_->history();
+  for (const Index i : ghost_pairs_->rows())
+    for (Index e = off[i]; e < off[i + 1]; ++e) h[e] = held(p.id[i], ghosts_.id[partner[e]]);
+}
+
 }  // namespace burden::dem::parallel

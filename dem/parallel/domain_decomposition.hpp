@@ -46,6 +46,9 @@ class DomainDecomposition final : public Domain {
   void add_ghost_forces(ParticleStore& p, const PairTable& pairs, double dt) override;
   std::vector<std::string> gather_to_root(const std::string& mine) override;
   bool root() const override { return comm_->rank() == 0; }
+  std::vector<FaceHistory> face_histories(const ParticleStore& p) const override;
+  void restore_face_histories(const ParticleStore& p,
+                              const std::function<Vec3(ParticleId, ParticleId)>& held) override;
 
   /// Re-cut when max/mean work exceeds this at a rebuild (the target is 1.2), by the
   /// estimate or as measured since the last cut.

@@ -67,6 +67,18 @@ class Domain {
   virtual std::vector<std::string> gather_to_root(const std::string& mine) = 0;
   /// Whether this rank is rank 0, the one that writes the run's outputs.
   virtual bool root() const = 0;
+  /// A pair across a face with its tangential history as the owned particle `owned` sees it.
+  struct FaceHistory {
+    ParticleId owned = 0, ghost = 0;
+    Vec3 displacement = Vec3::Zero();
+  };
+  /// The non-zero histories of this rank's pairs with ghosts (a checkpoint keeps them: each
+  /// such pair is held by both of its ranks).
+  virtual std::vector<FaceHistory> face_histories(const ParticleStore& p) const = 0;
+  /// After the first rebuild of a restart: every pair with a ghost takes the history
+  /// `held(owned id, ghost id)` gives (zero where the pair held none). Local, not collective.
+  virtual void restore_face_histories(
+      const ParticleStore& p, const std::function<Vec3(ParticleId, ParticleId)>& held) = 0;
 };
 
 }  // namespace burden::dem

@@ -21,8 +21,10 @@ endfunction()
 
 # The decomposition's exchange (tests/mpi/test_mpi_exchange.cpp): 1 to 3 ranks.
 burden_mpi_test(test_mpi_exchange mpi_exchange 120 1 2 3)
-# The step on ranks against one process (tests/mpi/test_mpi_step.cpp): 1 to 4 ranks.
+# The step on ranks against one process (tests/mpi/test_mpi_step.cpp): 1 to 4 ranks; also a
+# checkpoint made whole and restarted on the ranks (burden_app's, as `burden run` does it).
 burden_mpi_test(test_mpi_step mpi_step 300 1 2 3 4)
+target_link_libraries(test_mpi_step PRIVATE burden_app)
 
 # `mpirun -np 2 burden run` on the trough case against one process, and checkpoints refused
 # under mpirun (tests/mpi/run_ranks.py).

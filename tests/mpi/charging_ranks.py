@@ -21,36 +21,16 @@ import json
 import os
 import re
 import shutil
-import struct
 import subprocess
 import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from vtp_positions import read_positions  # noqa: E402
 
 
 def run(cmd, env):
     p = subprocess.run(cmd, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     return p.returncode, p.stdout
-
-
-def read_positions(path):
-    """{id: (x, y, z)} from a burden particle snapshot (VTK XML PolyData, raw appended data
-    with UInt64 block headers, as dem/io/vtk_writer writes it)."""
-    raw = open(path, "rb").read()
-    split = raw.find(b"<AppendedData")
-    xml = raw[:split].decode("latin-1")
-    start = raw.index(b"_", raw.index(b">", split)) + 1
-    n = int(re.search(r'NumberOfPoints="(\d+)"', xml).group(1))
-
-    def block(name, fmt):
-        m = re.search(r'<DataArray type="\w+" Name="' + name + r'"[^>]*offset="(\d+)"', xml)
-        at = start + int(m.group(1))
-        size = struct.unpack_from("<Q", raw, at)[0]
-        count = size // struct.calcsize(fmt)
-        return struct.unpack_from("<" + fmt * count, raw, at + 8)
-
-    ids = block("id", "Q")
-    points = block("Points", "d")
-    assert len(ids) == n and len(points) == 3 * n, path
-    return {ids[k]: points[3 * k:3 * k + 3] for k in range(n)}
 
 
 def snapshots(run_dir):

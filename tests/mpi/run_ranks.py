@@ -5,8 +5,10 @@ The inclined trough (pour, planes, domain sink) to 0.05 s on one process and on 
 same particles inserted, in the system and deleted, the same masses to round-off, kinetic and
 potential energy within 1e-9 relative (the rank count changes the order of the force sums
 only), the root's snapshot holding every particle, nothing written by the other rank but what
-the root writes, and summary.json's mpi block. Then a charging case under mpirun is refused
-before any work with exit code 2, naming the case file and the section.
+the root writes, and summary.json's mpi block. Then checkpoints: a run to 0.03 s that writes
+them on 2 ranks, continued to 0.05 s on 2 ranks and on one process, and one written by one
+process continued on 2 ranks, each ending as the uninterrupted run (particles and
+particle-steps equal, kinetic energy within 1e-9 relative).
 Usage: run_ranks.py BURDEN MPIRUN SOURCE_DIR WORK_DIR
 """
 import json
@@ -15,6 +17,9 @@ import re
 import shutil
 import subprocess
 import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from vtp_positions import read_positions  # noqa: E402
 
 
 def run(cmd, env):
@@ -84,14 +89,41 @@ def main():
     if sorted(os.listdir(one)) != sorted(os.listdir(two)):
         failures.append(f"run folders differ: {sorted(os.listdir(one))} vs {sorted(os.listdir(two))}")
 
-    # What cannot run on ranks yet is refused before any work, with the key named.
-    refused = os.path.join(work, "refused")
-    code, log = run(launch + [burden] + args + ["--out", refused, "--set",
-                                                 "simulation.checkpoint_interval_s=0.01"], env)
-    if code != 2 or "simulation.checkpoint_interval_s" not in log or "case.toml" not in log:
-        failures.append(f"checkpoints under mpirun: exit {code}, log:\n{log[-800:]}")
-    if os.path.exists(refused):
-        failures.append("the refused run touched its --out folder")
+    # Checkpoints by id: written on 2 ranks and restarted on 2 ranks and on one process, and
+    # written by one process and restarted on 2 ranks; each continued run ends as the run of
+    # one process that went through (to round-off: the restart on ranks cuts and picks the
+    # skin levels anew).
+    def summary(run_dir):
+        return json.load(open(os.path.join(run_dir, "summary.json")))
+
+    every = ["--set", "simulation.checkpoint_every_steps=2000"]
+    half = [a if a != "simulation.end_time_s=0.05" else "simulation.end_time_s=0.03" for a in args]
+    on_ranks, by_one = os.path.join(work, "ck_two"), os.path.join(work, "ck_one")
+    for cmd, out in ((launch + [burden], on_ranks), ([burden], by_one)):
+        code, log = run(cmd + half + every + ["--out", out], env)
+        if code != 0 or not os.listdir(os.path.join(out, "checkpoints")):
+            failures.append(f"checkpointed run {out}: exit {code}, log:\n{log[-800:]}")
+    again = os.path.join(work, "ck_two_on_one")
+    shutil.copytree(on_ranks, again)
+    for cmd, out in ((launch + [burden], on_ranks), ([burden], again), (launch + [burden], by_one)):
+        code, log = run(cmd + ["run", "--restart", out, "--set", "simulation.end_time_s=0.05"], env)
+        s = summary(out) if code == 0 else {}
+        if code != 0 or s.get("status") != "completed":
+            failures.append(f"restart of {out}: exit {code}, log:\n{log[-800:]}")
+            continue
+        # Every particle where the uninterrupted run has it: the pairs across faces keep their
+        # histories through the checkpoint (without them the sticking contacts start afresh).
+        end = os.path.join("VTK", "particles_5000.vtp")
+        xa, xb = read_positions(os.path.join(one, end)), read_positions(os.path.join(out, end))
+        worst = max(max(abs(u - v) for u, v in zip(p, xb[i])) for i, p in xa.items()) \
+            if xa.keys() == xb.keys() else float("inf")
+        if not worst <= 1e-11:
+            failures.append(f"restart of {out}: positions {worst:.3e} m from the uninterrupted run's")
+        x, y = a["energy_J"]["kinetic"], s["energy_J"]["kinetic"]
+        if s["particles"] != a["particles"] or s["particle_steps"] != a["particle_steps"] or \
+                abs(x - y) > 1e-9 * abs(x):
+            failures.append(f"restart of {out}: {s['particles']}, {s['particle_steps']} particle-steps, "
+                            f"KE {y!r} against {a['particles']}, {a['particle_steps']}, KE {x!r}")
 
     for f in failures:
         print("FAILED:", f)

@@ -27,7 +27,9 @@
 #include <string>
 
 #include "../dem/test_support.hpp"
+#include "dem/app/ranks.hpp"
 #include "dem/core/state_stream.hpp"
+#include "dem/io/checkpoint.hpp"
 #include "dem/io/case_pour.hpp"
 #include "dem/parallel/domain_decomposition.hpp"
 #include "dem/parallel/mpi/mpi_communicator.hpp"
@@ -202,6 +204,64 @@ void check_fed_box(const std::shared_ptr<MpiCommunicator>& comm) {
               static_cast<unsigned long long>(kFedSteps));
 }
 
+/// A checkpoint taken on the ranks of `comm` while the roller and the pyramid cross the first
+/// face (after kCheckpointStep steps: the pyramid's springs are pairs across the face, the
+/// roller's a wall spring), made whole on rank 0 as `burden run` writes it, read back by every
+/// rank and restarted on them (app::restore_on_ranks), run on to kSteps: every particle as one
+/// process that went through has it. With the face histories or the wall histories left out
+/// of the checkpoint the pyramid's top or the roller strays (as at a migration, above).
+void check_restart(const std::shared_ptr<MpiCommunicator>& comm) {
+  constexpr std::uint64_t kCheckpointStep = 1300;
+  const int me = comm->rank(), ranks = comm->size();
+  burden::app::ranks().set(comm);
+  const testing::TestSetup setup = testing::box_flow_setup();
+  const double face_x = first_face(setup, ranks);
+  const auto decomposed = [&](Simulation& s) {
+    s.set_domain(std::make_shared<DomainDecomposition>(comm, setup.normal, setup.tangential,
+                                                       setup.rolling));
+  };
+  Simulation first = testing::make_simulation(setup);
+  decomposed(first);
+  add_flow(first, [&](int k) { return k % ranks == me; }, me == 0 ? face_x : 0.0);
+  first.run(kCheckpointStep);
+  // On to the end of a step that rebuilt the lists, where burden run takes its checkpoints
+  // (docs/restart.md): the lists of a restored run are rebuilt, and only there do they match.
+  for (std::size_t builds = first.neighbors().builds(); first.neighbors().builds() == builds;)
+    first.step();
+  const Checkpoint whole = burden::app::gather_checkpoint(first, capture_simulation(first));
+  // Rank 0 writes it; every rank reads the file.
+  std::vector<std::string> send(static_cast<std::size_t>(ranks));
+  if (me == 0)
+    for (std::string& bytes : send) bytes = encode_checkpoint(whole);
+  const std::vector<std::string> got = comm->exchange(send);
+  const Checkpoint c = decode_checkpoint(got[0], "the test's checkpoint");
+  Simulation again = testing::make_simulation(setup);
+  decomposed(again);
+  testing::add_box_flow(again, kParticles, [](int) { return false; });  // its walls alone
+  burden::app::restore_on_ranks(again, c, "the test's checkpoint");
+  again.run(kSteps - first.step_count());
+  std::size_t received = 0;
+  const std::map<ParticleId, State> all = gather(again, *comm, received);
+  if (me != 0) return;
+  Simulation alone = testing::make_simulation(setup);
+  add_flow(alone, [](int) { return true; }, face_x);
+  alone.run(kSteps);
+  const auto [dx, dv] = deviation(all, alone);
+  const double dx_roller = (all.at(kRoller).x - alone.particles().x[index_of(alone, kRoller)]).norm();
+  const double dx_top =
+      (all.at(kPyramid + 2).x - alone.particles().x[index_of(alone, kPyramid + 2)]).norm();
+  expect(received == kParticles + 4 && all.size() == received, me,
+         "restarted: every particle owned once over the ranks");
+  expect(dx <= kTolerance && dv <= kVelocityTolerance, me,
+         "restarted: positions and velocities as one process's");
+  std::printf("%d ranks, restarted at step %llu: %s (max |dx| %.3g m, |dv| %.3g m/s at step %llu; "
+              "roller |dx| %.3g m, pyramid top |dx| %.3g m; %zu pair and %zu wall histories in the "
+              "checkpoint)\n",
+              ranks, static_cast<unsigned long long>(c.step_count),
+              failures == 0 ? "PASS" : "FAIL", dx, dv, static_cast<unsigned long long>(kSteps),
+              dx_roller, dx_top, c.history.size(), c.wall_history.size());
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -267,6 +327,7 @@ int main(int argc, char** argv) {
                   owner_end[1]);
     }
     check_fed_box(comm);
+    check_restart(comm);
     std::vector<double> failed{double(failures)};
     comm->sum(failed);
     failures = int(failed[0]);
