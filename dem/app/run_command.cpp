@@ -367,13 +367,15 @@ int run_loop(AssembledCase& a, RunFolder* folder, const fs::path& root,
       at_restart_point = at_exact_restart_point(sim, builds_before);
       check_capacity(sim, capacity, memory_bytes);
       a.peak_particles = std::max({a.peak_particles, advanced.particles, sim.particles().size()});
-      // The particles over all ranks and whether any rank was told to stop: one reduction
-      // per advance (a batch of steps).
+      // The particles over all ranks, whether any rank was told to stop, and whether every
+      // rank stands at a restart point (a checkpoint is collective: all must agree): one
+      // reduction per advance (a batch of steps).
       std::vector<double> counts{static_cast<double>(advanced.particles),
                                  static_cast<double>(sim.particles().size()),
-                                 StopSignals::received() ? 1.0 : 0.0};
+                                 StopSignals::received() ? 1.0 : 0.0, at_restart_point ? 1.0 : 0.0};
       if (ranks().many()) ranks().sum(counts);
       stop_on_ranks = counts[2] > 0;
+      at_restart_point = counts[3] == static_cast<double>(ranks().size());
       progress.after_steps(static_cast<std::size_t>(counts[0]), advanced.steps - 1);
       progress.after_steps(static_cast<std::size_t>(counts[1]), 1);
       if (performance)
