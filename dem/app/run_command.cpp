@@ -17,6 +17,7 @@
 #include "dem/app/case_summary.hpp"
 #include "dem/app/performance_log.hpp"
 #include "dem/app/ranks.hpp"
+#include "dem/parallel/domain_decomposition.hpp"
 #include "dem/app/restart.hpp"
 #include "dem/app/commands.hpp"
 #include "dem/app/eta.hpp"
@@ -79,9 +80,15 @@ class Progress {
         range ? fmt::format(" ({} to {}: still filling)", format_duration(range->first),
                             format_duration(range->second))
               : std::string();
-    spdlog::info("t = {:.4f} / {:.4f} s | {} particles | {:.3g} particle-steps/s | ETA {}{}",
+    // On ranks, the balance (the max/mean work): the estimate the cuts follow and the
+    // ranks' measured work over the last window, both over all ranks.
+    std::string balance;
+    if (const auto* d = dynamic_cast<const dem::parallel::DomainDecomposition*>(sim.domain()))
+      balance = fmt::format(" | {} ranks, imbalance {:.2f} (measured {:.2f})", ranks().size(),
+                            d->counters().last_imbalance, d->counters().measured_imbalance);
+    spdlog::info("t = {:.4f} / {:.4f} s | {} particles | {:.3g} particle-steps/s | ETA {}{}{}",
                  sim.time(), end_, particles_, particle_steps_per_s(),
-                 format_duration(eta_.eta_s()), filling);
+                 format_duration(eta_.eta_s()), filling, balance);
   }
   double wall_s() const { return wall_offset_s_ + seconds_since(start_); }
   double particle_steps() const { return particle_steps_; }
