@@ -94,13 +94,10 @@ dem::Checkpoint gather_checkpoint(const dem::Simulation& sim, dem::Checkpoint lo
 std::string sink_state_over_ranks(const dem::DeletionSink& sink) {
   dem::StateWriter own;
   sink.save_state(own);
-  if (!ranks().many()) return own.release();
-  const std::vector<std::string> got = gather_bytes(own.release());
-  if (!ranks().root()) {
-    dem::StateWriter again;
-    sink.save_state(again);
-    return again.release();
-  }
+  std::string mine = own.release();
+  if (!ranks().many()) return mine;
+  const std::vector<std::string> got = gather_bytes(mine);
+  if (!ranks().root()) return mine;
   dem::DeletionSink merged = sink;
   for (std::size_t k = 1; k < got.size(); ++k) {
     dem::StateReader r(got[k], fmt::format("rank {} ({} sink)", k, sink.name()));
@@ -124,11 +121,7 @@ void restore_on_ranks(dem::Simulation& sim, const dem::Checkpoint& c, const std:
   sim.set_time(c.time_s);
   sim.set_step_count(c.step_count);
   if (!sim.initialised()) sim.initialise();
-  if (c.time_step_s != sim.time_step())
-    throw dem::InputError(fmt::format(
-        "{}: the checkpoint's time step {:.17g} s differs from the case's {:.17g} s; restart "
-        "the run folder the checkpoint came from, with the settings it ran with",
-        source, c.time_step_s, sim.time_step()));
+  dem::check_time_step(sim, c, source);
   sim.walls().update(c.time_s);
   // A collective rebuild (the sinks' flush rebuilds on every rank): the cut, the migration
   // from the root, the lists, the ghosts. The sinks took what they could at the checkpoint's

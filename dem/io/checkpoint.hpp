@@ -55,6 +55,9 @@ Checkpoint capture_simulation(const Simulation& sim);
 /// re-sorted the store (a checkpoint not taken at an exact restart point: the run goes on,
 /// but not bit for bit as the stopped one would have).
 bool restore_simulation(Simulation& sim, const Checkpoint& c, const std::string& source);
+/// Throws InputError (naming `source`) when the initialised simulation's time step is not the
+/// checkpoint's, to the bit (restore_simulation, and the restart on MPI ranks).
+void check_time_step(const Simulation& sim, const Checkpoint& c, const std::string& source);
 
 /// Non-zero history entries of a list that is current for `p` (built for its generation).
 std::vector<ContactHistoryEntry> capture_history(const ParticleStore& p, const NeighborList& list);

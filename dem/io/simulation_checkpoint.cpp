@@ -35,12 +35,7 @@ Checkpoint capture_simulation(const Simulation& sim) {
   return c;
 }
 
-bool restore_simulation(Simulation& sim, const Checkpoint& c, const std::string& source) {
-  ParticleStore& p = sim.particles();
-  p = c.particles;
-  sim.set_time(c.time_s);
-  sim.set_step_count(c.step_count);
-  if (!sim.initialised()) sim.initialise();
+void check_time_step(const Simulation& sim, const Checkpoint& c, const std::string& source) {
   // Compared bit for bit: a time step computed from other particles or settings would give
   // another run.
   if (c.time_step_s != sim.time_step())
@@ -48,6 +43,15 @@ bool restore_simulation(Simulation& sim, const Checkpoint& c, const std::string&
         "{}: the checkpoint's time step {:.17g} s differs from the case's {:.17g} s; restart "
         "the run folder the checkpoint came from, with the settings it ran with",
         source, c.time_step_s, sim.time_step()));
+}
+
+bool restore_simulation(Simulation& sim, const Checkpoint& c, const std::string& source) {
+  ParticleStore& p = sim.particles();
+  p = c.particles;
+  sim.set_time(c.time_s);
+  sim.set_step_count(c.step_count);
+  if (!sim.initialised()) sim.initialise();
+  check_time_step(sim, c, source);
   sim.walls().update(c.time_s);
   sim.neighbors().build(p, true);
   const bool same_order = p.id == c.particles.id;
