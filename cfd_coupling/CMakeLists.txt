@@ -30,3 +30,8 @@ target_link_libraries(burden_coupling PUBLIC burden_coupling_core burden::openfo
 add_executable(burdenFoam burdenFoam/burdenFoam.C lib/round_off_floored_solver.C)
 target_include_directories(burdenFoam PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/burdenFoam)
 target_link_libraries(burdenFoam PRIVATE burden_coupling)
+# burdenFoam -parallel decomposes the DEM over the same ranks (docs/coupling.md).
+if(TARGET burden_mpi)
+  target_link_libraries(burdenFoam PRIVATE burden_mpi)
+  target_compile_definitions(burdenFoam PRIVATE BURDEN_WITH_MPI=1)
+endif()

@@ -16,7 +16,11 @@
 #include "turbulentTransportModel.H"
 #include "zeroGradientFvPatchFields.H"
 #include "cfd_coupling/lib/coupling_cloud.H"
+#include "dem/app/ranks.hpp"
 #include "dem/app/wait_policy.hpp"
+#ifdef BURDEN_WITH_MPI
+#include "dem/parallel/mpi/mpi_communicator.hpp"
+#endif
 
 namespace {
 
@@ -81,9 +85,16 @@ int main(int argc, char* argv[]) {
   // (dem/app/wait_policy.hpp): long-spinning workers would take the cores the gas solve needs.
   // May execute the program again.
   burden::app::choose_omp_wait_policy(argv, /*long_spin_when_idle=*/false);
+  burden::app::tune_mpi_transport();  // before OpenFOAM starts MPI (setRootCase)
   argList::addNote("Transient incompressible volume-averaged gas solver two-way coupled to the "
                    "burden DEM (constant/couplingProperties).");
 #include "setRootCase.H"
+#ifdef BURDEN_WITH_MPI
+  // burdenFoam -parallel: the DEM is decomposed over the same ranks as the mesh, on a
+  // communicator of its own (docs/coupling.md, "Parallel exchange").
+  if (Pstream::parRun())
+    burden::app::ranks().set(burden::dem::parallel::MpiCommunicator::duplicate_of(MPI_COMM_WORLD));
+#endif
 #include "createTime.H"
 #include "createMesh.H"
   pimpleControl pimple(mesh);
@@ -155,15 +166,15 @@ int main(int argc, char* argv[]) {
     clock.mark(PartClock::gas_to_particles);
 
     if (runTime.writeTime()) {
-      burden::coupling::write_particle_cloud(mesh, *dem, cloud);
-      if (Pstream::master()) {
-        // All particles in one file (the DEM is the same on every processor).
-        const fileName timeDir = runTime.globalPath() / runTime.timeName();
-        mkDir(timeDir);
-        dem->write_particles_csv(timeDir / "burdenParticles.csv");
-        dem->write_checkpoint(timeDir / kDemCheckpoint);
-        dem->write_summary(summaryPath, "running", wallSeconds(), clock.parts());
-      }
+      burden::coupling::write_particle_cloud(mesh, cloud);
+      // Every rank's particles in one file and one checkpoint, in the case folder's time
+      // folder, which the master writes (collective).
+      const fileName timeDir = runTime.globalPath() / runTime.timeName();
+      if (Pstream::master()) mkDir(timeDir);
+      dem->write_particles_csv(timeDir / "burdenParticles.csv");
+      dem->write_checkpoint(timeDir / kDemCheckpoint);
+      dem->write_summary(summaryPath, "running", wallSeconds(), clock.parts(),
+                         cloud.exchange_volume());
     }
     runTime.write();
     runTime.printExecutionTime(Info);
@@ -173,12 +184,12 @@ int main(int argc, char* argv[]) {
       runTime.setDeltaT(dtStep, false);
     }
   }
-  if (Pstream::master()) {
-    // The charging run's instruments (postProcessing/burden/) in the gas case, as burden run.
-    clock.mark(PartClock::output);
-    dem->finish(runTime.globalPath());
-    dem->write_summary(summaryPath, "completed", wallSeconds(), clock.parts());
-  }
+  // The charging run's instruments (postProcessing/burden/) in the gas case, as burden run
+  // (collective; the master writes).
+  clock.mark(PartClock::output);
+  dem->finish(runTime.globalPath());
+  dem->write_summary(summaryPath, "completed", wallSeconds(), clock.parts(),
+                     cloud.exchange_volume());
   // Where the coupled loop's time went, as `burden run` ends its log with its stages.
   Info << "coupled wall time by part:";
   for (const auto& [name, seconds] : clock.parts())

@@ -1,6 +1,7 @@
 // The particles as an OpenFOAM lagrangian cloud, so that foamToVTK and paraFoam show
 // particles and gas together (DESIGN.md, data flow 3). Each processor writes the particles
-// in its own cells.
+// in its own cells (its parcels of the last exchange: the DEM's positions at the exchange,
+// the velocities with the implicit part taken).
 #include "Cloud.H"
 #include "IOField.H"
 #include "passiveParticle.H"
@@ -10,20 +11,18 @@ namespace burden::coupling {
 
 using namespace Foam;
 
-void write_particle_cloud(const fvMesh& mesh, const DemBridge& dem, const CouplingCloud& cloud) {
+void write_particle_cloud(const fvMesh& mesh, const CouplingCloud& cloud) {
   Cloud<passiveParticle> particles(mesh, "burdenCloud", IDLList<passiveParticle>());
-  const std::vector<label>& cells = cloud.cells();
   DynamicList<vector> U, force;
   DynamicList<scalar> d;
   DynamicList<label> id;
-  for (std::size_t i = 0; i < dem.size() && i < cells.size(); ++i) {
-    if (cells[i] < 0) continue;
-    const Vector3 x = dem.position(i), v = dem.velocity(i);
-    particles.addParticle(new passiveParticle(mesh, point(x[0], x[1], x[2]), cells[i]));
-    U.append(vector(v[0], v[1], v[2]));
-    d.append(2.0 * dem.radius(i));
-    id.append(label(dem.id(i)));
-    force.append(i < cloud.drag_force().size() ? cloud.drag_force()[i] : vector::zero);
+  for (const CouplingCloud::Parcel& q : cloud.parcels()) {
+    if (q.cell < 0) continue;
+    particles.addParticle(new passiveParticle(mesh, q.position, q.cell));
+    U.append(q.velocity);
+    d.append(2.0 * q.radius);
+    id.append(label(q.id));
+    force.append(q.drag_force);
   }
   particles.write();
   IOField<vector> Uout(particles.fieldIOobject("U", IOobject::NO_READ), U);

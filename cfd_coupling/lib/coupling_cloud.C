@@ -3,10 +3,13 @@
 #include "cfd_coupling/lib/coupling_cloud.H"
 
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
 
 #include "fvcReconstruct.H"
+#include "indexedOctree.H"
 #include "interpolation.H"
+#include "treeDataCell.H"
 #include "zeroGradientFvPatchFields.H"
 
 namespace burden::coupling {
@@ -97,6 +100,11 @@ namespace {
 constexpr label kMaxWalkSteps = 64;
 }  // namespace
 
+ParticleLocator::ParticleLocator(const fvMesh& mesh) : mesh_(mesh), bounds_(mesh.points(), false) {
+  (void)mesh.cellTree();
+  (void)mesh.tetBasePtIs();
+}
+
 label ParticleLocator::walk(label start, const point& p) const {
   label c = start;
   const labelUList& own = mesh_.faceOwner();
@@ -135,14 +143,16 @@ label ParticleLocator::locate_from(label start, const point& p) const {
   return mesh_.findCell(p);
 }
 
+void ParticleLocator::begin_exchange() {
+  previous_.swap(cached_);
+  cached_.clear();
+  fallbacks_ = 0;
+}
+
 label ParticleLocator::locate(std::uint64_t id, const point& p) {
-  const auto it = cached_.find(id);
-  const label c = locate_from(it == cached_.end() ? -1 : it->second, p);
-  if (c >= 0) {
-    cached_[id] = c;
-  } else if (it != cached_.end()) {
-    cached_.erase(it);
-  }
+  const auto it = previous_.find(id);
+  const label c = locate_from(it == previous_.end() ? -1 : it->second, p);
+  if (c >= 0) cached_[id] = c;
   return c;
 }
 
@@ -223,31 +233,135 @@ tmp<volVectorField> superficial_velocity(const surfaceScalarField& phi, const vo
   return tUs;
 }
 
+// What travels between a particle's DEM rank and the processors of its cells: fixed-size
+// records, copied bytewise (every rank runs the same build).
+struct ParticleMessage {  // DEM rank -> processor (collect)
+  std::uint64_t id;
+  std::uint32_t index;
+  std::uint32_t frozen;
+  double x[3], v[3], radius, mass, drag_K, impulse[3];
+};
+struct ResultMessage {  // processor -> DEM rank (hand_back), for a particle located there
+  std::uint32_t index;
+  std::uint32_t unused;
+  double K, u[3], extra[3], kick[3];
+};
+
+template <class Message>
+void append(std::string& buffer, const Message& m) {
+  buffer.append(reinterpret_cast<const char*>(&m), sizeof m);
+}
+
+/// Calls f(message) for each record of `buffer`.
+template <class Message, class F>
+void for_each_message(const std::string& buffer, F f) {
+  if (buffer.size() % sizeof(Message) != 0)
+    FatalErrorInFunction << "coupling exchange: a buffer of " << label(buffer.size())
+                         << " bytes is not a whole number of records" << exit(FatalError);
+  for (std::size_t at = 0; at < buffer.size(); at += sizeof(Message)) {
+    Message m;
+    std::memcpy(&m, buffer.data() + at, sizeof m);
+    f(m);
+  }
+}
+
+vector from(const double (&a)[3]) { return vector(a[0], a[1], a[2]); }
+void to(const vector& v, double (&a)[3]) {
+  for (int k = 0; k < 3; ++k) a[k] = v[k];
+}
+
 }  // namespace
 
 CouplingCloud::CouplingCloud(const fvMesh& mesh, const CouplingSettings& settings, DemBridge& dem)
     : mesh_(mesh), settings_(settings), dem_(dem), locator_(mesh),
+      processor_bounds_(Pstream::nProcs()),
       A_(make_scalar(mesh, "couplingImplicitCoeff", dimless / dimTime)),
       S_(make_vector(mesh, "couplingMomentumSink", dimVelocity / dimTime)),
-      Ustar_(make_vector(mesh, "couplingUstar", dimVelocity)) {}
+      Ustar_(make_vector(mesh, "couplingUstar", dimVelocity)) {
+  if (dem_.rank_count() != Pstream::nProcs() || dem_.rank() != Pstream::myProcNo())
+    FatalErrorInFunction << "the DEM runs on " << dem_.rank_count() << " rank(s), the gas on "
+                         << Pstream::nProcs() << " processor(s): burdenFoam was built without "
+                         << "MPI for the DEM (dem/parallel/mpi, CMake found no MPI); rebuild "
+                         << "with Open MPI's development files (scripts/setup)"
+                         << exit(FatalError);
+  processor_bounds_[Pstream::myProcNo()] = locator_.bounds();
+  Pstream::gatherList(processor_bounds_);
+  Pstream::scatterList(processor_bounds_);
+}
+
+void CouplingCloud::send_particles() {
+  const std::size_t n = dem_.size();
+  std::vector<std::string> send(static_cast<std::size_t>(Pstream::nProcs()));
+  particle_gain_ = Zero;
+  double parcels = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    ParticleMessage m{};
+    m.id = dem_.id(i);
+    m.index = static_cast<std::uint32_t>(i);
+    m.frozen = dem_.frozen(i) ? 1 : 0;
+    const Vector3 x = dem_.position(i), v = dem_.velocity(i), J = dem_.take_drag_impulse(i);
+    for (int k = 0; k < 3; ++k) m.x[k] = x[k], m.v[k] = v[k], m.impulse[k] = J[k];
+    m.radius = dem_.radius(i);
+    m.mass = dem_.mass(i);
+    m.drag_K = dem_.drag_K(i);
+    particle_gain_ += from(m.impulse);
+    // To every processor whose cells the particle may be in (centre) or touch (divided: its
+    // satellites, within the radius); none: outside the mesh, counted in collect().
+    const point c = from(m.x);
+    forAll(processor_bounds_, q) {
+      const boundBox& b = processor_bounds_[q];
+      const bool reaches = settings_.void_fraction_model == VoidFractionModel::centre
+                               ? b.contains(c)
+                               : b.overlaps(c, sqr(m.radius));
+      if (!reaches) continue;
+      append(send[static_cast<std::size_t>(q)], m);
+      ++parcels;
+    }
+  }
+  reduce(particle_gain_, sumOp<vector>());
+  double bytes = 0;
+  for (const std::string& b : send) bytes += static_cast<double>(b.size());
+  bytes_sent_ += bytes;
+  max_bytes_one_exchange_ = bytes;  // completed by hand_back's replies
+  parcels_sent_ += parcels;
+  own_particles_ += static_cast<double>(n);
+  exchanges_ += 1;
+
+  const std::vector<std::string> received = dem_.exchange(send);
+  parcels_.clear();
+  for (std::size_t r = 0; r < received.size(); ++r)
+    for_each_message<ParticleMessage>(received[r], [&](const ParticleMessage& m) {
+      Parcel q;
+      q.id = m.id;
+      q.source = static_cast<int>(r);
+      q.index = m.index;
+      q.frozen = m.frozen != 0;
+      q.position = from(m.x);
+      q.velocity = from(m.v);
+      q.radius = m.radius;
+      q.mass = m.mass;
+      q.drag_K = m.drag_K;
+      q.impulse = from(m.impulse);
+      parcels_.push_back(q);
+    });
+}
 
 void CouplingCloud::build_void_fraction(volScalarField& voidfraction) {
   scalarField solid(mesh_.nCells(), 0.0);
   const scalarField& V = mesh_.V();
-  for (std::size_t i = 0; i < dem_.size(); ++i) {
-    const double r = dem_.radius(i);
+  for (const Parcel& q : parcels_) {
+    const double r = q.radius;
     const double vol = 4.0 / 3.0 * constant::mathematical::pi * r * r * r;
     if (settings_.void_fraction_model == VoidFractionModel::centre) {
-      if (cell_[i] >= 0) solid[cell_[i]] += vol;
+      if (q.cell >= 0) solid[q.cell] += vol;
       continue;
     }
-    const point c = to_point(dem_.position(i));
-    if (cell_[i] < 0 && !locator_.may_touch(c, r)) continue;
+    if (q.cell < 0 && !locator_.may_touch(q.position, r)) continue;
     point pts[kSatellites];
     double w[kSatellites];
-    satellites(c, r, pts, w);
+    satellites(q.position, r, pts, w);
     for (int k = 0; k < kSatellites; ++k) {
-      const label cell = k == 0 ? cell_[i] : locator_.locate_from(cell_[i], pts[k]);
+      const label cell = k == 0 ? q.cell : locator_.locate_from(q.cell, pts[k]);
       if (cell >= 0) solid[cell] += w[k] * vol;
     }
   }
@@ -262,10 +376,9 @@ void CouplingCloud::build_void_fraction(volScalarField& voidfraction) {
 }
 
 void CouplingCloud::collect(volScalarField& voidfraction, double dt_fluid) {
-  const std::size_t n = dem_.size();
-  cell_.assign(n, -1);
-  locator_.reset_counters();
-  for (std::size_t i = 0; i < n; ++i) cell_[i] = locator_.locate(dem_.id(i), to_point(dem_.position(i)));
+  send_particles();
+  locator_.begin_exchange();
+  for (Parcel& q : parcels_) q.cell = locator_.locate(q.id, q.position);
 
   if (settings_.coupling_on) {
     build_void_fraction(voidfraction);
@@ -274,46 +387,38 @@ void CouplingCloud::collect(volScalarField& voidfraction, double dt_fluid) {
     voidfraction.correctBoundaryConditions();
   }
 
-  // The impulse the DEM recorded is what each particle gained; the gas of its cell loses it.
+  // The impulse the DEM recorded is what each particle gained; the gas of its cell loses it,
+  // and with implicit yes the K it was given goes into the cell's A.
   const scalarField& V = mesh_.V();
   const double rho = settings_.gas_density_kg_per_m3;
   scalarField& A = A_.primitiveFieldRef();
   vectorField& S = S_.primitiveFieldRef();
   A = 0.0;
   S = Zero;
-  particle_gain_ = Zero;
   gas_loss_ = Zero;
-  lost_ = Zero;
-  label here = 0;
-  scalarList found(label(n), 0.0);
-  for (std::size_t i = 0; i < n; ++i) {
-    const vector impulse = to_point(dem_.take_drag_impulse(i));
-    particle_gain_ += impulse;  // the same on every processor (replicated DEM)
-    const label c = cell_[i];
+  label located = 0;
+  for (const Parcel& q : parcels_) {
+    const label c = q.cell;
     if (c < 0) continue;
-    found[i] = 1.0;
-    ++here;
-    gas_loss_ += impulse;
-    S[c] += impulse / (rho * V[c] * dt_fluid);
-    const auto k = k_used_.find(dem_.id(i));
-    if (settings_.implicit && k != k_used_.end()) A[c] += k->second / (rho * V[c]);
+    ++located;
+    gas_loss_ += q.impulse;
+    S[c] += q.impulse / (rho * V[c] * dt_fluid);
+    if (settings_.implicit) A[c] += q.drag_K / (rho * V[c]);
   }
   reduce(gas_loss_, sumOp<vector>());
-  // Particles that no processor holds: their impulse is not given to the gas (counted).
-  Pstream::listCombineGather(found, plusEqOp<double>());
-  Pstream::listCombineScatter(found);
-  outside_ = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    if (found[i] == 0.0) ++outside_;
-  }
+  // Particles that no processor located: their impulse is not given to the gas (counted). A
+  // particle is located by one processor (a centre exactly on a face between two processors'
+  // cells, which both would take, is not guarded against: it would be counted twice).
+  const label total = returnReduce(label(dem_.size()), sumOp<label>());
+  outside_ = max(label(0), total - returnReduce(located, sumOp<label>()));
   lost_ = particle_gain_ - gas_loss_;
   A_.correctBoundaryConditions();
   S_.correctBoundaryConditions();
 
   const label fallbacks = returnReduce(locator_.fallback_searches(), sumOp<label>());
   const label clamped = returnReduce(clamped_, sumOp<label>());
-  Info << "coupling: " << n << " particles, " << outside_ << " outside the mesh, " << fallbacks
-       << " located by search, " << clamped << " cells at minVoidFraction "
+  Info << "coupling: " << total << " particles, " << outside_ << " outside the mesh, "
+       << fallbacks << " located by search, " << clamped << " cells at minVoidFraction "
        << settings_.min_void_fraction << "; particle momentum gain " << particle_gain_
        << " kg m/s, gas sink " << gas_loss_ << endl;
 }
@@ -328,30 +433,24 @@ tmp<fvVectorMatrix> CouplingCloud::momentum_source(volVectorField& U) {
 }
 
 void CouplingCloud::finish_step(const volVectorField& U, double dt_fluid) {
-  const std::size_t n = dem_.size();
   const double rho = settings_.gas_density_kg_per_m3;
   // The gas equation removed rho V dt (S + A (U - U*)) per cell, U the final velocity of the
   // PIMPLE loop (the diagonal of the last momentum matrix acts on it) and U* the iterate the
   // last matrix was linearised about. The implicit part A (U - U*) is handed to the particles
-  // of the cell in proportion to the K each contributed to A, so that each exchange balances.
-  scalarList buf(label(3 * n), 0.0);
-  if (settings_.implicit && settings_.coupling_on) {
-    for (std::size_t i = 0; i < n; ++i) {
-      const label c = cell_[i];
-      const auto k = k_used_.find(dem_.id(i));
-      if (c < 0 || k == k_used_.end()) continue;
-      const vector kick = k->second * (U[c] - Ustar_[c]) * dt_fluid;
-      for (int d = 0; d < 3; ++d) buf[label(3 * i) + d] = kick[d];
-    }
-    Pstream::listCombineGather(buf, plusEqOp<double>());
-    Pstream::listCombineScatter(buf);
-  }
+  // of the cell in proportion to the K each contributed to A, so that each exchange balances;
+  // it reaches their DEM ranks with hand_back's results, before the next sub-steps.
   vector kicks = Zero;
-  for (std::size_t i = 0; i < n; ++i) {
-    const Vector3 kick{buf[label(3 * i)], buf[label(3 * i) + 1], buf[label(3 * i) + 2]};
-    kicks += vector(kick[0], kick[1], kick[2]);
-    if (settings_.implicit) dem_.apply_impulse(i, kick);
+  for (Parcel& q : parcels_) {
+    q.kick = Zero;
+    if (!settings_.implicit || !settings_.coupling_on || q.cell < 0) continue;
+    q.kick = q.drag_K * (U[q.cell] - Ustar_[q.cell]) * dt_fluid;
+    kicks += q.kick;
+    // The velocity the DEM will have once it took the kick (DemBridge::apply_impulse): the
+    // drag law's slip in hand_back.
+    if (!q.frozen)
+      for (int d = 0; d < 3; ++d) q.velocity[d] += q.kick[d] / q.mass;
   }
+  reduce(kicks, sumOp<vector>());
   // Both sides from their own sums: per particle (DEM impulses + kicks) and per cell (fields).
   particle_exchange_ = gas_loss_ + kicks;
   const vectorField removed =
@@ -366,10 +465,6 @@ void CouplingCloud::finish_step(const volVectorField& U, double dt_fluid) {
 }
 
 void CouplingCloud::hand_back(const volVectorField& U, const volScalarField& p, double nu) {
-  const std::size_t n = dem_.size();
-  // Per particle: K, u (3), extra force (3), and how many processors computed it.
-  constexpr int kWidth = 8;
-  scalarList buf(label(kWidth * n), 0.0);
   const double rho = settings_.gas_density_kg_per_m3;
   tmp<volVectorField> tgradp;
   if (settings_.model == ModelType::A) tgradp = fvc::grad(p);
@@ -384,19 +479,20 @@ void CouplingCloud::hand_back(const volVectorField& U, const volScalarField& p, 
   // Collective (point values are summed over processors): every processor builds it.
   autoPtr<interpolation<vector>> gas_at;
   if (settings_.coupling_on) gas_at = interpolation<vector>::New(settings_.interpolation, tgas());
-  for (std::size_t i = 0; i < n; ++i) {
-    const label c = cell_[i];
+  std::vector<std::string> send(static_cast<std::size_t>(Pstream::nProcs()));
+  for (Parcel& q : parcels_) {
+    q.gas_velocity = Zero;
+    q.drag_force = Zero;
+    const label c = q.cell;
     if (c < 0 || !settings_.coupling_on) continue;
-    const vector u = gas_at->interpolate(to_point(dem_.position(i)), c) /
-                     (from_flux ? (*eps_field)[c] : 1.0);
-    const vector v = to_point(dem_.velocity(i));
-    const double d = 2.0 * dem_.radius(i);
+    const vector u = gas_at->interpolate(q.position, c) / (from_flux ? (*eps_field)[c] : 1.0);
+    const double d = 2.0 * q.radius;
     drag::DragInput in;
     in.diameter_m = d;
     in.gas_density_kg_per_m3 = rho;
     in.gas_viscosity_Pa_s = rho * nu;
     in.void_fraction = eps_field ? (*eps_field)[c] : 1.0;
-    in.slip_speed_m_per_s = mag(u - v);
+    in.slip_speed_m_per_s = mag(u - q.velocity);
     double K = drag::k_model_a(settings_.drag, in);
     vector extra = Zero;
     if (settings_.model == ModelType::B) {
@@ -405,28 +501,63 @@ void CouplingCloud::hand_back(const volVectorField& U, const volScalarField& p, 
       // Model A: the pressure-gradient force -V_p grad p on the particle (p kinematic).
       extra = -constant::mathematical::pi / 6.0 * d * d * d * rho * tgradp()[c];
     }
-    scalar* b = &buf[label(kWidth * i)];
-    b[0] = K;
-    for (int k = 0; k < 3; ++k) b[1 + k] = u[k], b[4 + k] = extra[k];
-    b[7] = 1.0;
+    q.gas_velocity = u;
+    q.drag_force = K * (u - q.velocity);
+    ResultMessage m{};
+    m.index = q.index;
+    m.K = K;
+    to(u, m.u);
+    to(extra, m.extra);
+    to(q.kick, m.kick);
+    append(send[static_cast<std::size_t>(q.source)], m);
   }
-  Pstream::listCombineGather(buf, plusEqOp<double>());
-  Pstream::listCombineScatter(buf);
-  drag_force_.assign(n, Zero);
-  gas_velocity_.assign(n, Zero);
-  k_used_.clear();
+  double bytes = 0;
+  for (const std::string& b : send) bytes += static_cast<double>(b.size());
+  bytes_sent_ += bytes;
+  max_bytes_one_exchange_ += bytes;
+
+  // The DEM side: per own particle the sums of what the processors of its cells sent (one,
+  // or none outside the mesh: no drag until it enters).
+  const std::vector<std::string> received = dem_.exchange(send);
+  const std::size_t n = dem_.size();
+  constexpr int kWidth = 11;  // K, u (3), extra force (3), kick (3), how many processors
+  std::vector<double> sums(kWidth * n, 0.0);
+  for (const std::string& buffer : received)
+    for_each_message<ResultMessage>(buffer, [&](const ResultMessage& m) {
+      if (m.index >= n)
+        FatalErrorInFunction << "coupling exchange: a result for particle " << label(m.index)
+                             << " of " << label(n) << exit(FatalError);
+      double* b = &sums[kWidth * m.index];
+      b[0] += m.K;
+      for (int k = 0; k < 3; ++k) b[1 + k] += m.u[k], b[4 + k] += m.extra[k], b[7 + k] += m.kick[k];
+      b[10] += 1.0;
+    });
   for (std::size_t i = 0; i < n; ++i) {
-    const scalar* b = &buf[label(kWidth * i)];
+    const double* b = &sums[kWidth * i];
+    if (settings_.implicit) dem_.apply_impulse(i, {b[7], b[8], b[9]});
     // A particle exactly on a processor boundary can be found twice: take the mean.
-    const double share = b[7] > 0 ? 1.0 / b[7] : 0.0;
-    const double K = b[0] * share;
-    const Vector3 u{b[1] * share, b[2] * share, b[3] * share};
-    const Vector3 extra{b[4] * share, b[5] * share, b[6] * share};
-    dem_.set_coupling(i, K, u, extra);
-    k_used_[dem_.id(i)] = K;
-    gas_velocity_[i] = to_point(u);
-    drag_force_[i] = K * (gas_velocity_[i] - to_point(dem_.velocity(i)));
+    const double share = b[10] > 0 ? 1.0 / b[10] : 0.0;
+    dem_.set_coupling(i, b[0] * share, {b[1] * share, b[2] * share, b[3] * share},
+                      {b[4] * share, b[5] * share, b[6] * share});
   }
+}
+
+std::vector<std::pair<std::string, double>> CouplingCloud::exchange_volume() const {
+  const double exchanges = max(exchanges_, 1.0);
+  const double mine = bytes_sent_ / exchanges;
+  const double largest = returnReduce(mine, maxOp<double>());
+  const double mean = returnReduce(mine, sumOp<double>()) / Pstream::nProcs();
+  const double owned = returnReduce(own_particles_, sumOp<double>());
+  const double bytes = returnReduce(bytes_sent_, sumOp<double>());
+  const double parcels = returnReduce(parcels_sent_, sumOp<double>());
+  return {{"exchanges", exchanges_},
+          {"processors", double(Pstream::nProcs())},
+          {"bytes_per_exchange_largest_rank", largest},
+          {"bytes_per_exchange_mean_rank", mean},
+          {"bytes_per_own_particle", owned > 0 ? bytes / owned : 0.0},
+          {"parcels_per_own_particle", owned > 0 ? parcels / owned : 0.0},
+          {"particle_message_bytes", double(sizeof(ParticleMessage))},
+          {"result_message_bytes", double(sizeof(ResultMessage))}};
 }
 
 }  // namespace burden::coupling

@@ -10,9 +10,17 @@
 //   4. hand_back(U, p): fluid velocity at each particle (interpolated to its position with
 //      the `interpolation` scheme), drag coefficient K from the law, and (model A) the
 //      pressure-gradient force, back to the DEM for the next sub-steps.
-// Every processor runs the same DEM; each computes the particles in its own cells and the
-// per-particle results are summed over processors.
-#include <unordered_map>
+//
+// In parallel (burdenFoam -parallel) the DEM is decomposed over the mesh's processors, each
+// rank owning the particles of its own cut (dem/parallel; the gas decomposition is
+// decomposePar's): collect() sends each of a rank's particles, point to point, to the
+// processors whose part of the mesh it may touch (their bounding boxes); each processor does
+// the work of its cells for the particles it received (its parcels), and hand_back() sends the
+// results to the particles' ranks. No processor holds every particle, and what a rank sends is
+// proportional to its own particles (docs/coupling.md, "Parallel exchange").
+#include <cstdint>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "fvCFD.H"
@@ -24,19 +32,38 @@ namespace burden::coupling {
 
 class CouplingCloud {
  public:
+  /// A particle as the processor whose cells it is in sees it in one exchange (collect to
+  /// hand_back): what the DEM rank owning it sent, and what this processor computed for it.
+  struct Parcel {
+    std::uint64_t id = 0;
+    int source = 0;            // the DEM rank that owns the particle
+    std::uint32_t index = 0;   // its index there (DemBridge)
+    bool frozen = false;
+    Foam::vector position = Foam::Zero;
+    Foam::vector velocity = Foam::Zero;  // as sent; from finish_step on with the implicit part
+    double radius = 0.0, mass = 0.0;
+    double drag_K = 0.0;                 // the K of the sub-steps just run: its share of A
+    Foam::vector impulse = Foam::Zero;   // drag impulse of those sub-steps [N s]
+    Foam::label cell = -1;               // here; -1: not in this processor's cells
+    Foam::vector kick = Foam::Zero;      // implicit part K (U - U*) dt_f [N s] (finish_step)
+    Foam::vector gas_velocity = Foam::Zero;  // handed back to the DEM (hand_back)
+    Foam::vector drag_force = Foam::Zero;    // K (u - v) with them [N]
+  };
+
   CouplingCloud(const Foam::fvMesh& mesh, const CouplingSettings& settings, DemBridge& dem);
 
-  /// Step 2: locate, void fraction into `voidfraction`, drag impulses of the last `dt_fluid`
-  /// into the momentum sink. `first`: no sub-steps ran yet (initialisation).
+  /// Step 2: the particles to the processors of their cells, located; void fraction into
+  /// `voidfraction`, drag impulses of the last `dt_fluid` into the momentum sink. Collective.
   void collect(Foam::volScalarField& voidfraction, double dt_fluid);
   /// Step 3: the coupling term of the gas momentum equation [m/s2, kinematic].
   Foam::tmp<Foam::fvVectorMatrix> momentum_source(Foam::volVectorField& U);
   /// After the PIMPLE loop: with implicit yes the gas equation removed rho V dt A (U - U*)
   /// beyond S (U final, U* the last linearisation point); that part is given to the
-  /// particles of the cell (impulse K_i (U - U*) dt each), so each exchange balances exactly.
-  /// Logs "coupling balance: ... relative error e".
+  /// particles of the cell (impulse K_i (U - U*) dt each, handed to the DEM by hand_back), so
+  /// each exchange balances exactly. Logs "coupling balance: ... relative error e".
   void finish_step(const Foam::volVectorField& U, double dt_fluid);
-  /// Step 4: K, u (and the model A pressure force) for every particle back to the DEM.
+  /// Step 4: K, u (and the model A pressure force) and the implicit part for every particle
+  /// back to its DEM rank. Collective.
   void hand_back(const Foam::volVectorField& U, const Foam::volScalarField& p, double nu);
 
   /// Momentum the particles gained from drag in the last exchange, summed over processors,
@@ -50,25 +77,30 @@ class CouplingCloud {
   Foam::vector particle_exchange() const { return particle_exchange_; }
   Foam::vector gas_exchange() const { return gas_exchange_; }
   double balance_error() const { return balance_error_; }
+  /// Particles of all ranks that no processor located (outside the mesh).
   Foam::label particles_outside() const { return outside_; }
 
-  /// Per-particle cell (this processor; -1 if not here), last drag force [N] and the gas
-  /// velocity handed to the DEM with it [m/s] (zero for particles outside the mesh).
-  const std::vector<Foam::label>& cells() const { return cell_; }
-  const std::vector<Foam::vector>& drag_force() const { return drag_force_; }
-  const std::vector<Foam::vector>& gas_velocity() const { return gas_velocity_; }
+  /// The particles this processor received in the last exchange (those in its cells have
+  /// cell >= 0; the others only touch its cells with the divided void fraction, or its
+  /// bounding box).
+  const std::vector<Parcel>& parcels() const { return parcels_; }
   const Foam::volScalarField& implicit_coefficient() const { return A_; }
+  /// The exchange's volume over the run (name, value), for summary.json: exchanges, bytes a
+  /// rank sent per exchange (largest rank and mean), per particle it owned, parcels sent per
+  /// particle owned. Collective.
+  std::vector<std::pair<std::string, double>> exchange_volume() const;
 
  private:
+  /// The DEM side of collect(): each own particle (with its drag impulse) to the processors
+  /// whose bounding box it may touch; fills parcels_ with what this processor received.
+  void send_particles();
   void build_void_fraction(Foam::volScalarField& voidfraction);
   const Foam::fvMesh& mesh_;
   CouplingSettings settings_;
   DemBridge& dem_;
   ParticleLocator locator_;
-  std::vector<Foam::label> cell_;
-  std::vector<Foam::vector> drag_force_;
-  std::vector<Foam::vector> gas_velocity_;
-  std::unordered_map<std::uint64_t, double> k_used_;  // K handed to the DEM, by particle id
+  Foam::List<Foam::boundBox> processor_bounds_;  // every processor's part of the mesh
+  std::vector<Parcel> parcels_;
   Foam::volScalarField A_;         // sum K / (rho V) of the finished sub-steps [1/s]
   Foam::volVectorField S_;         // sum impulse / (rho V dt) [m/s2]
   Foam::volVectorField Ustar_;     // U the implicit part was linearised about
@@ -80,11 +112,13 @@ class CouplingCloud {
   double balance_error_ = 0.0;
   Foam::label outside_ = 0;
   Foam::label clamped_ = 0;
+  // This rank's exchange volume, summed over the exchanges (exchange_volume()).
+  double exchanges_ = 0, bytes_sent_ = 0, parcels_sent_ = 0, own_particles_ = 0;
+  double max_bytes_one_exchange_ = 0;
 };
 
-/// Writes the particles as the lagrangian cloud "burdenCloud" of the current time folder:
-/// positions, U, d, dragForce, origId (the DEM id).
-void write_particle_cloud(const Foam::fvMesh& mesh, const DemBridge& dem,
-                          const CouplingCloud& cloud);
+/// Writes the particles in this processor's cells as the lagrangian cloud "burdenCloud" of the
+/// current time folder: positions, U, d, dragForce, demId (the DEM id).
+void write_particle_cloud(const Foam::fvMesh& mesh, const CouplingCloud& cloud);
 
 }  // namespace burden::coupling

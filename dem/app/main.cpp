@@ -47,11 +47,7 @@ class MpiSession {
   MpiSession(int& argc, char**& argv) {
 #ifdef BURDEN_WITH_MPI
     if (launched_ranks() <= 1) return;
-    // Open MPI's shared-memory transport sends messages above 4 kB by a rendezvous and a
-    // single copy through system calls, which a virtual machine makes slow: the ghost motion
-    // of a step (~15 kB a rank on the trough) took 7.8 us so, 1.1 us eagerly (Open MPI 4.1,
-    // this 2-core KVM guest). A value the user set (mpirun --mca, or the environment) wins.
-    setenv("OMPI_MCA_btl_vader_eager_limit", "65536", 0);
+    burden::app::tune_mpi_transport();
     int provided = 0;  // MPI is called from the thread that started it only
     MPI_Init_thread(&argc, &argv, MPI_THREAD_FUNNELED, &provided);
     active_ = true;

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <numeric>
 #include <unordered_map>
 
@@ -25,6 +26,8 @@ Ranks& ranks() {
   static Ranks r;
   return r;
 }
+
+void tune_mpi_transport() { setenv("OMPI_MCA_btl_vader_eager_limit", "65536", 0); }
 
 void decompose_for_ranks(AssembledCase& a) {
   const Ranks& r = ranks();
@@ -145,6 +148,14 @@ void restore_on_ranks(dem::Simulation& sim, const dem::Checkpoint& c, const std:
     });
   sim.walls().restore_contact_history(c.wall_history);
   sim.neighbors().restore_counters(c.neighbor_builds, c.neighbor_appends);
+}
+
+void restore_case_on_ranks(AssembledCase& a, const dem::Checkpoint& c, const std::string& source) {
+  if (!ranks().root()) {
+    if (a.charging) a.charging->clear_sink_state();
+    if (a.domain_sink) a.domain_sink->clear_state();
+  }
+  restore_on_ranks(*a.sim, c, source);
 }
 
 }  // namespace burden::app

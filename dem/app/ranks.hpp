@@ -38,6 +38,13 @@ class Ranks {
 /// The process's ranks.
 Ranks& ranks();
 
+/// Before MPI_Init: Open MPI's shared-memory transport sends messages above 4 kB by a
+/// rendezvous and a single copy through system calls, which a virtual machine makes slow: the
+/// ghost motion of a step (~15 kB a rank on the trough) took 7.8 us so, 1.1 us eagerly (Open
+/// MPI 4.1, a 2-core KVM guest). Raises the eager limit to 64 kB unless the user set it
+/// (mpirun --mca, or the environment).
+void tune_mpi_transport();
+
 /// On several ranks: gives the simulation its DomainDecomposition. Nothing on one rank.
 void decompose_for_ranks(AssembledCase& a);
 
@@ -60,5 +67,10 @@ std::string sink_state_over_ranks(const dem::DeletionSink& sink);
 /// histories from the checkpoint. Not bit for bit the stopped run (the cut and the skin levels
 /// are chosen anew). Collective.
 void restore_on_ranks(dem::Simulation& sim, const dem::Checkpoint& c, const std::string& source);
+
+/// The case's restart on several ranks: the checkpoint's sinks (load_run_state has given every
+/// rank them) hold the whole run, so rank 0 keeps them and the others start empty; then
+/// restore_on_ranks. Collective.
+void restore_case_on_ranks(AssembledCase& a, const dem::Checkpoint& c, const std::string& source);
 
 }  // namespace burden::app

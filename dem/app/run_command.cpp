@@ -524,14 +524,9 @@ int restart_command(const RunOptions& o) {
   check_something_to_continue(root, point, a->end_time_s());
   decompose_for_ranks(*a);
   if (ranks().many()) {
-    // The checkpoint's sinks hold the whole run: rank 0 keeps them, the others start empty.
-    if (!ranks().root()) {
-      if (a->charging) a->charging->clear_sink_state();
-      if (a->domain_sink) a->domain_sink->clear_state();
-    }
     spdlog::info("restarting on {} ranks: the cut and the skin levels are chosen anew, so the "
                  "run goes on to round-off, not bit for bit as it would have", ranks().size());
-    restore_on_ranks(*a->sim, c, point.file);
+    restore_case_on_ranks(*a, c, point.file);
   } else {
     const int threads = saved_threads(c);
     if (threads > 0 && threads != omp_get_max_threads())

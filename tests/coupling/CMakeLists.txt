@@ -50,7 +50,7 @@ set(_coupled_env "WM_PROJECT_DIR=/usr/share/openfoam"
 # demo_solves: the shipped cases/demo-gas whole (~40 s on one core), every solve converged.
 set(_coupled_tests settling ergun balance restart interpolation demo_solves)
 if(BURDEN_DECOMPOSEPAR AND BURDEN_RECONSTRUCTPAR AND BURDEN_MPIRUN)
-  list(APPEND _coupled_tests parallel)
+  list(APPEND _coupled_tests parallel demo_ranks)
 endif()
 foreach(name IN LISTS _coupled_tests)
   add_test(NAME coupled_${name}

@@ -20,6 +20,7 @@ Every test also fails on any linear solve in its burdenFoam logs that ran to its
 ended with the final residual at or above an initial one above the tolerance.
 Exit 0 when every check passes, 1 otherwise (each check printed as PASS/FAIL).
 """
+import json
 import math
 import re
 import shutil
@@ -311,17 +312,21 @@ def interpolation(work, failures):
 
 # ------------------------------------------------------------------------------ demo solves
 
-def demo_copy(work, end=None):
+def demo_copy(work, end=None, dem_overrides=(), processors=None):
     """cases/demo-gas next to a copy of cases/demo (its demCase "../demo/case.toml"), as
     scripts/run-demo lays them out; the DEM on one thread (the case file asks for 2); end: cut
-    both to that time as run-demo's DEMO_END_S does."""
+    both to that time as run-demo's DEMO_END_S does; dem_overrides: more of burden run's --set;
+    processors: decomposePar's count (simple, cut along x), for Allrun.parallel."""
     cases = fc.HERE.parents[1] / "cases"
     if work.exists():
         shutil.rmtree(work)
     for name in ("demo", "demo-gas"):
         shutil.copytree(cases / name, work / name)
     gas = work / "demo-gas"
-    overrides = ['"simulation.threads=1"']
+    overrides = ['"simulation.threads=1"'] + ['"%s"' % o for o in dem_overrides]
+    if processors is not None:
+        set_entry(gas, "system/decomposeParDict", "numberOfSubdomains", str(processors))
+        set_entry(gas, "system/decomposeParDict", "coeffs.n", "(%d 1 1)" % processors)
     if end is not None:
         overrides.append('"simulation.end_time_s=%r"' % end)
         set_entry(gas, "system/controlDict", "endTime", repr(end))
@@ -350,6 +355,83 @@ def demo_solves(work, failures):
     fc.run(["bash", "Allrun.parallel"], gas, "Allrun.parallel")
     fc.check_linear_solves((gas / "log.burdenFoam").read_text(), gas,
                            "demo-gas on 2 processors", failures)
+
+
+def demo_ranks(work, failures):
+    """cases/demo-gas serial against burdenFoam -parallel, the DEM decomposed over the
+    processors (docs/coupling.md, "Parallel exchange").
+    1. To 0.2 s (the full stream, ~4600 DEM steps) on 2 processors: at every written time the
+       same particles, each within 1e-9 m of where the serial run puts it. (The first impacts
+       on the chute start the round-off a granular flow amplifies, as between `burden run` on
+       one and two ranks: at 0.3 s the two runs are two realizations, ~1e-3 m apart.) Each
+       particle goes to the processors whose part of the mesh it may touch, not to all: the
+       parcels sent per particle stay within 1.2 times the serial run's.
+    2. A sparse stream (1 kg/s: the particles meet the walls and the gas, seldom one another)
+       over the whole demo on 2 processors: the ledger, the rods, the outlet's surface velocity
+       and the landing as the serial run measures them, and the same instrument files. With
+       the gas solved to 1e-13 (p and U, relTol 0): at the demo's tolerances (p 1e-7, relTol
+       0.01) the parallel GAMG and smoother converge to another gas within the tolerance,
+       which moves the bands by ~2e-6 m and the surface velocity by ~1e-6 relative; solved
+       tightly, 1e-6 m and 2e-9 (3 processors: 1.7e-9, found)."""
+    sys.path.insert(0, str(fc.HERE.parent / "mpi"))
+    from charging_compare import compare_charging, describe
+    runs = {}
+    for name, end, overrides in (("short", 0.2, ()),
+                                 ("sparse", None, ("feed.mass_flow_kg_per_s=1.0",))):
+        processors = 2
+        serial = demo_copy(work / (name + "_serial"), end, overrides)
+        ranked = demo_copy(work / ("%s_%d" % (name, processors)), end, overrides, processors)
+        for case, script in ((serial, "Allrun"), (ranked, "Allrun.parallel")):
+            if name == "sparse":
+                for key, value in (("p.tolerance", "1e-13"), ("p.relTol", "0"),
+                                   ("(U|UFinal).tolerance", "1e-13")):
+                    set_entry(case, "system/fvSolution", "solvers." + key, value)
+            fc.run(["bash", script], case, script)
+        runs[name] = (serial, ranked, processors)
+
+    serial, ranked, processors = runs["short"]
+    times = [t.name for t in fc.time_dirs(serial) if (t / "burdenParticles.csv").exists()]
+    worst, count = 0.0, 0
+    for t in times:
+        a = fc.read_particles(serial / t / "burdenParticles.csv")
+        b = fc.read_particles(ranked / t / "burdenParticles.csv")
+        fc.check(sorted(a) == sorted(b), "%s s: the same %d particles" % (t, len(a)), failures)
+        worst = max([worst] + [abs(float(a[i][k]) - float(b[i][k])) for i in a if i in b
+                               for k in "xyz"])
+        count = len(a)
+    print("to 0.2 s on %d processors: largest coordinate difference %.3e m over %d particles at "
+          "%d written times" % (processors, worst, count, len(times)))
+    fc.check(len(times) >= 2 and count > 1000, "the fed stream is compared (%d particles at %s)"
+             % (count, times), failures)
+    fc.check(worst <= 1e-9, "particle positions agree within 1e-9 m (%.2e)" % worst, failures)
+    s_one = json.loads((serial / "summary.json").read_text())
+    s_many = json.loads((ranked / "summary.json").read_text())
+    mpi = s_many.get("mpi", {})
+    fc.check(mpi.get("ranks") == processors and mpi.get("migrated", 0) > 0,
+             "the DEM ran decomposed on %d ranks (migrated %s)" % (processors, mpi.get("migrated")),
+             failures)
+    ex_one, ex_many = s_one["coupled_exchange"], s_many["coupled_exchange"]
+    print("exchange: serial %s; %d processors %s" % (ex_one, processors, ex_many))
+    fc.check(0 < ex_many["parcels_per_own_particle"] <= 1.2 * ex_one["parcels_per_own_particle"],
+             "parcels per particle on %d processors %.4f, serial %.4f (within 1.2 times)"
+             % (processors, ex_many["parcels_per_own_particle"], ex_one["parcels_per_own_particle"]),
+             failures)
+
+    serial, ranked, processors = runs["sparse"]
+    a = json.loads((serial / "summary.json").read_text())
+    b = json.loads((ranked / "summary.json").read_text())
+    found = []
+    compare_charging(a, b, "serial", "%d processors" % processors, found, relative=1e-8)
+    for f in found:
+        fc.check(False, f, failures)
+    # The time folder of an instrument's first record made generic: the stock-line sink takes
+    # a landed particle at a rebuild, whose steps differ on ranks.
+    listing = [sorted(re.sub(r"/\d+(\.\d+)?(/|$)", r"/TIME\2", "/" + str(p.relative_to(c)))
+                      for p in (c / "postProcessing" / "burden").rglob("*"))
+               for c in (serial, ranked)]
+    fc.check(listing[0] == listing[1] and listing[0], "the same instrument files (%d)"
+             % len(listing[0]), failures)
+    print("sparse stream, %d processors against serial: %s" % (processors, describe(a, b)))
 
 
 def check_outside_only_above(gas, log, failures):
@@ -393,7 +475,8 @@ def main():
     work.mkdir(parents=True, exist_ok=True)
     failures = []
     tests = {"settling": settling, "ergun": ergun, "balance": balance, "parallel": parallel,
-             "restart": restart, "interpolation": interpolation, "demo_solves": demo_solves}
+             "restart": restart, "interpolation": interpolation, "demo_solves": demo_solves,
+             "demo_ranks": demo_ranks}
     tests[test](work, failures)
     if test != "demo_solves":
         check_all_logs(work, failures)

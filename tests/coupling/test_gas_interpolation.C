@@ -121,7 +121,7 @@ struct Errors {
 };
 
 // One exchange with `scheme` (after one with `before` if given); relative error of each
-// particle's gas velocity against `expected(i, cell)`.
+// particle's gas velocity against `expected(position, cell)`.
 template <class Expected>
 Errors exchange(const fvMesh& mesh, CouplingSettings settings, const word& scheme,
                 DemBridge& dem, const LinearField& field, double eps, volVectorField& U,
@@ -139,11 +139,11 @@ Errors exchange(const fvMesh& mesh, CouplingSettings settings, const word& schem
   set_gas(field, eps, U, phi, voidfraction);  // after collect: it builds eps from the particles
   cloud.hand_back(U, p, 1.5e-5);
   Errors e;
-  for (std::size_t i = 0; i < dem.size(); ++i) {
-    const label c = cloud.cells()[i];
+  for (const CouplingCloud::Parcel& q : cloud.parcels()) {
+    const label c = q.cell;
     if (c < 0) continue;
-    const vector want = expected(i, c);
-    const double err = mag(cloud.gas_velocity()[i] - want) / mag(want);
+    const vector want = expected(q.position, c);
+    const double err = mag(q.gas_velocity - want) / mag(want);
     if (edge_cell[c]) {
       e.edge_cells = max(e.edge_cells, err);
       ++e.n_edge;
@@ -200,12 +200,9 @@ int main(int argc, char* argv[]) {
   const LinearField other{vector(-2.0, 1.0, 0.5), tensor(-1.0, 2.0, 0.0, 3.0, -0.5, 1.5, 0.0,
                                                          -2.0, 1.0)};
   const auto at_particle = [&](const LinearField& f) {
-    return [&dem, f](std::size_t i, label) {
-      const auto x = dem->position(i);
-      return f.at(point(x[0], x[1], x[2]));
-    };
+    return [f](const point& x, label) { return f.at(x); };
   };
-  const auto at_centre = [&](std::size_t, label c) { return field.at(mesh.C()[c]); };
+  const auto at_centre = [&](const point&, label c) { return field.at(mesh.C()[c]); };
 
   const Errors cell = exchange(mesh, settings, "cell", *dem, field, 1.0, U, phi, voidfraction, p,
                                edge_cell, at_centre);

@@ -25,6 +25,7 @@ import subprocess
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from charging_compare import compare_charging, describe  # noqa: E402
 from vtp_positions import read_positions  # noqa: E402
 
 
@@ -89,41 +90,7 @@ def main():
     one, three = pair("sparse", 3, ["--set", "feed.mass_flow_kg_per_s=1.0"])
     a = json.load(open(os.path.join(one, "summary.json")))
     b = json.load(open(os.path.join(three, "summary.json")))
-    for s, who in ((a, "one process"), (b, "3 ranks")):
-        m = s["mass_kg"]
-        if abs(m["inserted"] - m["in_system"] - m["deleted"] - m["out_of_domain"]) > 1e-9 * m["inserted"]:
-            failures.append(f"{who}: mass ledger does not balance: {m}")
-        if s["status"] != "completed":
-            failures.append(f"{who}: status {s['status']}")
-
-    def same(what, x, y, tolerance=0.0, relative=False):
-        bound = tolerance * abs(x) if relative else tolerance
-        if not abs(x - y) <= bound:
-            failures.append(f"{what}: {x!r} (one process) vs {y!r} (3 ranks), bound {bound:.3g}")
-
-    for key in ("inserted", "deleted", "in_system", "out_of_domain"):
-        same(f"particles.{key}", a["particles"][key], b["particles"][key])
-    same("charging.instrument_samples", a["charging"]["instrument_samples"],
-         b["charging"]["instrument_samples"])
-    # The particles the instruments read over all samples: every rank's. Not to the particle:
-    # on ranks an insertion rebuilds the lists, and the stock-line sink, which acts at
-    # rebuilds, then takes a landed particle a few steps earlier (113 640 against 113 645).
-    same("charging.instrument_particle_samples", a["charging"]["instrument_particle_samples"],
-         b["charging"]["instrument_particle_samples"], 1e-3, relative=True)
-    if not a["particles"]["deleted"] > 20 or not all(r["impacts"] > 0 for r in a["rods"]):
-        failures.append(f"the sparse stream must land and hit every rod: {a['particles']}, {a['rods']}")
-    for ra, rb in zip(a["rods"], b["rods"]):
-        same(f"rod {ra['name']} impacts", ra["impacts"], rb["impacts"])
-        for k, (x, y) in enumerate(zip(ra["band_m"], rb["band_m"])):
-            same(f"rod {ra['name']} band_m[{k}]", x, y, 1e-6)
-    out_a, out_b = a["outlet"], b["outlet"]
-    same("outlet PIV frames", out_a["piv_frames"], out_b["piv_frames"])
-    for key in ("surface_velocity_m_per_s", "fraction_of_feed"):
-        same(f"outlet.{key}", out_a[key], out_b[key], 1e-9, relative=True)
-    for ca, cb in zip(a["landing"]["classes"], b["landing"]["classes"]):
-        same(f"landing {ca['diameter_m']} m mass", ca["mass_kg"], cb["mass_kg"], 1e-12, relative=True)
-        for k, (x, y) in enumerate(zip(ca["radius_band_m"], cb["radius_band_m"])):
-            same(f"landing {ca['diameter_m']} m radius_band_m[{k}]", x, y, 1e-6)
+    compare_charging(a, b, "one process", "3 ranks", failures)
     if files(one) != files(three):
         failures.append(f"run folders differ: {sorted(files(one) ^ files(three))}")
     mpi = b.get("mpi", {})
@@ -133,10 +100,7 @@ def main():
     for f in failures:
         print("FAILED:", f)
     print(f"charging demo, sparse stream, 3 ranks vs one process: {'PASS' if not failures else 'FAIL'} "
-          f"(surface velocity {out_a['surface_velocity_m_per_s']!r} vs {out_b['surface_velocity_m_per_s']!r} m/s, "
-          f"landed {a['particles']['deleted']} vs {b['particles']['deleted']}, rod impacts "
-          f"{[r['impacts'] for r in a['rods']]} vs {[r['impacts'] for r in b['rods']]}, "
-          f"cuts {mpi.get('cuts')}, imbalance {mpi.get('imbalance')})")
+          f"({describe(a, b)}, cuts {mpi.get('cuts')}, imbalance {mpi.get('imbalance')})")
     sys.exit(1 if failures else 0)
 
 

@@ -7,6 +7,7 @@
 
 #include "dem/app/assemble.hpp"
 #include "dem/app/case_summary.hpp"
+#include "dem/app/ranks.hpp"
 #include "dem/app/restart.hpp"
 #include "dem/app/version.hpp"
 #include "dem/io/checkpoint.hpp"
@@ -41,27 +42,35 @@ int require_material(const dem::MaterialTable& mats, const toml::table& t,
 
 using FrozenIds = std::unordered_set<std::uint64_t>;
 
-void add_particle(dem::Simulation& sim, FrozenIds& frozen_ids, const Vec3& x, const Vec3& v,
-                  double diameter, int material, bool frozen) {
-  dem::ParticleStore& store = sim.particles();
+/// A particle of the placement file.
+struct Placed {
+  dem::NewParticle particle;
+  bool frozen = false;
+};
+
+void add_particle(const dem::Simulation& sim, std::vector<Placed>& placed, const Vec3& x,
+                  const Vec3& v, double diameter, int material, bool frozen) {
   dem::NewParticle p;
   p.position = x;
   p.velocity = frozen ? Vec3::Zero() : v;
   p.radius_m = 0.5 * diameter;
   p.material = material;
   p.density_kg_per_m3 = sim.materials()[material].density_kg_per_m3;
-  const auto id = store.add(p);
-  if (frozen) frozen_ids.insert(static_cast<std::uint64_t>(id));
+  placed.push_back({p, frozen});
 }
 
+/// The placement file's particles, added to this rank's store (on several ranks every rank adds
+/// them all alike, so that the ids, the frozen set and the radius range agree; from_case_file
+/// then leaves them to rank 0).
 void place_particles(dem::Simulation& sim, FrozenIds& frozen_ids, const std::string& path) {
+  std::vector<Placed> placed;
   const toml::table root = dem::parse_toml_file(path);
   const dem::TomlContext top{path, ""};
   dem::reject_unknown_keys(root, {"particles", "lattices"}, top);
   const dem::MaterialTable& mats = sim.materials();
   const dem::TomlContext pc = top.child("particles");
   for (const toml::table* t : dem::get_table_array(root, "particles", top)) {
-    add_particle(sim, frozen_ids, dem::require_vec3(*t, "position_m", pc),
+    add_particle(sim, placed, dem::require_vec3(*t, "position_m", pc),
                  dem::get_vec3(*t, "velocity_m_per_s", Vec3::Zero(), pc),
                  dem::require_double(*t, "diameter_m", pc), require_material(mats, *t, pc),
                  dem::get_bool(*t, "frozen", false, pc));
@@ -81,8 +90,12 @@ void place_particles(dem::Simulation& sim, FrozenIds& frozen_ids, const std::str
     for (int i = 0; i < n[0]; ++i)
       for (int j = 0; j < n[1]; ++j)
         for (int k = 0; k < n[2]; ++k)
-          add_particle(sim, frozen_ids, lo + a * Vec3(i + 0.5, j + 0.5, k + 0.5), Vec3::Zero(), d, material,
-                       frozen);
+          add_particle(sim, placed, lo + a * Vec3(i + 0.5, j + 0.5, k + 0.5), Vec3::Zero(), d,
+                       material, frozen);
+  }
+  for (const Placed& p : placed) {
+    const auto id = sim.particles().add(p.particle);
+    if (p.frozen) frozen_ids.insert(static_cast<std::uint64_t>(id));
   }
 }
 
@@ -94,6 +107,7 @@ std::unique_ptr<DemBridge> DemBridge::from_case_file(const std::string& case_pat
   auto impl = std::make_unique<Impl>();
   impl->a = app::assemble_case(case_path, overrides);
   impl->sim().particles().enable_coupling();  // drag arrays (a gas-off run has none)
+  app::decompose_for_ranks(impl->a);  // several ranks (burdenFoam -parallel): as burden run
   if (!placement_path.empty()) place_particles(impl->sim(), impl->frozen, placement_path);
   if (!impl->frozen.empty()) {
     Impl* self = impl.get();
@@ -106,8 +120,12 @@ std::unique_ptr<DemBridge> DemBridge::from_case_file(const std::string& case_pat
       }
     });
   }
-  // The time step is needed before the first step (fluid step = couplingInterval x DEM step).
+  // The time step is needed before the first step (fluid step = couplingInterval x DEM step);
+  // without a [pour] the radius range comes from the placed particles, alike on every rank.
   if (!impl->sim().initialised()) impl->sim().initialise();
+  // Rank 0 keeps the placed particles: the first step's cut hands them to their ranks.
+  if (app::ranks().many() && !app::ranks().root())
+    impl->sim().particles().remove_if([](std::size_t) { return true; });
   return std::unique_ptr<DemBridge>(new DemBridge(std::move(impl)));
 }
 
@@ -123,6 +141,16 @@ std::uint64_t DemBridge::id(std::size_t i) const {
   return static_cast<std::uint64_t>(impl_->sim().particles().id[i]);
 }
 
+bool DemBridge::frozen(std::size_t i) const {
+  return impl_->frozen.count(static_cast<std::uint64_t>(impl_->sim().particles().id[i])) != 0;
+}
+
+int DemBridge::rank() const { return app::ranks().rank(); }
+int DemBridge::rank_count() const { return app::ranks().size(); }
+std::vector<std::string> DemBridge::exchange(const std::vector<std::string>& send) const {
+  return app::ranks().comm().exchange(send);
+}
+
 void DemBridge::set_coupling(std::size_t i, double drag_K_kg_per_s, const Vector3& gas_velocity,
                              const Vector3& extra_force_N) {
   dem::ParticleStore& p = impl_->sim().particles();
@@ -130,6 +158,8 @@ void DemBridge::set_coupling(std::size_t i, double drag_K_kg_per_s, const Vector
   p.drag_u[i] = to_vec(gas_velocity);
   p.extra_force[i] = to_vec(extra_force_N);
 }
+
+double DemBridge::drag_K(std::size_t i) const { return impl_->sim().particles().drag_K[i]; }
 
 Vector3 DemBridge::take_drag_impulse(std::size_t i) {
   dem::ParticleStore& p = impl_->sim().particles();
@@ -157,11 +187,17 @@ Vector3 DemBridge::total_momentum() const {
   const dem::ParticleStore& p = impl_->sim().particles();
   Vec3 sum = Vec3::Zero();
   for (std::size_t i = 0; i < p.size(); ++i) sum += p.mass[i] * p.v[i];
-  return to_array(sum);
+  std::vector<double> total{sum.x(), sum.y(), sum.z()};
+  app::ranks().sum(total);
+  return {total[0], total[1], total[2]};
 }
 
 void DemBridge::write_particles_csv(const std::string& path) const {
-  const dem::ParticleStore& p = impl_->sim().particles();
+  const dem::ParticleStore& own = impl_->sim().particles();
+  const bool many = app::ranks().many();
+  const dem::ParticleStore gathered = many ? app::gather_to_root(own) : dem::ParticleStore();
+  if (!app::ranks().root()) return;
+  const dem::ParticleStore& p = many ? gathered : own;
   std::ofstream out(path);
   if (!out) throw dem::InputError("cannot write " + path);
   out.precision(17);
@@ -174,30 +210,38 @@ void DemBridge::write_particles_csv(const std::string& path) const {
 }
 
 void DemBridge::write_summary(const std::string& path, const std::string& status,
-                              double wall_time_s,
-                              const std::vector<std::pair<std::string, double>>& parts) const {
+                              double wall_time_s, const Entries& parts,
+                              const Entries& exchange) const {
   dem::RunSummary s(path);
   app::fill_case_summary(s, impl_->a, status, impl_->charging_pieces);
   s.set("coupled", true);
   s.set("wall_time_s", wall_time_s);
-  nlohmann::json by_part = nlohmann::json::object();
-  for (const auto& [name, seconds] : parts) by_part[name] = seconds;
-  if (!parts.empty()) s.set("coupled_wall_time_by_part_s", by_part);
-  s.save();
+  const auto object = [](const Entries& entries) {
+    nlohmann::json o = nlohmann::json::object();
+    for (const auto& [name, value] : entries) o[name] = value;
+    return o;
+  };
+  if (!parts.empty()) s.set("coupled_wall_time_by_part_s", object(parts));
+  if (!exchange.empty()) s.set("coupled_exchange", object(exchange));
+  if (app::ranks().root()) s.save();
 }
 
 void DemBridge::write_checkpoint(const std::string& path) const {
   // Taken at a fluid write time, not at a neighbor-list rebuild: the restart re-sorts the
   // store, so the coupled continuation agrees to round-off, not bit for bit (docs/restart.md).
-  dem::Checkpoint c = dem::capture_simulation(impl_->sim());
+  // On several ranks made whole on rank 0, as burden run's checkpoints on ranks.
+  dem::Checkpoint c = app::gather_checkpoint(impl_->sim(), dem::capture_simulation(impl_->sim()));
   app::save_run_state(impl_->a, app::RunProgressState{}, c);
-  dem::write_checkpoint(path, c);
+  if (app::ranks().root()) dem::write_checkpoint(path, c);
 }
 
 void DemBridge::restore_checkpoint(const std::string& path) {
   const dem::Checkpoint c = dem::read_checkpoint(path);
   app::load_run_state(impl_->a, c, path);
-  dem::restore_simulation(impl_->sim(), c, path);
+  if (app::ranks().many())
+    app::restore_case_on_ranks(impl_->a, c, path);
+  else
+    dem::restore_simulation(impl_->sim(), c, path);
 }
 
 }  // namespace burden::coupling

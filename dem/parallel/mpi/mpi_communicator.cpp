@@ -29,6 +29,12 @@ MpiCommunicator::MpiCommunicator(MPI_Comm comm) : comm_(comm) {
   check(MPI_Comm_size(comm_, &size_), "MPI_Comm_size");
 }
 
+std::shared_ptr<MpiCommunicator> MpiCommunicator::duplicate_of(MPI_Comm comm) {
+  MPI_Comm own = MPI_COMM_NULL;
+  check(MPI_Comm_dup(comm, &own), "MPI_Comm_dup");
+  return std::make_shared<MpiCommunicator>(own);
+}
+
 void MpiCommunicator::sum(std::vector<double>& values) const {
   check(MPI_Allreduce(MPI_IN_PLACE, values.data(), static_cast<int>(values.size()), MPI_DOUBLE,
                       MPI_SUM, comm_), "MPI_Allreduce (sum)");

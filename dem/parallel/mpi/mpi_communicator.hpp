@@ -5,6 +5,7 @@
 #include <mpi.h>
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -16,6 +17,10 @@ class MpiCommunicator final : public Communicator {
  public:
   /// The ranks of `comm` (MPI_Init must have run).
   explicit MpiCommunicator(MPI_Comm comm = MPI_COMM_WORLD);
+  /// The ranks of `comm` on a communicator of their own (MPI_Comm_dup), for a program whose
+  /// other parts talk over `comm` too (burdenFoam: OpenFOAM's Pstream on MPI_COMM_WORLD), so
+  /// that the DEM's messages never meet theirs. MPI_Finalize frees the duplicate.
+  static std::shared_ptr<MpiCommunicator> duplicate_of(MPI_Comm comm);
 
   int rank() const override { return rank_; }
   int size() const override { return size_; }
