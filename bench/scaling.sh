@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Strong and weak scaling of `burden run` over MPI ranks on this machine (docs/scaling.md), on
-# bench/cases/trough (filling to 0.8 s, then ~14 000 particles in steady flow to 1.0 s):
+# bench/cases/trough (filling to 0.8 s, then ~14 000 particles in steady flow, here to 1.2 s):
 #   t2  the case on 1 process of 2 OpenMP threads (what the ranks are compared with);
 #   r1  the case on 1 rank (1 thread);
 #   r2  the case on 2 ranks of 1 thread (strong scaling: r1 / r2 / 2);
@@ -11,8 +11,8 @@
 #
 #   bench/scaling.sh [ROUNDS]        (default 2; after the build; nothing else may run)
 #
-# Prints per run the whole run's wall time and the steady window's (t >= 0.8 s, from
-# performance.csv), the particles there, and from summary.json the bytes each rank sent per
+# Prints per run the whole run's wall time and the steady window's (from the first row of
+# performance.csv at or after t = 0.8 s to the end), the particles there, and from summary.json the bytes each rank sent per
 # step by kind and the comm seconds; the last lines the means over the rounds.
 set -euo pipefail
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
@@ -32,18 +32,22 @@ half=(--set "walls[2].point_m=[0.0, 0.15, 0.0]" --set "simulation.domain_max_m=[
       --set pour.mass_rate_kg_per_s=12.0 --set pour.mass_kg=20.0
       --set "pour.region.centre_m=[0.02, 0.075, 0.16]" --set pour.region.radius_m=0.06
       --set pour.region.height_max_m=0.5)
-export OMP_WAIT_POLICY=PASSIVE
+# The trough to 1.2 s: the steady window 0.8-1.2 s spans several of performance.csv's rows.
+# (No OMP_WAIT_POLICY: burden picks its own; PASSIVE would put the 2 threads to sleep at every
+# barrier of the step, which made t2 slower than one thread, 29.9 s against 21.6 s.)
+end=(--set simulation.end_time_s=1.2)
 
 run() {  # label, then the command's words; the run folder is $WORK/<label>_<round>
   local label=$1 out=$WORK/$1_$round
   shift
   "$@" --out "$out" > "$out.log" 2>&1 || { tail -20 "$out.log" >&2; exit 1; }
   /usr/bin/python3 - "$label" "$out" <<'EOF'
-import csv, json, sys
+import csv, glob, json, sys
 label, out = sys.argv[1], sys.argv[2]
 s = json.load(open(out + "/summary.json"))
-rows = list(csv.DictReader(open(out + "/performance.csv")))
-start = max((r for r in rows if float(r["time_s"]) <= 0.8), key=lambda r: float(r["time_s"]))
+rows = list(csv.DictReader(open(glob.glob(out + "/postProcessing/burden/performance/*/performance.csv")[0])))
+# Rows come every 2 s of wall time: the window runs from the first row at or after 0.8 s.
+start = min((r for r in rows if float(r["time_s"]) >= 0.8), key=lambda r: float(r["time_s"]))
 end = rows[-1]
 window = float(end["wall_s"]) - float(start["wall_s"])
 steps = float(end["steps"]) - float(start["steps"])
@@ -65,11 +69,11 @@ EOF
 
 for ((round = 1; round <= rounds; ++round)); do
   echo "round $round: $("$WORK/vcpu_distance")"
-  run t2 "$BURDEN" run "$case_dir" --set simulation.threads=2
-  run r1 "$BURDEN" run "$case_dir" --set simulation.threads=1
-  run r2 mpirun -np 2 "${root_flag[@]}" --bind-to core "$BURDEN" run "$case_dir" \
+  run t2 "$BURDEN" run "$case_dir" "${end[@]}" --set simulation.threads=2
+  run r1 "$BURDEN" run "$case_dir" "${end[@]}" --set simulation.threads=1
+  run r2 mpirun -np 2 "${root_flag[@]}" --bind-to core "$BURDEN" run "$case_dir" "${end[@]}" \
     --set simulation.threads=1
-  run h1 "$BURDEN" run "$case_dir" --set simulation.threads=1 "${half[@]}"
+  run h1 "$BURDEN" run "$case_dir" "${end[@]}" --set simulation.threads=1 "${half[@]}"
   echo "after round $round: $("$WORK/vcpu_distance")"
 done
 /usr/bin/python3 - "$WORK/results.csv" <<'EOF'
