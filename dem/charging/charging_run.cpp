@@ -3,11 +3,13 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <exception>
 #include <functional>
 #include <vector>
 
+#include "dem/charging/instrument_reach.hpp"
 #include "dem/core/state_stream.hpp"
 #include "dem/instruments/csv_output.hpp"
 #include "dem/instruments/instruments_summary.hpp"
@@ -131,17 +133,41 @@ void ChargingRun::add_walls() {
 
 void ChargingRun::sample(Simulation& sim) {
   const double t = sim.time();
-  // On MPI ranks the instruments live on rank 0, which samples every rank's particles: they
-  // follow particles by id from sample to sample, and a particle changes ranks.
+  // On MPI ranks the instruments live on rank 0 (they follow particles by id from sample to
+  // sample, and a particle changes ranks), which gathers every rank's particles within their
+  // reach (InstrumentReach), with each rank's count of particles.
   Domain* domain = sim.domain();
+  std::uint64_t in_system = sim.particles().size();
   if (domain) {
-    sampled_ = parallel::unpack_in_id_order(
-        domain->gather_to_root(parallel::pack_all_particles(sim.particles())),
-        sim.particles().coupled(), "instruments");
+    const ParticleStore& own = sim.particles();
+    std::vector<double> fastest{0.0, 0.0};
+    for (std::size_t i = 0; i < own.size(); ++i) {
+      fastest[0] = std::max(fastest[0], own.v[i].squaredNorm());
+      fastest[1] = std::max(fastest[1], own.radius[i]);
+    }
+    domain->max(fastest);
+    const InstrumentReach reach(settings_, rods_, kinematics_, t, settings_.sample_interval_s,
+                                std::sqrt(fastest[0]), fastest[1],
+                                sim.settings().gravity_m_per_s2.norm());
+    std::vector<Index> near;
+    for (std::size_t i = 0; i < own.size(); ++i)
+      if (reach(own.x[i])) near.push_back(static_cast<Index>(i));
+    StateWriter w;
+    w.pod(static_cast<std::uint64_t>(own.size()));
+    w.text(parallel::pack_particles(own, near));
+    const std::vector<std::string> got = domain->gather_to_root(w.release());
     if (!domain->root()) {
       ++samples_;
       return;
     }
+    std::vector<std::string> parts;
+    in_system = 0;
+    for (std::size_t k = 0; k < got.size(); ++k) {
+      StateReader r(got[k], fmt::format("rank {} (instruments)", k));
+      in_system += r.pod<std::uint64_t>();
+      parts.push_back(r.text());
+    }
+    sampled_ = parallel::unpack_in_id_order(parts, own.coupled(), "instruments");
   }
   const ParticleStore& p = domain ? sampled_ : sim.particles();
   const ChuteFrame frame = kinematics_.frame(t);
@@ -155,7 +181,7 @@ void ChargingRun::sample(Simulation& sim) {
   if (trajectory_) instruments.push_back([&] { trajectory_->sample(p, t); });
   run_side_by_side(instruments, p.size() >= kMinParticlesForThreadedSampling);
   ++samples_;
-  particles_sampled_ += p.size();
+  particles_sampled_ += in_system;
 }
 
 void ChargingRun::gather_for_outputs() const {
@@ -254,8 +280,8 @@ nlohmann::json ChargingRun::summary() const {
                    {"end_time_s", end_time_s_},
                    {"camera_azimuth_deg", settings_.piv.gate.centre_rad * kRadToDeg},
                    {"instrument_samples", samples_},
-                   // Σ over the samples of the particles the instruments read: all of them
-                   // (on MPI ranks rank 0 reads every rank's).
+                   // Σ over the samples of the particles in the system (every rank's; on
+                   // ranks the instruments read those within their reach, InstrumentReach).
                    {"instrument_particle_samples", particles_sampled_},
                    {"sample_interval_s", settings_.sample_interval_s}};
   return j;

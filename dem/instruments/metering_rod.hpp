@@ -81,6 +81,7 @@ class MeteringRod {
   const std::string& name() const { return settings_.name; }
   const Vec3& direction() const { return direction_; }
   Vec3 tip() const { return settings_.wall_end_m + settings_.length_m * direction_; }
+  const MeteringRodSettings& settings() const { return settings_; }
   const std::vector<RodImpact>& impacts() const { return impacts_; }
   MeteringRodResults results() const;
   /// {name, band_m: [p2.275, p50, p97.725], impacts, mass_kg, insertion_angle_deg}

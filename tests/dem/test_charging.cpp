@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "dem/charging/charging_run.hpp"
+#include "dem/charging/instrument_reach.hpp"
 
 namespace burden::dem {
 namespace {
@@ -398,6 +399,42 @@ TEST(ChargingBadInput, CaseWithoutFeedNamesTheSection) {
 }
 
 // --- a short real run ---------------------------------------------------------------------
+
+// On MPI ranks only the particles within the instruments' reach travel to rank 0 at a sample:
+// a particle that can touch a rod or enter an outlet window before the next sample must be
+// among them, one far from every instrument not.
+TEST(InstrumentReach, TakesEveryParticleThatCanReachAnInstrumentBeforeTheNextSample) {
+  // Without the trajectory band, which takes every particle below its top plane.
+  const fs::path file =
+      write_small_case("reach", "[instruments.trajectory]\ndepths_below_tip_m = [0.1]\n", "");
+  const CaseFile cf = read_case(file.string());
+  const ChargingSettings s = ChargingSettings::from_toml(cf);
+  SimulationSettings set = cf.simulation;
+  prepare_settings(s, set);
+  Simulation sim(cf.materials, set);
+  auto run = ChargingRun::attach(s, cf, sim);
+  const double t = 0.2, interval = s.sample_interval_s, speed = 8.0, r_max = 0.005;
+  const InstrumentReach reach(s, run->rods(), run->kinematics(), t, interval, speed, r_max, 9.81);
+  const double travel = speed * interval;  // the fastest particle's path to the next sample
+  ASSERT_FALSE(run->rods().empty());
+  for (const MeteringRod& rod : run->rods()) {
+    const Vec3 a = rod.settings().wall_end_m, b = rod.tip();
+    const Vec3 axis = (b - a).normalized();
+    Vec3 across = axis.cross(Vec3::UnitZ());
+    if (across.norm() < 1e-6) across = axis.cross(Vec3::UnitX());
+    across.normalize();
+    const double touching = 0.5 * rod.settings().rod_diameter_m + r_max;  // centre distance
+    for (const double along : {0.0, 0.5, 1.0})
+      EXPECT_TRUE(reach(a + along * (b - a) + (touching + travel) * across))
+          << "a particle one sample's travel off the rod at " << along << " of its length";
+  }
+  const ChuteFrame f = run->kinematics().frame(t);
+  for (const OutletWindow* w : {&s.piv.window, &s.flow_width.window})
+    EXPECT_TRUE(reach(f.outlet_centre - (w->half_thickness_m + travel) * f.flow_direction))
+        << "a particle one sample's travel upstream of an outlet window";
+  EXPECT_FALSE(reach(Vec3(0.0, 0.0, 5.0))) << "a particle far above the furnace top";
+  EXPECT_LT(reach.margin(), 0.05);
+}
 
 TEST(ChargingRun, ParticlesAreFedSlideDownTheChuteCrossTheInstrumentsAndLand) {
   const fs::path file = write_small_case("run");
