@@ -102,11 +102,7 @@ std::string sink_state_over_ranks(const dem::DeletionSink& sink) {
   const std::vector<std::string> got = gather_bytes(mine);
   if (!ranks().root()) return mine;
   dem::DeletionSink merged = sink;
-  for (std::size_t k = 1; k < got.size(); ++k) {
-    dem::StateReader r(got[k], fmt::format("rank {} ({} sink)", k, sink.name()));
-    merged.merge_state(r);
-  }
-  merged.sort_records();
+  merged.merge_rank_states(got, 1);
   dem::StateWriter w;
   merged.save_state(w);
   return w.release();

@@ -67,13 +67,16 @@ class Progress {
     particles_ = particles;
   }
   std::size_t particles() const { return particles_; }
+  /// The particles the sinks took so far, over all ranks.
+  void set_deleted(double deleted) { deleted_ = deleted; }
   void maybe_print(const AssembledCase& a) {
     const auto now = Clock::now();
     if (std::chrono::duration<double>(now - last_).count() < kProgressInterval_s) return;
     last_ = now;
     const Simulation& sim = *a.sim;
+    // Inserted: every rank places the whole batch (the same count); deleted: over all ranks.
     eta_.add({wall_s(), sim.time(), steps_, particle_steps_,
-              static_cast<double>(a.inserted_count()), static_cast<double>(a.deleted_count())});
+              static_cast<double>(a.inserted_count()), deleted_});
     // While the stream has not reached a sink, the plateau is a guess: show its range too.
     const auto range = eta_.eta_range_s();
     const std::string filling =
@@ -101,6 +104,7 @@ class Progress {
  private:
   double end_;
   EtaEstimator eta_;
+  double deleted_ = 0.0;
   Clock::time_point start_, last_;
   double particle_steps_ = 0.0, steps_ = 0.0;
   std::size_t particles_ = 0;
@@ -377,12 +381,15 @@ int run_loop(AssembledCase& a, RunFolder* folder, const fs::path& root,
       // The particles over all ranks, whether any rank was told to stop, and whether every
       // rank stands at a restart point (a checkpoint is collective: all must agree): one
       // reduction per advance (a batch of steps).
+      // The ETA's deleted particles too: each rank's sinks take their own.
       std::vector<double> counts{static_cast<double>(advanced.particles),
                                  static_cast<double>(sim.particles().size()),
-                                 StopSignals::received() ? 1.0 : 0.0, at_restart_point ? 1.0 : 0.0};
+                                 StopSignals::received() ? 1.0 : 0.0, at_restart_point ? 1.0 : 0.0,
+                                 static_cast<double>(a.deleted_count())};
       if (ranks().many()) ranks().sum(counts);
       stop_on_ranks = counts[2] > 0;
       at_restart_point = counts[3] == static_cast<double>(ranks().size());
+      progress.set_deleted(counts[4]);
       progress.after_steps(static_cast<std::size_t>(counts[0]), advanced.steps - 1);
       progress.after_steps(static_cast<std::size_t>(counts[1]), 1);
       if (performance)

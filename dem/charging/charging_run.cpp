@@ -184,18 +184,14 @@ void ChargingRun::sample(Simulation& sim) {
   particles_sampled_ += in_system;
 }
 
-void ChargingRun::gather_for_outputs() const {
+void ChargingRun::gather_for_outputs(bool with_particles) const {
   Domain* domain = sim_.domain();
   if (!domain) return;
   StateWriter w;
   sink_.save_state(w);
-  const std::vector<std::string> sinks = domain->gather_to_root(w.release());
   gathered_sink_ = std::make_unique<StockLineSink>(settings_.sink);
-  for (std::size_t k = 0; k < sinks.size(); ++k) {
-    StateReader r(sinks[k], fmt::format("rank {} (stock-line sink)", k));
-    gathered_sink_->merge_state(r);
-  }
-  gathered_sink_->sort_records();
+  gathered_sink_->merge_rank_states(domain->gather_to_root(w.release()), 0);
+  if (!with_particles) return;
   gathered_particles_ = parallel::unpack_in_id_order(
       domain->gather_to_root(parallel::pack_all_particles(sim_.particles())),
       sim_.particles().coupled(), "outputs");
@@ -317,7 +313,7 @@ nlohmann::json ChargingRun::finish(const std::filesystem::path& case_dir) {
 void ChargingRun::save_state(StateWriter& w) const {
   feeder_.save_state(w);
   // On MPI ranks every rank's sink, merged on rank 0 (collective), which writes the file.
-  gather_for_outputs();
+  gather_for_outputs(false);
   output_sink().save_state(w);
   piv_.save_state(w);
   flow_width_.save_state(w);

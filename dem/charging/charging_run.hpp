@@ -98,9 +98,10 @@ class ChargingRun {
   ChargingRun(const ChargingSettings& settings, const CaseFile& cf, Simulation& sim);
   void add_walls();
   void sample(Simulation& sim);
-  /// With a domain (MPI ranks): gathers every rank's sink state and particles to rank 0 for
-  /// the outputs (collective); without one, nothing. summary() and finish() call it first.
-  void gather_for_outputs() const;
+  /// With a domain (MPI ranks): gathers every rank's sink state and (with_particles) its
+  /// particles to rank 0 for the outputs (collective); without one, nothing. summary() and
+  /// finish() call it first, save_state() for the sink alone.
+  void gather_for_outputs(bool with_particles = true) const;
   /// The sink and particles the outputs read: the gathered ones with a domain (on rank 0),
   /// this process's own without.
   const DeletionSink& output_sink() const;

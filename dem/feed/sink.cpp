@@ -85,6 +85,14 @@ void DeletionSink::clear_state() {
   deleted_count_ = out_of_domain_count_ = 0;
 }
 
+void DeletionSink::merge_rank_states(const std::vector<std::string>& states, std::size_t first) {
+  for (std::size_t k = first; k < states.size(); ++k) {
+    StateReader r(states[k], fmt::format("rank {} ({} sink)", k, name_));
+    merge_state(r);
+  }
+  sort_records();
+}
+
 void DeletionSink::sort_records() {
   std::stable_sort(records_.begin(), records_.end(), [](const LandingRecord& a, const LandingRecord& b) {
     return a.time_s != b.time_s ? a.time_s < b.time_s : a.id < b.id;

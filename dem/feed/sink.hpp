@@ -66,6 +66,9 @@ class DeletionSink {
   /// The records ordered by time, then id (the order of one process within a rebuild is the
   /// store's, which the ranks' cut changes).
   void sort_records();
+  /// merge_state for each rank's saved state, states[k] from rank k, from rank `first` on (the
+  /// ranks before it are already in this one), then sort_records.
+  void merge_rank_states(const std::vector<std::string>& states, std::size_t first);
   /// No records, masses or counts: a restart on several ranks gives the checkpoint's (the
   /// whole run's) to rank 0 alone.
   void clear_state();

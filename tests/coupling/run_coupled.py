@@ -5,8 +5,9 @@ foamToVTK). Usage: run_coupled.py TEST WORK_DIR  with TEST one of
   ergun     gas through a frozen simple-cubic bed: pressure drop vs Ergun at 3 velocities, 5 %
   balance   per-exchange momentum balance (particles gained = gas lost) to 1e-10, implicit
             yes and no, with moving particles; the gas converges
-  parallel  the balance case serial and on 2 processors (decomposePar simple, reconstructPar):
-            fields and particle positions agree to solver tolerance
+  parallel  the balance case serial and on 2 processors (decomposePar simple, reconstructPar;
+            the DEM decomposed over the processors): fields and particle positions agree to
+            solver tolerance; and a restart on 2 processors ends as the run through
   restart   the balance case stopped at its first write time and continued with startFrom
             latestTime (the DEM from that folder's burdenCheckpoint.bin) ends as the run that
             went through, to round-off; a start time without a DEM checkpoint is refused
@@ -16,6 +17,8 @@ foamToVTK). Usage: run_coupled.py TEST WORK_DIR  with TEST one of
   demo_solves  the shipped cases/demo-gas through its Allrun, whole (1.48 s simulated), and
             through Allrun.parallel (2 processors) cut to 0.3 s: every linear solve converged;
             at every written time the particles outside the gas mesh are exactly those above it
+  demo_ranks  cases/demo-gas serial against 2 processors, the DEM decomposed: to 0.2 s every
+            particle within 1e-9 m; a sparse stream's instruments over the whole demo
 Every test also fails on any linear solve in its burdenFoam logs that ran to its maxIter or
 ended with the final residual at or above an initial one above the tolerance.
 Exit 0 when every check passes, 1 otherwise (each check printed as PASS/FAIL).
@@ -219,6 +222,28 @@ def parallel(work, failures):
     fc.check(sorted(ps) == sorted(pp), "same particles (%d)" % len(ps), failures)
     dx = max(abs(float(ps[i][k]) - float(pp[i][k])) for i in ps for k in "xyz")
     fc.check(dx < 1e-9, "particle positions agree (max diff %.2e m)" % dx, failures)
+
+    # A restart on 2 processors from the DEM checkpoint of a written time (every rank reads
+    # it, rank 0 takes the particles, the next step hands them out) against the run through.
+    end = 0.04
+    through = balance_case(Path(work) / "par_through", True, end=end)
+    set_control(through.folder, writeInterval=20)
+    cut = balance_case(Path(work) / "par_restarted", True, end=end)
+    set_control(cut.folder, writeInterval=20, endTime=end / 2)
+    for case in (through, cut):
+        fc.run(["decomposePar", "-force"], case.folder, "decomposePar")
+        fc.run(fc.mpirun(2, ["burdenFoam"]), case.folder, "burdenFoam")
+    set_control(cut.folder, endTime=end, startFrom="latestTime")
+    log = fc.run(fc.mpirun(2, ["burdenFoam"]), cut.folder, "burdenFoam.restart")
+    fc.check("DEM restarted from" in log, "the restart on 2 processors read the DEM checkpoint",
+             failures)
+    pa = fc.read_particles(fc.time_dirs(through.folder)[-1] / "burdenParticles.csv")
+    pb = fc.read_particles(fc.time_dirs(cut.folder)[-1] / "burdenParticles.csv")
+    fc.check(sorted(pa) == sorted(pb), "restarted on 2 processors: the same %d particles"
+             % len(pa), failures)
+    dx = max(abs(float(pa[i][k]) - float(pb[i][k])) for i in pa if i in pb for k in "xyz")
+    fc.check(dx < 1e-10, "restarted on 2 processors: positions as the run through (max diff "
+             "%.2e m)" % dx, failures)
 
 
 def set_control(folder, **values):

@@ -17,6 +17,7 @@
 #include "dem/parallel/exchange_plan.hpp"
 #include "dem/parallel/mpi/mpi_communicator.hpp"
 #include "dem/parallel/particle_packing.hpp"
+#include "tests/mpi/mpi_checks.hpp"
 
 using namespace burden::dem;
 using namespace burden::dem::parallel;
@@ -42,13 +43,8 @@ Global all_particles() {
   return g;
 }
 
-int failures = 0;
-void expect(bool ok, int rank, const std::string& what) {
-  if (!ok) {
-    ++failures;
-    std::fprintf(stderr, "rank %d: FAILED: %s\n", rank, what.c_str());
-  }
-}
+using burden::test_mpi::expect;
+using burden::test_mpi::failures;
 
 std::set<ParticleId> ids(const ParticleStore& p) { return {p.id.begin(), p.id.end()}; }
 

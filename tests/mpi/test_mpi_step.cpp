@@ -33,6 +33,7 @@
 #include "dem/io/case_pour.hpp"
 #include "dem/parallel/domain_decomposition.hpp"
 #include "dem/parallel/mpi/mpi_communicator.hpp"
+#include "tests/mpi/mpi_checks.hpp"
 
 using namespace burden::dem;
 using namespace burden::dem::parallel;
@@ -92,13 +93,8 @@ double first_face(const testing::TestSetup& setup, int ranks) {
   return face;
 }
 
-int failures = 0;
-void expect(bool ok, int rank, const std::string& what) {
-  if (!ok) {
-    ++failures;
-    std::fprintf(stderr, "rank %d: FAILED: %s\n", rank, what.c_str());
-  }
-}
+using burden::test_mpi::expect;
+using burden::test_mpi::failures;
 
 std::size_t index_of(const Simulation& sim, ParticleId id) {
   const auto& ids = sim.particles().id;
