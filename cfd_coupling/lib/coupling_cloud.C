@@ -265,6 +265,12 @@ void for_each_message(const std::string& buffer, F f) {
   }
 }
 
+double total_bytes(const std::vector<std::string>& buffers) {
+  double bytes = 0;
+  for (const std::string& b : buffers) bytes += static_cast<double>(b.size());
+  return bytes;
+}
+
 vector from(const double (&a)[3]) { return vector(a[0], a[1], a[2]); }
 void to(const vector& v, double (&a)[3]) {
   for (int k = 0; k < 3; ++k) a[k] = v[k];
@@ -319,10 +325,7 @@ void CouplingCloud::send_particles() {
     }
   }
   reduce(particle_gain_, sumOp<vector>());
-  double bytes = 0;
-  for (const std::string& b : send) bytes += static_cast<double>(b.size());
-  bytes_sent_ += bytes;
-  max_bytes_one_exchange_ = bytes;  // completed by hand_back's replies
+  bytes_sent_ += total_bytes(send);
   parcels_sent_ += parcels;
   own_particles_ += static_cast<double>(n);
   exchanges_ += 1;
@@ -511,10 +514,7 @@ void CouplingCloud::hand_back(const volVectorField& U, const volScalarField& p, 
     to(q.kick, m.kick);
     append(send[static_cast<std::size_t>(q.source)], m);
   }
-  double bytes = 0;
-  for (const std::string& b : send) bytes += static_cast<double>(b.size());
-  bytes_sent_ += bytes;
-  max_bytes_one_exchange_ += bytes;
+  bytes_sent_ += total_bytes(send);
 
   // The DEM side: per own particle the sums of what the processors of its cells sent (one,
   // or none outside the mesh: no drag until it enters).

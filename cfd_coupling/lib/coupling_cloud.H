@@ -114,7 +114,6 @@ class CouplingCloud {
   Foam::label clamped_ = 0;
   // This rank's exchange volume, summed over the exchanges (exchange_volume()).
   double exchanges_ = 0, bytes_sent_ = 0, parcels_sent_ = 0, own_particles_ = 0;
-  double max_bytes_one_exchange_ = 0;
 };
 
 /// Writes the particles in this processor's cells as the lagrangian cloud "burdenCloud" of the

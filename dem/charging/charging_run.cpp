@@ -236,8 +236,12 @@ LandingDistribution ChargingRun::landing() const {
 }
 
 nlohmann::json ChargingRun::summary() const {
-  using nlohmann::json;
   gather_for_outputs();
+  return summary_of_outputs();
+}
+
+nlohmann::json ChargingRun::summary_of_outputs() const {
+  using nlohmann::json;
   const MassLedger l = ledger();
   const ParticleStore& p = output_particles();
   const DeletionSink& sink = output_sink();
@@ -287,7 +291,7 @@ nlohmann::json ChargingRun::finish(const std::filesystem::path& case_dir) {
   sim_.flush_sinks();  // particles past the stock line since the last rebuild
   // On MPI ranks rank 0 holds the instruments and writes; every rank gathers (collective).
   gather_for_outputs();
-  if (sim_.domain() && !sim_.domain()->root()) return summary();
+  if (sim_.domain() && !sim_.domain()->root()) return summary_of_outputs();
   piv_.write_csv(case_dir);
   flow_width_.write_csv(case_dir);
   mass_flow_.write_csv(case_dir);
@@ -307,7 +311,7 @@ nlohmann::json ChargingRun::finish(const std::filesystem::path& case_dir) {
         << csv_number(r.mass_kg) << ',' << csv_number(r.velocity_m_per_s.x()) << ','
         << csv_number(r.velocity_m_per_s.y()) << ',' << csv_number(r.velocity_m_per_s.z()) << ','
         << csv_number(r.rolling_friction) << ',' << r.material << '\n';
-  return summary();
+  return summary_of_outputs();
 }
 
 void ChargingRun::save_state(StateWriter& w) const {

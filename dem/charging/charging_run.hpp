@@ -102,6 +102,9 @@ class ChargingRun {
   /// particles to rank 0 for the outputs (collective); without one, nothing. summary() and
   /// finish() call it first, save_state() for the sink alone.
   void gather_for_outputs(bool with_particles = true) const;
+  /// summary() from what gather_for_outputs collected last (finish(), which has just
+  /// gathered, does not gather again).
+  nlohmann::json summary_of_outputs() const;
   /// The sink and particles the outputs read: the gathered ones with a domain (on rank 0),
   /// this process's own without.
   const DeletionSink& output_sink() const;

@@ -42,35 +42,29 @@ int require_material(const dem::MaterialTable& mats, const toml::table& t,
 
 using FrozenIds = std::unordered_set<std::uint64_t>;
 
-/// A particle of the placement file.
-struct Placed {
-  dem::NewParticle particle;
-  bool frozen = false;
-};
-
-void add_particle(const dem::Simulation& sim, std::vector<Placed>& placed, const Vec3& x,
-                  const Vec3& v, double diameter, int material, bool frozen) {
+void add_particle(dem::Simulation& sim, FrozenIds& frozen_ids, const Vec3& x, const Vec3& v,
+                  double diameter, int material, bool frozen) {
   dem::NewParticle p;
   p.position = x;
   p.velocity = frozen ? Vec3::Zero() : v;
   p.radius_m = 0.5 * diameter;
   p.material = material;
   p.density_kg_per_m3 = sim.materials()[material].density_kg_per_m3;
-  placed.push_back({p, frozen});
+  const auto id = sim.particles().add(p);
+  if (frozen) frozen_ids.insert(static_cast<std::uint64_t>(id));
 }
 
 /// The placement file's particles, added to this rank's store (on several ranks every rank adds
 /// them all alike, so that the ids, the frozen set and the radius range agree; from_case_file
 /// then leaves them to rank 0).
 void place_particles(dem::Simulation& sim, FrozenIds& frozen_ids, const std::string& path) {
-  std::vector<Placed> placed;
   const toml::table root = dem::parse_toml_file(path);
   const dem::TomlContext top{path, ""};
   dem::reject_unknown_keys(root, {"particles", "lattices"}, top);
   const dem::MaterialTable& mats = sim.materials();
   const dem::TomlContext pc = top.child("particles");
   for (const toml::table* t : dem::get_table_array(root, "particles", top)) {
-    add_particle(sim, placed, dem::require_vec3(*t, "position_m", pc),
+    add_particle(sim, frozen_ids, dem::require_vec3(*t, "position_m", pc),
                  dem::get_vec3(*t, "velocity_m_per_s", Vec3::Zero(), pc),
                  dem::require_double(*t, "diameter_m", pc), require_material(mats, *t, pc),
                  dem::get_bool(*t, "frozen", false, pc));
@@ -90,12 +84,8 @@ void place_particles(dem::Simulation& sim, FrozenIds& frozen_ids, const std::str
     for (int i = 0; i < n[0]; ++i)
       for (int j = 0; j < n[1]; ++j)
         for (int k = 0; k < n[2]; ++k)
-          add_particle(sim, placed, lo + a * Vec3(i + 0.5, j + 0.5, k + 0.5), Vec3::Zero(), d,
+          add_particle(sim, frozen_ids, lo + a * Vec3(i + 0.5, j + 0.5, k + 0.5), Vec3::Zero(), d,
                        material, frozen);
-  }
-  for (const Placed& p : placed) {
-    const auto id = sim.particles().add(p.particle);
-    if (p.frozen) frozen_ids.insert(static_cast<std::uint64_t>(id));
   }
 }
 
