@@ -220,7 +220,8 @@ void DomainDecomposition::exchange_ghosts(const ParticleStore& p, NeighborList& 
     largest[1] = std::max(largest[1], particle_skin(list.skin(), p.skin_level[i]));
   }
   comm_->max(largest);
-  ghost_send_ = ghost_lists(p, n, cells_, self, largest[0] + largest[1]);
+  ghost_reach_ = largest[0] + largest[1];
+  ghost_send_ = ghost_lists(p, n, cells_, self, ghost_reach_);
   std::vector<std::string> send(static_cast<std::size_t>(ranks));
   for (int r = 0; r < ranks; ++r)
     if (r != self) {
@@ -297,8 +298,8 @@ void DomainDecomposition::move_ghosts(const ParticleStore& p) {
   }
 }
 
-void DomainDecomposition::insert(ParticleStore& p, const Near& near,
-                                 const std::function<void(ParticleStore&)>& place) {
+Domain::Inserted DomainDecomposition::insert(ParticleStore& p, const Near& near,
+                                             const std::function<void(ParticleStore&)>& place) {
   const Timed timed(counters_.seconds.insertion);
   const int self = comm_->rank(), ranks = comm_->size();
   std::vector<Index> shared;
@@ -317,15 +318,48 @@ void DomainDecomposition::insert(ParticleStore& p, const Near& near,
   const std::size_t known = region.size();
   region.set_next_id(p.next_id());
   place(region);
+  // Every rank sees the same new particles, so all decide alike whether they may go into the
+  // lists in place: when none comes within twice the ghosts' reach of another rank's cell
+  // (its partners there, had it any, would have to be that close; the factor covers the
+  // others' drift since their build and a new particle larger than any before), no rank
+  // needs it as a ghost, nor it a ghost.
   std::vector<Index> kept;
-  for (std::size_t k = known; k < region.size(); ++k)
-    if ((cut_ ? cells_.owner(region.x[k]) : 0) == self) kept.push_back(static_cast<Index>(k));
-  unpack_particles(pack_particles(region, kept), p, "insertion");
+  std::vector<int> near_parts;
+  bool in_place = ghost_reach_ > 0.0;
+  for (std::size_t k = known; k < region.size(); ++k) {
+    const int owner = cut_ ? cells_.owner(region.x[k]) : 0;
+    if (owner == self) kept.push_back(static_cast<Index>(k));
+    near_parts.clear();
+    if (in_place)
+      cells_.parts_within(region.x[k], 2.0 * (region.radius[k] + ghost_reach_), owner, near_parts);
+    in_place = in_place && near_parts.empty();
+  }
+  // (Nothing kept, the store is left alone: an empty unpack would still mark it changed, and
+  // its lists stale.)
+  if (!kept.empty()) unpack_particles(pack_particles(region, kept), p, "insertion");
   p.set_next_id(region.next_id());
+  if (region.size() == known) return Inserted::none;
+  return in_place ? Inserted::in_place : Inserted::rebuild;
 }
 
 void DomainDecomposition::add_ghost_forces(ParticleStore& p, const PairTable& pairs, double dt) {
   if (ghost_pairs_ && !ghosts_.empty()) contacts_(p, ghosts_, *ghost_pairs_, pairs, dt);
+}
+
+std::vector<double> DomainDecomposition::gather_all(const std::vector<double>& mine) {
+  const Timed timed(counters_.seconds.votes);
+  StateWriter w;
+  w.array(mine);
+  const std::vector<std::string> got =
+      comm_->exchange(std::vector<std::string>(static_cast<std::size_t>(comm_->size()), w.release()));
+  std::vector<double> all;
+  for (int r = 0; r < comm_->size(); ++r) {
+    StateReader in(got[static_cast<std::size_t>(r)], source_name(r, "skin rates"));
+    std::vector<double> theirs;
+    in.array(theirs);
+    all.insert(all.end(), theirs.begin(), theirs.end());
+  }
+  return all;
 }
 
 std::vector<std::string> DomainDecomposition::gather_to_root(const std::string& mine) {

@@ -37,12 +37,14 @@ class DomainDecomposition final : public Domain {
     const Timed timed(counters_.seconds.votes);
     comm_->max(values);
   }
+  std::vector<double> gather_all(const std::vector<double>& mine) override;
+  int rank_count() const override { return comm_->size(); }
   void migrate(ParticleStore& p, const NeighborList& list, const WallSet& walls,
                std::vector<char>& remove, const WorkSoFar& done) override;
   void exchange_ghosts(const ParticleStore& p, NeighborList& list, WallSet& walls) override;
   void move_ghosts(const ParticleStore& p) override;
-  void insert(ParticleStore& p, const Near& near,
-              const std::function<void(ParticleStore&)>& place) override;
+  Inserted insert(ParticleStore& p, const Near& near,
+                  const std::function<void(ParticleStore&)>& place) override;
   void add_ghost_forces(ParticleStore& p, const PairTable& pairs, double dt) override;
   std::vector<std::string> gather_to_root(const std::string& mine) override;
   bool root() const override { return comm_->rank() == 0; }
@@ -126,6 +128,9 @@ class DomainDecomposition final : public Domain {
   // and where the ghosts it sent sit in ghosts_.
   std::vector<std::vector<Index>> ghost_send_;
   std::vector<std::size_t> ghost_first_, ghost_count_;
+  // The reach beyond its radius within which a particle was sent as a ghost at the last
+  // exchange (the largest radius and skin over all ranks); 0 before the first.
+  double ghost_reach_ = 0.0;
   // From migrate() to exchange_ghosts(): the histories by pair, the walls' of the particles
   // that arrived, the ids of those that left.
   std::unordered_map<PairKey, Vec3, PairKeyHash> held_;

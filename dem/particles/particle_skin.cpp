@@ -16,15 +16,19 @@ double widest_skin(const ParticleStore& p, double base_skin_m) {
   return particle_skin(base_skin_m, widest == p.skin_level.end() ? 0 : *widest);
 }
 
-void choose_skin_levels(ParticleStore& p, double percentile) {
+void choose_skin_levels(ParticleStore& p, double percentile,
+                        const SkinLevelsOverRanks* over_ranks) {
   const auto n = static_cast<std::int64_t>(p.size());
-  if (n == 0) return;
+  if (n == 0 && !over_ranks) return;
   // The percentile from an evenly strided sample of the particles (a few thousand are
-  // enough for a choice that only sets how often the list is rebuilt). The sampled
-  // velocities are copied out in the pass that finds the velocities' box: read afterwards,
-  // every stride-th particle's was a cache miss each, on one thread.
-  constexpr std::int64_t kSample = 2048;
-  const std::int64_t stride = std::max<std::int64_t>(1, n / kSample);
+  // enough for a choice that only sets how often the list is rebuilt; on ranks each gives its
+  // share). The sampled velocities are copied out in the pass that finds the velocities'
+  // box: read afterwards, every stride-th particle's was a cache miss each, on one thread.
+  constexpr std::int64_t kSample = 2048, kLeastPerRank = 64;
+  const std::int64_t sample_size =
+      over_ranks ? std::max<std::int64_t>(kLeastPerRank, kSample / std::max(1, over_ranks->ranks))
+                 : kSample;
+  const std::int64_t stride = std::max<std::int64_t>(1, n / sample_size);
   std::vector<Vec3> sampled(static_cast<std::size_t>((n + stride - 1) / stride));
   const int threads = n >= 4096 ? omp_get_max_threads() : 1;
   // Per thread, the box of its velocities: lo, hi per component (min and max are exact in
@@ -48,15 +52,29 @@ void choose_skin_levels(ParticleStore& p, double percentile) {
     }
     box[static_cast<std::size_t>(t)] = b;
   }
-  Vec3 centre;
-  for (int d = 0; d < 3; ++d) {
-    double lo = box[0][d], hi = box[0][3 + d];
-    for (const auto& b : box) lo = std::min(lo, b[d]), hi = std::max(hi, b[3 + d]);
-    centre[d] = 0.5 * (lo + hi);
+  std::array<double, 6> whole = box[0];
+  for (const auto& b : box)
+    for (int d = 0; d < 3; ++d) {
+      whole[d] = std::min(whole[d], b[d]);
+      whole[3 + d] = std::max(whole[3 + d], b[3 + d]);
+    }
+  if (over_ranks) {  // the lower corner as a maximum of its negative: one reduction
+    std::vector<double> m{-whole[0], -whole[1], -whole[2], whole[3], whole[4], whole[5]};
+    over_ranks->max(m);
+    for (int d = 0; d < 3; ++d) {
+      whole[d] = -m[d];
+      whole[3 + d] = m[3 + d];
+    }
   }
+  // No particle on any rank (every rank sees the same box): nothing to choose, and the empty
+  // box's centre would be inf - inf (a trapped floating-point exception under OpenFOAM).
+  if (!(whole[0] <= whole[3])) return;
+  Vec3 centre;
+  for (int d = 0; d < 3; ++d) centre[d] = 0.5 * (whole[d] + whole[3 + d]);
   const auto rate = [&](const Vec3& v) { return std::max((v - centre).norm(), 0.5 * v.norm()); };
   std::vector<double> sample(sampled.size());
   for (std::size_t k = 0; k < sampled.size(); ++k) sample[k] = rate(sampled[k]);
+  if (over_ranks) sample = over_ranks->gather_all(sample);
   const auto m = static_cast<std::int64_t>(sample.size());
   const auto k = static_cast<std::int64_t>(std::min(double(m - 1), percentile * double(m)));
   std::nth_element(sample.begin(), sample.begin() + k, sample.end());

@@ -9,6 +9,7 @@
 // r_i + r_j + (s_i + s_j) / 2, and stays valid while every particle has moved less than half
 // its own skin about the common centre (the pair closes in by at most (s_i + s_j) / 2). The
 // few fast particles list a few more pairs; the rebuilds come about twice as rarely.
+#include <functional>
 #include <algorithm>
 #include <array>
 #include <cstddef>
@@ -68,6 +69,20 @@ double widest_skin(const ParticleStore& p, double base_skin_m);
 /// wall budgets of NeighborList::Drift) against the rate of the `percentile`-th particle; a
 /// particle twice as fast gets twice the skin, up to kMaxSkinLevel. The same velocities give
 /// the same levels whatever the thread count.
-void choose_skin_levels(ParticleStore& p, double percentile = 0.9);
+///
+/// On ranks (`over_ranks`), the centre and the percentile are those of every rank's
+/// particles together, so that every rank gives its particles the skins one process holding
+/// them all would (levels chosen from each rank's own flow made the ranks rebuild ~10 % more
+/// often than one process on the trough: the rebuild test takes the fastest over all ranks,
+/// against skins sized for another rank's flow). Collective then, even with no particles.
+struct SkinLevelsOverRanks {
+  int ranks = 1;
+  /// Element-wise maxima over ranks, in place.
+  std::function<void(std::vector<double>&)> max;
+  /// Every rank's values one after the other, in rank order: the same vector on every rank.
+  std::function<std::vector<double>(const std::vector<double>&)> gather_all;
+};
+void choose_skin_levels(ParticleStore& p, double percentile = 0.9,
+                        const SkinLevelsOverRanks* over_ranks = nullptr);
 
 }  // namespace burden::dem

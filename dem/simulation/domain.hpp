@@ -24,6 +24,10 @@ class Domain {
 
   /// Element-wise maxima over ranks, in place (the rebuild test's drift measures and speeds).
   virtual void max(std::vector<double>& values) = 0;
+  /// Every rank's `mine`, one after the other in rank order: the same on every rank (the
+  /// sampled rates the skins are chosen from).
+  virtual std::vector<double> gather_all(const std::vector<double>& mine) = 0;
+  virtual int rank_count() const = 0;
 
   /// At a rebuild, before the lists are built: the particles whose cell now belongs to another
   /// rank are sent there with their contact histories (pairs and walls) and flagged in
@@ -54,9 +58,14 @@ class Domain {
   /// appends the new particles to it (the same on every rank: the same random stream against
   /// the same neighbours), and each new particle is kept by the one rank whose cell holds it,
   /// with the global id it was given there; every rank's id counter moves past all of them.
+  /// Returns what the lists need, the same on every rank: `none` (nothing was placed),
+  /// `in_place` (no new particle comes within a contact's reach of another rank's cell, so
+  /// each rank adds its own to its lists as one process does, with no rebuild: issue 7's rule
+  /// that an insertion does not force one), or `rebuild` (a new particle is some rank's ghost).
   using Near = std::function<bool(const ParticleStore&, std::size_t)>;
-  virtual void insert(ParticleStore& p, const Near& near,
-                      const std::function<void(ParticleStore&)>& place) = 0;
+  enum class Inserted { none, in_place, rebuild };
+  virtual Inserted insert(ParticleStore& p, const Near& near,
+                          const std::function<void(ParticleStore&)>& place) = 0;
 
   /// Adds to p.force, .torque and .rolling_torque what the ghosts in contact exert on the owned
   /// particles (newton off: each rank keeps the force on its own particle of a pair).

@@ -137,7 +137,14 @@ const std::vector<char>* Simulation::mark_for_sinks() {
 }
 
 void Simulation::build_lists(const std::vector<char>* remove) {
-  choose_skin_levels(particles_);
+  if (domain_) {
+    const SkinLevelsOverRanks over{domain_->rank_count(),
+                                   [this](std::vector<double>& v) { domain_->max(v); },
+                                   [this](const std::vector<double>& v) { return domain_->gather_all(v); }};
+    choose_skin_levels(particles_, 0.9, &over);
+  } else {
+    choose_skin_levels(particles_);
+  }
   neighbors_.build(particles_, true, remove);
   walls_.build_candidates(particles_, neighbors_.skin(), &neighbors_.previous_row());
   drift_m_ = 0.0;
@@ -189,10 +196,26 @@ std::size_t Simulation::flush_sinks() {
 void Simulation::insert_particles(
     const std::function<bool(const ParticleStore&, std::size_t)>& near,
     const std::function<void(ParticleStore&)>& place) {
-  if (domain_)
-    domain_->insert(particles_, near, place);
-  else
+  if (!domain_) {
     place(particles_);
+    return;
+  }
+  switch (domain_->insert(particles_, near, place)) {
+    case Domain::Inserted::none: break;
+    case Domain::Inserted::in_place:
+      // Each rank appends its own new particles (absorb_insertions); the bounds widen on every
+      // rank alike, whether it got any or not, as the rebuild test must decide alike.
+      widen_drift_bound_for_insertion();
+      break;
+    case Domain::Inserted::rebuild: rebuild_due_ = true; break;  // the same on every rank
+  }
+}
+
+void Simulation::widen_drift_bound_for_insertion() {
+  // The new particles (base skin, not moved yet) join the bounds: about the centre of the
+  // last exact pass they are as far off as that centre itself.
+  drift_bound_.spread[0] = std::max(drift_bound_.spread[0], drift_bound_.centre.norm());
+  drift_bound_.absolute[0] = std::max(drift_bound_.absolute[0], 0.0);
 }
 
 void Simulation::absorb_insertions() {
@@ -204,10 +227,7 @@ void Simulation::absorb_insertions() {
   if (p.size() - neighbors_.built_rows() > kMaxAppended) return;  // the stale list rebuilds
   neighbors_.append(p, drift_m_);
   walls_.append_candidates(p, neighbors_.skin());
-  // The new particles (base skin, not moved yet) join the bounds: about the centre of the
-  // last exact pass they are as far off as that centre itself.
-  drift_bound_.spread[0] = std::max(drift_bound_.spread[0], drift_bound_.centre.norm());
-  drift_bound_.absolute[0] = std::max(drift_bound_.absolute[0], 0.0);
+  if (!domain_) widen_drift_bound_for_insertion();  // on ranks insert_particles did, on all
 }
 
 HalfKick Simulation::half_kick() const {
@@ -370,9 +390,10 @@ Simulation::Advanced Simulation::advance(std::uint64_t max_steps) {
   for (auto& h : pre_step_) h.call(*this);
   if (!initialised_) initialise();
   clock.mark(Stage::feed);
-  // With a domain the inserted particles wait for the rebuild their store's change forces on
-  // every rank (domain_steps), which sends them as ghosts where they are near a face.
-  if (!domain_) absorb_insertions();
+  // With a domain, inserted particles near a face wait for the rebuild that sends them as
+  // ghosts (insert_particles set it due on every rank); the others go in place, as here
+  // without ranks.
+  if (!domain_ || !rebuild_due_) absorb_insertions();
   clock.mark(Stage::neighbor);
   Advanced done{0, particles_.size()};
   if (domain_) {

@@ -201,6 +201,8 @@ class Simulation {
   void build_lists(const std::vector<char>* remove);
   /// Adds the particles inserted since the last step to the lists in place, when they can be.
   void absorb_insertions();
+  /// The drift bounds after an insertion (the new particles have not moved yet).
+  void widen_drift_bound_for_insertion();
   /// First half kick and drift in one pass; returns the largest |v| / m it drifted with (m:
   /// the particle's skin in base skins).
   double kick_and_drift();

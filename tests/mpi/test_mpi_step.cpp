@@ -20,6 +20,7 @@
 #include <mpi.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <limits>
 #include <map>
@@ -33,6 +34,7 @@
 #include "dem/io/case_pour.hpp"
 #include "dem/parallel/domain_decomposition.hpp"
 #include "dem/parallel/mpi/mpi_communicator.hpp"
+#include "dem/particles/particle_skin.hpp"
 #include "tests/mpi/mpi_checks.hpp"
 
 using namespace burden::dem;
@@ -95,6 +97,15 @@ double first_face(const testing::TestSetup& setup, int ranks) {
 
 using burden::test_mpi::expect;
 using burden::test_mpi::failures;
+
+/// Decomposes `sim` over the ranks of `comm` with `setup`'s contact models; returns its domain.
+std::shared_ptr<DomainDecomposition> decompose(Simulation& sim, const testing::TestSetup& setup,
+                                               const std::shared_ptr<MpiCommunicator>& comm) {
+  auto domain = std::make_shared<DomainDecomposition>(comm, setup.normal, setup.tangential,
+                                                      setup.rolling);
+  sim.set_domain(domain);
+  return domain;
+}
 
 std::size_t index_of(const Simulation& sim, ParticleId id) {
   const auto& ids = sim.particles().id;
@@ -167,8 +178,7 @@ void check_fed_box(const std::shared_ptr<MpiCommunicator>& comm) {
   constexpr int kFlow = 300;
   constexpr std::uint64_t kFedSteps = 3000;
   Simulation sim = testing::make_simulation(setup);
-  sim.set_domain(std::make_shared<DomainDecomposition>(comm, setup.normal, setup.tangential,
-                                                       setup.rolling));
+  decompose(sim, setup, comm);
   testing::add_box_flow(sim, kFlow, [&](int k) { return k % ranks == me; });
   sim.particles().set_next_id(kFlow);
   const std::unique_ptr<Pour> pour = make_pour();
@@ -212,12 +222,8 @@ void check_restart(const std::shared_ptr<MpiCommunicator>& comm) {
   burden::app::ranks().set(comm);
   const testing::TestSetup setup = testing::box_flow_setup();
   const double face_x = first_face(setup, ranks);
-  const auto decomposed = [&](Simulation& s) {
-    s.set_domain(std::make_shared<DomainDecomposition>(comm, setup.normal, setup.tangential,
-                                                       setup.rolling));
-  };
   Simulation first = testing::make_simulation(setup);
-  decomposed(first);
+  decompose(first, setup, comm);
   add_flow(first, [&](int k) { return k % ranks == me; }, me == 0 ? face_x : 0.0);
   first.run(kCheckpointStep);
   // On to the end of a step that rebuilt the lists, where burden run takes its checkpoints
@@ -232,7 +238,7 @@ void check_restart(const std::shared_ptr<MpiCommunicator>& comm) {
   const std::vector<std::string> got = comm->exchange(send);
   const Checkpoint c = decode_checkpoint(got[0], "the test's checkpoint");
   Simulation again = testing::make_simulation(setup);
-  decomposed(again);
+  decompose(again, setup, comm);
   testing::add_box_flow(again, kParticles, [](int) { return false; });  // its walls alone
   burden::app::restore_on_ranks(again, c, "the test's checkpoint");
   again.run(kSteps - first.step_count());
@@ -258,6 +264,125 @@ void check_restart(const std::shared_ptr<MpiCommunicator>& comm) {
               dx_roller, dx_top, c.history.size(), c.wall_history.size());
 }
 
+/// Insertions on ranks (issue 7's rule that an insertion never forces a rebuild by itself):
+/// a particle placed deep inside one rank's cell goes into that rank's lists in place, with no
+/// rebuild on any rank; one placed on a cell face is a ghost of the next cell, and every rank
+/// rebuilds at the next step.
+void check_insertion(const std::shared_ptr<MpiCommunicator>& comm) {
+  const int me = comm->rank(), ranks = comm->size();
+  const testing::TestSetup setup = testing::box_flow_setup();
+  Simulation sim = testing::make_simulation(setup);
+  const auto domain = decompose(sim, setup, comm);
+  constexpr int kFlow = 300;
+  testing::add_box_flow(sim, kFlow, [&](int k) { return k % ranks == me; });
+  sim.particles().set_next_id(kFlow);
+  // On to the end of a step that rebuilt (the first does: it cuts the box), so that the next
+  // step's particles have hardly moved since and no rebuild is due by the drift.
+  sim.step();
+  for (std::size_t builds = sim.neighbors().builds(); sim.neighbors().builds() == builds;) sim.step();
+  // Above the flow (z = 0.2 m): the point of the box farthest from every cell but its own,
+  // and a point on the face of the first cell along x.
+  const std::vector<Box>& boxes = domain->cells().boxes();
+  const auto owner_of = [&](const Vec3& x) {
+    for (std::size_t r = 0; r < boxes.size(); ++r)
+      if (boxes[r].contains(x)) return r;
+    return boxes.size();
+  };
+  Vec3 far(0.2, 0.075, 0.2);
+  double far_margin = -1.0;
+  for (double x = 0.01; x < 0.4; x += 0.005)
+    for (double y = 0.01; y < 0.15; y += 0.005) {
+      const Vec3 q(x, y, 0.2);
+      double margin = std::numeric_limits<double>::infinity();
+      for (std::size_t r = 0; r < boxes.size(); ++r)
+        if (r != owner_of(q)) margin = std::min(margin, boxes[r].distance(q));
+      if (margin > far_margin) far_margin = margin, far = q;
+    }
+  // A face of that cell (the cells tile all space: its sides toward the box are finite).
+  Vec3 on_face = far;
+  if (ranks > 1) {
+    const Box& own = boxes[owner_of(far)];
+    for (int d = 0; d < 2; ++d)
+      for (const double side : {own.lo[d], own.hi[d]})
+        if (std::isfinite(side)) on_face[d] = side;
+  }
+  const auto counts = [&] {
+    std::vector<double> c{double(sim.neighbors().builds()), -double(sim.neighbors().builds()),
+                          double(sim.neighbors().appends())};
+    comm->max(c);
+    std::vector<double> appends{double(sim.neighbors().appends())};
+    comm->sum(appends);
+    return std::vector<double>{c[0], -c[1], appends[0]};  // most builds, fewest, appends in all
+  };
+  const auto insert_at = [&](const Vec3& x) {
+    sim.insert_particles([](const ParticleStore&, std::size_t) { return false; },
+                         [&](ParticleStore& p) { p.add(testing::sphere(x, 0.005, Vec3::Zero())); });
+  };
+  const std::vector<double> before = counts();
+  insert_at(far);
+  sim.step();
+  const std::vector<double> after_far = counts();
+  expect(after_far[0] == before[0] && after_far[1] == before[1] && after_far[2] == before[2] + 1,
+         me, "a particle inserted far from every face goes in place (no rebuild)");
+  if (ranks > 1) {
+    insert_at(on_face);
+    sim.step();
+    const std::vector<double> after_face = counts();
+    expect(after_face[0] == before[0] + 1 && after_face[1] == before[1] + 1, me,
+           "a particle inserted on a face rebuilds every rank's lists");
+  }
+  std::size_t count = 0;
+  gather(sim, *comm, count);
+  if (me == 0) {
+    expect(count == std::size_t(kFlow) + (ranks > 1 ? 2 : 1), me, "the inserted particles owned once");
+    std::printf("%d ranks, insertion: %s (a particle %.3f m from the other cells appended in "
+                "place; builds %g -> %g)\n", ranks, failures == 0 ? "PASS" : "FAIL", far_margin,
+                before[0], after_far[0]);
+  }
+}
+
+/// The skin levels on ranks are those one process holding every particle gives them: the
+/// velocities' centre and the rates' percentile are taken over all ranks (with 700 particles
+/// every one is sampled, on ranks as in one process, so the levels agree exactly). Levels from
+/// each rank's own flow made the trough's ranks rebuild 10 % more often than one process.
+void check_skin_levels(const std::shared_ptr<MpiCommunicator>& comm) {
+  const int me = comm->rank(), ranks = comm->size();
+  const testing::TestSetup setup = testing::box_flow_setup();
+  DomainDecomposition domain(comm, setup.normal, setup.tangential, setup.rolling);
+  Simulation mine = testing::make_simulation(setup), all = testing::make_simulation(setup);
+  // The box flow's velocities, with every fifth particle three times as fast (a jet).
+  const auto fill = [&](Simulation& sim, const std::function<bool(int)>& keep) {
+    testing::add_box_flow(sim, kParticles, keep);
+    ParticleStore& p = sim.particles();
+    for (std::size_t i = 0; i < p.size(); ++i)
+      if (p.id[i] % 5 == 0) p.v[i] *= 3.0;
+  };
+  // Ranks by x (as the cuts split the box): their flows differ, as a trough's do.
+  fill(mine, [&](int k) { return (k % 21) * ranks / 21 == me; });
+  fill(all, [](int) { return true; });
+  const SkinLevelsOverRanks over{ranks, [&](std::vector<double>& v) { domain.max(v); },
+                                 [&](const std::vector<double>& v) { return domain.gather_all(v); }};
+  choose_skin_levels(mine.particles(), 0.9, &over);
+  choose_skin_levels(all.particles());
+  std::map<ParticleId, int> level;
+  for (std::size_t i = 0; i < all.particles().size(); ++i)
+    level[all.particles().id[i]] = all.particles().skin_level[i];
+  int differ = 0, raised = 0;
+  const ParticleStore& p = mine.particles();
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    differ += p.skin_level[i] != level.at(p.id[i]);
+    raised += p.skin_level[i] > 0;
+  }
+  std::vector<double> counts{double(differ), double(raised), double(p.size())};
+  comm->sum(counts);
+  expect(counts[0] == 0 && counts[1] > 0 && counts[2] == kParticles, me,
+         "skin levels on ranks as one process's");
+  if (me == 0)
+    std::printf("%d ranks, skin levels: %s (%g of %g particles differ from one process's, %g above "
+                "the base skin)\n", ranks, failures == 0 ? "PASS" : "FAIL", counts[0], counts[2],
+                counts[1]);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -267,9 +392,7 @@ int main(int argc, char** argv) {
     const int me = comm->rank(), ranks = comm->size();
     const testing::TestSetup setup = testing::box_flow_setup();
     Simulation sim = testing::make_simulation(setup);
-    auto domain = std::make_shared<DomainDecomposition>(comm, setup.normal, setup.tangential,
-                                                        setup.rolling);
-    sim.set_domain(domain);
+    const auto domain = decompose(sim, setup, comm);
     const double face_x = first_face(setup, ranks);
     add_flow(sim, [&](int k) { return k % ranks == me; }, me == 0 ? face_x : 0.0);
     // The ranks holding the roller and the pyramid's top after the first step (its rebuild
@@ -324,6 +447,8 @@ int main(int argc, char** argv) {
     }
     check_fed_box(comm);
     check_restart(comm);
+    check_insertion(comm);
+    check_skin_levels(comm);
     std::vector<double> failed{double(failures)};
     comm->sum(failed);
     failures = int(failed[0]);
