@@ -121,6 +121,8 @@ void fill_case_summary(RunSummary& s, AssembledCase& a, const std::string& statu
     }
     s.set("mpi", {{"ranks", ranks().size()},
                   {"cuts", c.cuts},
+                  // Insertions near a face: the ghosts sent anew instead of a rebuild.
+                  {"ghost_refreshes", c.ghost_refreshes},
                   // The estimate the cuts follow (calibrated by the measured time) at the
                   // last rebuild, the ranks' measured work over the last window of about
                   // half a second, and over the whole run (below, from the stages).

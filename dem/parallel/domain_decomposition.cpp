@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 
 #include "dem/core/state_stream.hpp"
 #include "dem/parallel/exchange_plan.hpp"
@@ -206,22 +207,22 @@ void DomainDecomposition::migrate(ParticleStore& p, const NeighborList& list,
   remove.resize(p.size(), 0);
 }
 
-void DomainDecomposition::exchange_ghosts(const ParticleStore& p, NeighborList& list,
-                                          WallSet& walls) {
-  const Timed timed(counters_.seconds.ghosts);
+void DomainDecomposition::send_ghosts(const ParticleStore& p, double skin_m, double list_extra,
+                                      double pair_extra) {
   const int self = comm_->rank(), ranks = comm_->size();
   const std::size_t n = p.size();
-  if (!ghost_pairs_) ghost_pairs_ = std::make_unique<GhostPairs>(list.skin());
+  skin_m_ = skin_m;
+  if (!ghost_pairs_) ghost_pairs_ = std::make_unique<GhostPairs>(skin_m);
   // The reach of any listed pair beyond a particle's own radius: the largest radius and the
   // largest skin over all ranks.
   std::vector<double> largest{0.0, 0.0};
   for (std::size_t i = 0; i < n; ++i) {
     largest[0] = std::max(largest[0], p.radius[i]);
-    largest[1] = std::max(largest[1], particle_skin(list.skin(), p.skin_level[i]));
+    largest[1] = std::max(largest[1], particle_skin(skin_m, p.skin_level[i]));
   }
   comm_->max(largest);
   ghost_reach_ = largest[0] + largest[1];
-  ghost_send_ = ghost_lists(p, n, cells_, self, ghost_reach_);
+  ghost_send_ = ghost_lists(p, n, cells_, self, ghost_reach_ + list_extra);
   std::vector<std::string> send(static_cast<std::size_t>(ranks));
   for (int r = 0; r < ranks; ++r)
     if (r != self) {
@@ -239,7 +240,14 @@ void DomainDecomposition::exchange_ghosts(const ParticleStore& p, NeighborList& 
     if (r != self && !received[u].empty())
       ghost_count_[u] = unpack_particles(received[u], ghosts_, source_name(r, "ghosts"));
   }
-  ghost_pairs_->build(p, ghosts_);
+  ghost_pairs_->build(p, ghosts_, pair_extra);
+}
+
+void DomainDecomposition::exchange_ghosts(const ParticleStore& p, NeighborList& list,
+                                          WallSet& walls) {
+  const Timed timed(counters_.seconds.ghosts);
+  const std::size_t n = p.size();
+  send_ghosts(p, list.skin(), 0.0, 0.0);
 
   // The pairs that changed sides: their new entries (zero after the lists' own carry) take
   // the history held by ids, where a particle of the pair arrived or a ghost left from here.
@@ -299,7 +307,8 @@ void DomainDecomposition::move_ghosts(const ParticleStore& p) {
 }
 
 Domain::Inserted DomainDecomposition::insert(ParticleStore& p, const Near& near,
-                                             const std::function<void(ParticleStore&)>& place) {
+                                             const std::function<void(ParticleStore&)>& place,
+                                             double drift_m) {
   const Timed timed(counters_.seconds.insertion);
   const int self = comm_->rank(), ranks = comm_->size();
   std::vector<Index> shared;
@@ -318,28 +327,41 @@ Domain::Inserted DomainDecomposition::insert(ParticleStore& p, const Near& near,
   const std::size_t known = region.size();
   region.set_next_id(p.next_id());
   place(region);
-  // Every rank sees the same new particles, so all decide alike whether they may go into the
-  // lists in place: when none comes within twice the ghosts' reach of another rank's cell
-  // (its partners there, had it any, would have to be that close; the factor covers the
-  // others' drift since their build and a new particle larger than any before), no rank
-  // needs it as a ghost, nor it a ghost.
+  // Every rank sees the same new particles, so all decide alike whether the ghosts must be
+  // sent anew: not when every new particle lies beyond twice the ghosts' reach (and its own
+  // radius) from the cells but its owner's, since then no rank needs it as a ghost and it
+  // has no partner among anyone's ghosts (the factor covers the others' drift since the last
+  // rebuild and a new particle larger than any before).
   std::vector<Index> kept;
   std::vector<int> near_parts;
-  bool in_place = ghost_reach_ > 0.0;
+  bool near_a_face = false;
   for (std::size_t k = known; k < region.size(); ++k) {
     const int owner = cut_ ? cells_.owner(region.x[k]) : 0;
     if (owner == self) kept.push_back(static_cast<Index>(k));
     near_parts.clear();
-    if (in_place)
+    if (!near_a_face)
       cells_.parts_within(region.x[k], 2.0 * (region.radius[k] + ghost_reach_), owner, near_parts);
-    in_place = in_place && near_parts.empty();
+    near_a_face = near_a_face || !near_parts.empty();
   }
   // (Nothing kept, the store is left alone: an empty unpack would still mark it changed, and
   // its lists stale.)
   if (!kept.empty()) unpack_particles(pack_particles(region, kept), p, "insertion");
   p.set_next_id(region.next_id());
   if (region.size() == known) return Inserted::none;
-  return in_place ? Inserted::in_place : Inserted::rebuild;
+  if (!(ghost_reach_ > 0.0) || !ghost_pairs_) return Inserted::rebuild;  // no ghosts yet
+  if (near_a_face) {
+    // The ghosts sent anew from where every particle is now, the owned lists left as they
+    // are: the reach of the ghost lists grows by three drifts and the pairs' cut-off by two,
+    // so that whatever they leave out was out of reach at the last rebuild as well (an owned
+    // particle may have drifted out of its cell, and both partners moved since), which is
+    // what the rebuild test assumes of every pair it does not list. A rebuild costs the
+    // rig's ranks a list build each (feed batches every ~20 steps, the cut through the
+    // feeder pipe: rebuilds 851 -> ~1 500 to 0.5 s); this costs the ghosts' part of one.
+    const double drift = std::isfinite(drift_m) ? std::max(0.0, drift_m) : 0.0;
+    send_ghosts(p, skin_m_, 3.0 * drift, 2.0 * drift);
+    ++counters_.ghost_refreshes;
+  }
+  return Inserted::in_place;
 }
 
 void DomainDecomposition::add_ghost_forces(ParticleStore& p, const PairTable& pairs, double dt) {

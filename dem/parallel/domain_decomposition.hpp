@@ -44,7 +44,7 @@ class DomainDecomposition final : public Domain {
   void exchange_ghosts(const ParticleStore& p, NeighborList& list, WallSet& walls) override;
   void move_ghosts(const ParticleStore& p) override;
   Inserted insert(ParticleStore& p, const Near& near,
-                  const std::function<void(ParticleStore&)>& place) override;
+                  const std::function<void(ParticleStore&)>& place, double drift_m) override;
   void add_ghost_forces(ParticleStore& p, const PairTable& pairs, double dt) override;
   std::vector<std::string> gather_to_root(const std::string& mine) override;
   bool root() const override { return comm_->rank() == 0; }
@@ -68,6 +68,7 @@ class DomainDecomposition final : public Domain {
   /// bytes this rank sent (migration, ghosts at rebuilds, ghost motion between them).
   struct Counters {
     std::uint64_t rebuilds = 0, cuts = 0, migrated = 0;
+    std::uint64_t ghost_refreshes = 0;  // ghosts sent anew between rebuilds (insertions)
     std::uint64_t migration_bytes = 0, ghost_bytes = 0, motion_bytes = 0;
     double last_imbalance = 1.0;      // the estimate's, at the last window's end
     double measured_imbalance = 1.0;  // the ranks' seconds over the last window
@@ -105,6 +106,10 @@ class DomainDecomposition final : public Domain {
       return std::hash<ParticleId>()(k.a) * 0x9E3779B97F4A7C15ull ^ std::hash<ParticleId>()(k.b);
     }
   };
+  /// Sends every other rank the ghosts it needs (within the largest radius and skin, plus
+  /// `list_extra`, of its cell) and lists their pairs with the owned particles (cut-off
+  /// widened by `pair_extra`): the ghost part of a rebuild, and of an insertion near a face.
+  void send_ghosts(const ParticleStore& p, double skin_m, double list_extra, double pair_extra);
   /// The history of pair {a, b} seen by a, from held_: zero when not held.
   Vec3 held_history(ParticleId a, ParticleId b) const;
   /// Estimated work of each owned particle for the cuts (row_cost units; 0 where removed).
@@ -131,6 +136,7 @@ class DomainDecomposition final : public Domain {
   // The reach beyond its radius within which a particle was sent as a ghost at the last
   // exchange (the largest radius and skin over all ranks); 0 before the first.
   double ghost_reach_ = 0.0;
+  double skin_m_ = 0.0;  // the lists' base skin, from the first exchange
   // From migrate() to exchange_ghosts(): the histories by pair, the walls' of the particles
   // that arrived, the ids of those that left.
   std::unordered_map<PairKey, Vec3, PairKeyHash> held_;

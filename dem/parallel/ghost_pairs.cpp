@@ -21,7 +21,7 @@ struct HeldHistory {
 
 }  // namespace
 
-void GhostPairs::build(const ParticleStore& owned, const ParticleStore& ghosts) {
+void GhostPairs::build(const ParticleStore& owned, const ParticleStore& ghosts, double extra) {
   if (!(skin_ >= 0.0) || !std::isfinite(skin_))
     throw InputError("ghost pairs: the skin must be a finite length >= 0 m");
   // The histories worth keeping (a pair that never touched holds zero) by their ids.
@@ -62,12 +62,12 @@ void GhostPairs::build(const ParticleStore& owned, const ParticleStore& ghosts) 
     const double reach_i = particle_reach(owned, i, skin_);
     const Vec3& xi = owned.x[i];
     const Vec3 outside = (box_lo - xi).cwiseMax(xi - box_hi).cwiseMax(0.0);
-    const double beyond = (reach_i + widest) * (1.0 + 1e-9);
+    const double beyond = (reach_i + widest + extra) * (1.0 + 1e-9);
     if (outside.squaredNorm() > beyond * beyond) return;
-    cells.for_each_cell_near(xi, (reach_i + widest) * (1.0 + 1e-9), [&](Index k0, Index k1) {
+    cells.for_each_cell_near(xi, beyond, [&](Index k0, Index k1) {
       for (Index k = k0; k < k1; ++k) {
         const Index j = order[k];
-        if (within_reach(xi, ghosts.x[j], reach_i, ghost_reach[j])) take(j);
+        if (within_reach(xi, ghosts.x[j], reach_i, ghost_reach[j], extra)) take(j);
       }
     });
   };

@@ -22,8 +22,10 @@ class GhostPairs {
   /// r_i + r_j + (s_i + s_j)/2 (each particle's skin from its skin level, particle_skin.hpp:
   /// the rule of NeighborList, without its ownership test: j has no row here), in ghost
   /// order; moves the history of every pair listed before (matched by the two ids) to its new
-  /// entry, new pairs start at zero.
-  void build(const ParticleStore& owned, const ParticleStore& ghosts);
+  /// entry, new pairs start at zero. `extra` widens the cut-off (a build between rebuilds: twice
+  /// the drift since the last one, so that a pair it leaves out was out of reach at that
+  /// rebuild too, as the rebuild test assumes).
+  void build(const ParticleStore& owned, const ParticleStore& ghosts, double extra = 0.0);
 
   /// CSR: the ghosts of owned particle i are partner()[offsets()[i] .. offsets()[i + 1]).
   const std::vector<Index>& offsets() const { return offsets_; }

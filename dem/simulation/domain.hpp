@@ -58,14 +58,16 @@ class Domain {
   /// appends the new particles to it (the same on every rank: the same random stream against
   /// the same neighbours), and each new particle is kept by the one rank whose cell holds it,
   /// with the global id it was given there; every rank's id counter moves past all of them.
-  /// Returns what the lists need, the same on every rank: `none` (nothing was placed),
-  /// `in_place` (no new particle comes within a contact's reach of another rank's cell, so
-  /// each rank adds its own to its lists as one process does, with no rebuild: issue 7's rule
-  /// that an insertion does not force one), or `rebuild` (a new particle is some rank's ghost).
+  /// Returns what the owned lists need, the same on every rank: `none` (nothing was placed),
+  /// `in_place` (each rank adds its own new particles to its lists as one process does, with
+  /// no rebuild: issue 7's rule that an insertion does not force one; where a new particle
+  /// comes near another rank's cell the ghosts are sent anew first, every rank alike), or
+  /// `rebuild` (before the first rebuild, when there are no ghosts to go on from).
+  /// `drift_m`: how far any particle may have moved since the last rebuild.
   using Near = std::function<bool(const ParticleStore&, std::size_t)>;
   enum class Inserted { none, in_place, rebuild };
   virtual Inserted insert(ParticleStore& p, const Near& near,
-                          const std::function<void(ParticleStore&)>& place) = 0;
+                          const std::function<void(ParticleStore&)>& place, double drift_m) = 0;
 
   /// Adds to p.force, .torque and .rolling_torque what the ghosts in contact exert on the owned
   /// particles (newton off: each rank keeps the force on its own particle of a pair).

@@ -200,7 +200,7 @@ void Simulation::insert_particles(
     place(particles_);
     return;
   }
-  switch (domain_->insert(particles_, near, place)) {
+  switch (domain_->insert(particles_, near, place, drift_m_)) {
     case Domain::Inserted::none: break;
     case Domain::Inserted::in_place:
       // Each rank appends its own new particles (absorb_insertions); the bounds widen on every

@@ -178,7 +178,7 @@ void check_fed_box(const std::shared_ptr<MpiCommunicator>& comm) {
   constexpr int kFlow = 300;
   constexpr std::uint64_t kFedSteps = 3000;
   Simulation sim = testing::make_simulation(setup);
-  decompose(sim, setup, comm);
+  const auto domain = decompose(sim, setup, comm);
   testing::add_box_flow(sim, kFlow, [&](int k) { return k % ranks == me; });
   sim.particles().set_next_id(kFlow);
   const std::unique_ptr<Pour> pour = make_pour();
@@ -189,6 +189,9 @@ void check_fed_box(const std::shared_ptr<MpiCommunicator>& comm) {
   std::vector<double> inserted{double(pour->inserted()), -double(pour->inserted())};
   comm->max(inserted);
   expect(inserted[0] == -inserted[1], me, "every rank's pour placed as many");
+  // The pour straddles every cut: its batches went in place with the ghosts sent anew.
+  expect(ranks == 1 || domain->counters().ghost_refreshes > 0, me, "batches near a face in place");
+  const std::uint64_t refreshes = domain->counters().ghost_refreshes;
   if (me != 0) return;
   Simulation alone = testing::make_simulation(setup);
   testing::add_box_flow(alone, kFlow, [](int) { return true; });
@@ -206,8 +209,9 @@ void check_fed_box(const std::shared_ptr<MpiCommunicator>& comm) {
   expect(count == all.size() && same_ids, me, "the same particles, each owned once");
   expect(dx <= kTolerance && dv <= kVelocityTolerance, me, "fed: trajectories as one process's");
   std::printf("%d ranks, fed box: %s (%g inserted, %zu particles, max |dx| %.3g m, |dv| %.3g m/s after %llu "
-              "steps)\n", ranks, failures == 0 ? "PASS" : "FAIL", inserted[0], count, dx, dv,
-              static_cast<unsigned long long>(kFedSteps));
+              "steps; %llu batches near a face)\n", ranks, failures == 0 ? "PASS" : "FAIL", inserted[0],
+              count, dx, dv, static_cast<unsigned long long>(kFedSteps),
+              static_cast<unsigned long long>(refreshes));
 }
 
 /// A checkpoint taken on the ranks of `comm` while the roller and the pyramid cross the first
@@ -266,8 +270,10 @@ void check_restart(const std::shared_ptr<MpiCommunicator>& comm) {
 
 /// Insertions on ranks (issue 7's rule that an insertion never forces a rebuild by itself):
 /// a particle placed deep inside one rank's cell goes into that rank's lists in place, with no
-/// rebuild on any rank; one placed on a cell face is a ghost of the next cell, and every rank
-/// rebuilds at the next step.
+/// rebuild on any rank and the ghosts left as they are; a pair placed across a cell face,
+/// touching and closing in, goes in place too, the ghosts are sent anew, and the two collide
+/// across the face as in one process (without the new ghosts they pass through each other:
+/// 1.3e-4 m off after 20 steps).
 void check_insertion(const std::shared_ptr<MpiCommunicator>& comm) {
   const int me = comm->rank(), ranks = comm->size();
   const testing::TestSetup setup = testing::box_flow_setup();
@@ -300,12 +306,18 @@ void check_insertion(const std::shared_ptr<MpiCommunicator>& comm) {
     }
   // A face of that cell (the cells tile all space: its sides toward the box are finite).
   Vec3 on_face = far;
+  int across = 0;  // the face's normal
   if (ranks > 1) {
     const Box& own = boxes[owner_of(far)];
     for (int d = 0; d < 2; ++d)
       for (const double side : {own.lo[d], own.hi[d]})
-        if (std::isfinite(side)) on_face[d] = side;
+        if (std::isfinite(side)) on_face[d] = side, across = d;
   }
+  on_face.z() = 0.26;
+  // Two spheres of 5 mm across the face, 0.1 mm pressed, closing at 1 m/s.
+  const Vec3 e = Vec3::Unit(across);
+  const std::vector<std::pair<Vec3, Vec3>> pair{{on_face - (0.005 - 5e-5) * e, 0.5 * e},
+                                                {on_face + (0.005 - 5e-5) * e, -0.5 * e}};
   const auto counts = [&] {
     std::vector<double> c{double(sim.neighbors().builds()), -double(sim.neighbors().builds()),
                           double(sim.neighbors().appends())};
@@ -314,31 +326,69 @@ void check_insertion(const std::shared_ptr<MpiCommunicator>& comm) {
     comm->sum(appends);
     return std::vector<double>{c[0], -c[1], appends[0]};  // most builds, fewest, appends in all
   };
-  const auto insert_at = [&](const Vec3& x) {
-    sim.insert_particles([](const ParticleStore&, std::size_t) { return false; },
-                         [&](ParticleStore& p) { p.add(testing::sphere(x, 0.005, Vec3::Zero())); });
+  // The same script on the ranks and in one process: the steps before, the insertions and the
+  // steps between them.
+  const std::uint64_t steps_before = sim.step_count();
+  constexpr std::uint64_t kAfterPair = 20;
+  const auto insert_at = [](Simulation& s, const std::vector<std::pair<Vec3, Vec3>>& at) {
+    s.insert_particles([](const ParticleStore&, std::size_t) { return false; },
+                       [&](ParticleStore& p) {
+                         for (const auto& [x, v] : at) p.add(testing::sphere(x, 0.005, v));
+                       });
+  };
+  // Whether any rank holds particle `id` as a ghost.
+  const auto a_ghost = [&](ParticleId id) {
+    const auto& ghost_ids = domain->ghosts().id;
+    std::vector<double> held{std::find(ghost_ids.begin(), ghost_ids.end(), id) != ghost_ids.end() ? 1.0 : 0.0};
+    comm->max(held);
+    return held[0] > 0.0;
   };
   const std::vector<double> before = counts();
-  insert_at(far);
+  const std::uint64_t refreshes = domain->counters().ghost_refreshes;
+  const ParticleId far_id = sim.particles().next_id();
+  insert_at(sim, {{far, Vec3::Zero()}});
   sim.step();
   const std::vector<double> after_far = counts();
   expect(after_far[0] == before[0] && after_far[1] == before[1] && after_far[2] == before[2] + 1,
          me, "a particle inserted far from every face goes in place (no rebuild)");
+  expect(domain->counters().ghost_refreshes == refreshes && !a_ghost(far_id), me,
+         "far from every face: the ghosts left as they are");
+  const ParticleId pair_id = sim.particles().next_id();
+  insert_at(sim, pair);
+  sim.step();
+  const std::vector<double> after_face = counts();
   if (ranks > 1) {
-    insert_at(on_face);
-    sim.step();
-    const std::vector<double> after_face = counts();
-    expect(after_face[0] == before[0] + 1 && after_face[1] == before[1] + 1, me,
-           "a particle inserted on a face rebuilds every rank's lists");
+    expect(after_face[0] == before[0] && after_face[1] == before[1] && after_face[2] >= before[2] + 2,
+           me, "a pair inserted across a face goes in place too (no rebuild)");
+    expect(domain->counters().ghost_refreshes == refreshes + 1 && a_ghost(pair_id) &&
+           a_ghost(pair_id + 1), me, "across a face: the ghosts sent anew, the new pair among them");
   }
+  sim.run(kAfterPair - 1);
+  const bool rebuilt = counts()[1] > before[1];
   std::size_t count = 0;
-  gather(sim, *comm, count);
-  if (me == 0) {
-    expect(count == std::size_t(kFlow) + (ranks > 1 ? 2 : 1), me, "the inserted particles owned once");
-    std::printf("%d ranks, insertion: %s (a particle %.3f m from the other cells appended in "
-                "place; builds %g -> %g)\n", ranks, failures == 0 ? "PASS" : "FAIL", far_margin,
-                before[0], after_far[0]);
-  }
+  const std::map<ParticleId, State> all = gather(sim, *comm, count);
+  if (me != 0) return;
+  Simulation alone = testing::make_simulation(setup);
+  testing::add_box_flow(alone, kFlow, [](int) { return true; });
+  alone.particles().set_next_id(kFlow);
+  alone.run(steps_before);
+  insert_at(alone, {{far, Vec3::Zero()}});
+  alone.step();
+  insert_at(alone, pair);
+  alone.run(kAfterPair);
+  double dx_pair = 0.0;
+  for (const ParticleId id : {pair_id, pair_id + 1})
+    dx_pair = std::max(dx_pair, (all.at(id).x - alone.particles().x[index_of(alone, id)]).norm());
+  const auto [dx, dv] = deviation(all, alone);
+  expect(count == std::size_t(kFlow) + 3 && all.size() == count, me, "the inserted particles owned once");
+  expect(dx_pair <= kTolerance && dx <= kTolerance && dv <= kVelocityTolerance, me,
+         "the pair collides across the face as in one process");
+  expect(!rebuilt, me, "no rebuild before the pair's collision is compared (it tests the new ghosts)");
+  std::printf("%d ranks, insertion: %s (a particle %.3f m from the other cells and a pair across a "
+              "face appended in place; builds %g -> %g; the pair |dx| %.3g m from one process's "
+              "after %llu steps, all |dx| %.3g m)\n", ranks, failures == 0 ? "PASS" : "FAIL",
+              far_margin, before[0], after_face[0], dx_pair,
+              static_cast<unsigned long long>(kAfterPair), dx);
 }
 
 /// The skin levels on ranks are those one process holding every particle gives them: the
