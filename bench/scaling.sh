@@ -12,6 +12,9 @@
 # drift within minutes (bench/vcpu_distance.c, printed before and after each round).
 #
 #   bench/scaling.sh [ROUNDS]        (default 2; after the build; nothing else may run)
+#   CASE=rig bench/scaling.sh [ROUNDS]
+#       the rig's charging case (bench/cases/rig, filling to 0.5 s: feed batches every ~20
+#       steps) as t2, r1 and r2 only, compared over the whole run (it has no steady window).
 #
 # Prints per run the whole run's wall time and the steady window's (from the first row of
 # performance.csv at or after t = 0.8 s to the end), the particles there, and from summary.json the bytes each rank sent per
@@ -28,6 +31,8 @@ cc -O2 -pthread "$ROOT/bench/vcpu_distance.c" -o "$WORK/vcpu_distance"
 root_flag=()
 [[ $(id -u) == 0 ]] && root_flag=(--allow-run-as-root)
 case_dir=$ROOT/bench/cases/trough
+rig=0
+[[ ${CASE:-trough} == rig ]] && rig=1 && case_dir=$ROOT/bench/cases/rig
 # The half-width trough: the right side wall (walls[2]) at y = 0.15 m, the feed halved, its
 # cylinder (radius 0.06 m, 0.5 m long) inside the half, so batches are placed as densely.
 half=(--set "walls[2].point_m=[0.0, 0.15, 0.0]" --set "simulation.domain_max_m=[1.2, 0.16, 0.4]"
@@ -43,6 +48,7 @@ double=(--set "walls[2].point_m=[0.0, 0.6, 0.0]" --set "simulation.domain_max_m=
 # (No OMP_WAIT_POLICY: burden picks its own; PASSIVE would put the 2 threads to sleep at every
 # barrier of the step, which made t2 slower than one thread, 29.9 s against 21.6 s.)
 end=(--set simulation.end_time_s=1.2)
+(( rig )) && end=(--set simulation.end_time_s=0.5)
 
 run() {  # label, then the command's words; the run folder is $WORK/<label>_<round>
   local label=$1 out=$WORK/$1_$round
@@ -53,8 +59,10 @@ import csv, glob, json, sys
 label, out = sys.argv[1], sys.argv[2]
 s = json.load(open(out + "/summary.json"))
 rows = list(csv.DictReader(open(glob.glob(out + "/postProcessing/burden/performance/*/performance.csv")[0])))
-# Rows come every 2 s of wall time: the window runs from the first row at or after 0.8 s.
-start = min((r for r in rows if float(r["time_s"]) >= 0.8), key=lambda r: float(r["time_s"]))
+# Rows come every 2 s of wall time: the window runs from the first row at or after 0.8 s (the
+# rig, filling: from its first row).
+steady = [r for r in rows if float(r["time_s"]) >= 0.8] or rows
+start = min(steady, key=lambda r: float(r["time_s"]))
 end = rows[-1]
 window = float(end["wall_s"]) - float(start["wall_s"])
 steps = float(end["steps"]) - float(start["steps"])
@@ -81,6 +89,7 @@ for ((round = 1; round <= rounds; ++round)); do
   run r1 "$BURDEN" run "$case_dir" "${end[@]}" --set simulation.threads=1
   run r2 mpirun -np 2 "${root_flag[@]}" --bind-to core "$BURDEN" run "$case_dir" "${end[@]}" \
     --set simulation.threads=1
+  if (( rig )); then echo "after round $round: $("$WORK/vcpu_distance")"; continue; fi
   run h1 "$BURDEN" run "$case_dir" "${end[@]}" --set simulation.threads=1 "${half[@]}"
   run w2 mpirun -np 2 "${root_flag[@]}" --bind-to core "$BURDEN" run "$case_dir" "${end[@]}" \
     --set simulation.threads=1 "${double[@]}"
@@ -94,7 +103,12 @@ for line in open(sys.argv[1]):
     runs[label].append([float(v) for v in values])
 mean = {k: [sum(x[i] for x in v) / len(v) for i in range(len(v[0]))] for k, v in runs.items()}
 for k in ("t2", "r1", "r2", "h1", "w2"):
-    print(f"mean {k}: wall {mean[k][0]:.2f} s, window {mean[k][1]:.2f} s, {mean[k][2]:.0f} particles")
+    if k in mean:
+        print(f"mean {k}: wall {mean[k][0]:.2f} s, window {mean[k][1]:.2f} s, {mean[k][2]:.0f} particles")
+if "h1" not in mean:  # the rig: the whole runs
+    print(f"whole run: strong scaling r1 / (2 r2) {mean['r1'][0] / (2 * mean['r2'][0]):.3f}, "
+          f"2 ranks / 2 threads {mean['r2'][0] / mean['t2'][0]:.3f}")
+    sys.exit(0)
 # Efficiencies from rank-seconds per particle-step of the window (the half trough holds not
 # quite half the particles): strong r1 / r2, weak h1 / r2, and the window's time r2 / t2.
 cost = {k: mean[k][1] * (2 if k in ("r2", "w2") else 1) / mean[k][4] for k in mean}
