@@ -11,7 +11,12 @@ feeder, stock-line sink, every instrument) against one process.
 2. So the instruments are compared on a sparse stream (1 kg/s instead of 60.2: the particles
    meet the walls, seldom one another), over the whole demo on 3 ranks: the same particles
    inserted and landed, the same rod impacts and PIV frames, the same bands and velocities to
-   1e-6 m and 1e-9 relative (found 2e-7 m, 2e-16), the same output files. Rank 0 samples
+   1e-5 m and 1e-9 relative, the same output files. The bands' differences are the round-off
+   of the faces' contacts (summed in another order, on cuts that depend on the ranks' measured
+   times), amplified by the collisions over the whole demo: 0.7-1.35e-6 m over six runs with
+   and without a competing process (9.9e-7 m before the in-place insertions and the shared skin
+   levels; 2e-7 m when first measured), against ~1e-4 m and more for a contact across a face
+   left out (tests/mpi/test_mpi_step.cpp, insertion). Rank 0 samples
    every rank's particles: instruments fed rank 0's own alone would miss those of the cells
    of the other two.
 
@@ -90,7 +95,7 @@ def main():
     one, three = pair("sparse", 3, ["--set", "feed.mass_flow_kg_per_s=1.0"])
     a = json.load(open(os.path.join(one, "summary.json")))
     b = json.load(open(os.path.join(three, "summary.json")))
-    compare_charging(a, b, "one process", "3 ranks", failures)
+    compare_charging(a, b, "one process", "3 ranks", failures, position_m=1e-5)
     if files(one) != files(three):
         failures.append(f"run folders differ: {sorted(files(one) ^ files(three))}")
     mpi = b.get("mpi", {})
