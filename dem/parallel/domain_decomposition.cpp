@@ -328,10 +328,13 @@ Domain::Inserted DomainDecomposition::insert(ParticleStore& p, const Near& near,
   region.set_next_id(p.next_id());
   place(region);
   // Every rank sees the same new particles, so all decide alike whether the ghosts must be
-  // sent anew: not when every new particle lies beyond twice the ghosts' reach (and its own
-  // radius) from the cells but its owner's, since then no rank needs it as a ghost and it
-  // has no partner among anyone's ghosts (the factor covers the others' drift since the last
-  // rebuild and a new particle larger than any before).
+  // sent anew: not when every new particle k lies farther than r_k + the ghosts' reach + three
+  // drifts from the cells but its owner's. Then no rank needs it as a ghost (the rule of a
+  // resend, below), and a particle j of another cell, which has moved at most one drift out
+  // of it since the last rebuild, lies farther than r_k + r_j + their skins + two drifts from
+  // it (the ghosts' reach is the largest radius and skin, so also for a k larger than any
+  // before): out of the lists' reach, as an append leaves out a pair (NeighborList::append).
+  const double drift = std::isfinite(drift_m) ? std::max(0.0, drift_m) : 0.0;
   std::vector<Index> kept;
   std::vector<int> near_parts;
   bool near_a_face = false;
@@ -340,7 +343,8 @@ Domain::Inserted DomainDecomposition::insert(ParticleStore& p, const Near& near,
     if (owner == self) kept.push_back(static_cast<Index>(k));
     near_parts.clear();
     if (!near_a_face)
-      cells_.parts_within(region.x[k], 2.0 * (region.radius[k] + ghost_reach_), owner, near_parts);
+      cells_.parts_within(region.x[k], region.radius[k] + ghost_reach_ + 3.0 * drift, owner,
+                          near_parts);
     near_a_face = near_a_face || !near_parts.empty();
   }
   // (Nothing kept, the store is left alone: an empty unpack would still mark it changed, and
@@ -357,7 +361,6 @@ Domain::Inserted DomainDecomposition::insert(ParticleStore& p, const Near& near,
     // what the rebuild test assumes of every pair it does not list. A rebuild costs the
     // rig's ranks a list build each (feed batches every ~20 steps, the cut through the
     // feeder pipe: rebuilds 851 -> ~1 500 to 0.5 s); this costs the ghosts' part of one.
-    const double drift = std::isfinite(drift_m) ? std::max(0.0, drift_m) : 0.0;
     send_ghosts(p, skin_m_, 3.0 * drift, 2.0 * drift);
     ++counters_.ghost_refreshes;
   }
