@@ -9,12 +9,13 @@
 // r_i + r_j + (s_i + s_j) / 2, and stays valid while every particle has moved less than half
 // its own skin about the common centre (the pair closes in by at most (s_i + s_j) / 2). The
 // few fast particles list a few more pairs; the rebuilds come about twice as rarely.
-#include <functional>
 #include <algorithm>
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <limits>
+#include <vector>
 
 #include "dem/particles/particle_store.hpp"
 
