@@ -138,9 +138,9 @@ const std::vector<char>* Simulation::mark_for_sinks() {
 
 void Simulation::build_lists(const std::vector<char>* remove) {
   if (domain_) {
-    const SkinLevelsOverRanks over{domain_->rank_count(),
-                                   [this](std::vector<double>& v) { domain_->max(v); },
-                                   [this](const std::vector<double>& v) { return domain_->gather_all(v); }};
+    const SkinLevelsOverRanks over{
+        domain_->rank_count(), [this](std::vector<double>& v) { domain_->max(v); },
+        [this](const std::vector<double>& v) { return domain_->gather_all(v); }};
     choose_skin_levels(particles_, 0.9, &over);
   } else {
     choose_skin_levels(particles_);
@@ -390,9 +390,9 @@ Simulation::Advanced Simulation::advance(std::uint64_t max_steps) {
   for (auto& h : pre_step_) h.call(*this);
   if (!initialised_) initialise();
   clock.mark(Stage::feed);
-  // With a domain, inserted particles near a face wait for the rebuild that sends them as
-  // ghosts (insert_particles set it due on every rank); the others go in place, as here
-  // without ranks.
+  // With a domain too the inserted particles go in place (the ghosts already sent anew where
+  // they are near a face), unless insert_particles set a rebuild due on every rank (an
+  // insertion before the first rebuild, with no ghosts to go on from).
   if (!domain_ || !rebuild_due_) absorb_insertions();
   clock.mark(Stage::neighbor);
   Advanced done{0, particles_.size()};
