@@ -397,7 +397,10 @@ def demo_ranks(work, failures):
        the gas solved to 1e-13 (p and U, relTol 0): at the demo's tolerances (p 1e-7, relTol
        0.01) the parallel GAMG and smoother converge to another gas within the tolerance,
        which moves the bands by ~2e-6 m and the surface velocity by ~1e-6 relative; solved
-       tightly, 1e-6 m and 2e-9 (3 processors: 1.7e-9, found)."""
+       tightly, the bands to 1e-5 m and the velocity to 1e-8 relative (found 1.1e-6 m and
+       2e-9 on 2 processors, 1.7e-9 on 3: the round-off of the faces' contacts, summed in
+       another order and amplified by the collisions over the demo, as in
+       tests/mpi/charging_ranks.py; a contact across a face left out moves them ~1e-4 m)."""
     sys.path.insert(0, str(fc.HERE.parent / "mpi"))
     from charging_compare import compare_charging, describe
     runs = {}
@@ -446,7 +449,8 @@ def demo_ranks(work, failures):
     a = json.loads((serial / "summary.json").read_text())
     b = json.loads((ranked / "summary.json").read_text())
     found = []
-    compare_charging(a, b, "serial", "%d processors" % processors, found, relative=1e-8)
+    compare_charging(a, b, "serial", "%d processors" % processors, found, position_m=1e-5,
+                     relative=1e-8)
     for f in found:
         fc.check(False, f, failures)
     # The time folder of an instrument's first record made generic: the stock-line sink takes
