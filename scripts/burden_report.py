@@ -3,9 +3,12 @@
 
   burden_report.py report RUN... [--out DIR] [--validation JSON] [--validation-md MD]
   burden_report.py compare RUN_A RUN_B [--out DIR]
+  burden_report.py gas-study-extract RUN --name SETTING-sSEED --out JSON
+  burden_report.py gas-study KEPT [--out DIR]     (scripts/run-gas-study; docs/gas-influence.md)
 
 Exit status: 0 done, 2 bad input (the message names the file)."""
 import argparse
+import json
 import os
 import sys
 
@@ -41,6 +44,13 @@ def _parser():
     c.add_argument("run_a", metavar="RUN_A")
     c.add_argument("run_b", metavar="RUN_B")
     c.add_argument("--out", help="output folder (default ./compare)")
+    e = sub.add_parser("gas-study-extract", help="one run's numbers for the gas study")
+    e.add_argument("run", metavar="RUN")
+    e.add_argument("--name", required=True, help="SETTING-sSEED, e.g. blower3-s2")
+    e.add_argument("--out", required=True, help="the extract to write (JSON)")
+    g = sub.add_parser("gas-study", help="the gas study's tables and plot from kept extracts")
+    g.add_argument("kept", metavar="KEPT", help="folder of NAME/study.json extracts")
+    g.add_argument("--out", default="gas-study", help="output folder (default ./gas-study)")
     return p
 
 
@@ -64,6 +74,15 @@ def main(argv=None):
                 validation.write(runs, reference.load(), args.validation, args.validation_md)
                 print("wrote " + " and ".join(p for p in (args.validation, args.validation_md)
                                               if p))
+        elif args.command == "gas-study-extract":
+            from report import gas_study
+            extract = gas_study.extract(args.run, args.name)
+            with open(args.out, "w") as f:
+                json.dump(extract, f, indent=1, sort_keys=True)
+            print(f"wrote {args.out}")
+        elif args.command == "gas-study":
+            from report import gas_study
+            print(f"wrote {gas_study.write(args.kept, args.out)}")
         else:
             run_a, run_b = Run(args.run_a), Run(args.run_b)
             path, _ = documents.write_compare(run_a, run_b, args.out or "compare")

@@ -121,13 +121,13 @@ def _rod_classes(run_a, run_b, notes):
                 notes.append(f"rod '{name}': {impacts.path} has no diameter_m column; no band "
                              f"per size class")
             else:
-                pair.append(_impact_classes(impacts))
+                pair.append(impact_classes(impacts))
         if len(pair) == 2:
             out[name] = tuple(pair)
     return out
 
 
-def _impact_classes(impacts):
+def impact_classes(impacts):
     diameters = impacts["diameter_m"]
     bad = np.nonzero(~(diameters > 0) | ~np.isfinite(diameters))[0]
     if bad.size:

@@ -17,7 +17,7 @@ if(NOT BURDEN_REPORT_PYTHON)
                   "(apt-get install python3-matplotlib python3-numpy)")
   return()
 endif()
-foreach(module test_report_units test_report_cli test_compare_classes)
+foreach(module test_report_units test_report_cli test_compare_classes test_gas_study)
   add_test(NAME report_${module}
            COMMAND "${BURDEN_REPORT_PYTHON}" -m unittest -v ${module}
            WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})

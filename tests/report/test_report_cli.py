@@ -23,6 +23,14 @@ def run_script(*args):
                           text=True, timeout=120)
 
 
+def read_outputs(folder, stem):
+    """(STEM.json parsed, STEM.md's text) of a report's output folder."""
+    with open(os.path.join(folder, stem + ".json")) as f:
+        data = json.load(f)
+    with open(os.path.join(folder, stem + ".md")) as f:
+        return data, f.read()
+
+
 def table_row(markdown, first_cell):
     for line in markdown.splitlines():
         cells = [c.strip() for c in line.strip().strip("|").split("|")]
@@ -257,10 +265,7 @@ class Compare(unittest.TestCase):
                                landing_shift_bins=cls.LANDING_SHIFT_BINS)
         cls.out = os.path.join(d, "cmp")
         cls.result = run_script("compare", a, b, "--out", cls.out)
-        with open(os.path.join(cls.out, "compare.json")) as f:
-            cls.diff = json.load(f)
-        with open(os.path.join(cls.out, "compare.md")) as f:
-            cls.md = f.read()
+        cls.diff, cls.md = read_outputs(cls.out, "compare")
 
     @classmethod
     def tearDownClass(cls):
