@@ -5,8 +5,10 @@
 // sink and the particle volumes into the void fraction, the gas is solved, and the new drag
 // coefficients go back to the DEM. Model A or B of Zhou et al. (2010); OpenFOAM turbulence
 // models, fvOptions and function objects as in pimpleFoam.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <memory>
 
 #include "fvCFD.H"
@@ -81,10 +83,15 @@ bool restart_dem(const Time& runTime, burden::coupling::DemBridge& dem) {
 }  // namespace
 
 int main(int argc, char* argv[]) {
-  // The DEM's OpenMP threads spin only briefly at barriers unless the user chose
-  // (dem/app/wait_policy.hpp): long-spinning workers would take the cores the gas solve needs.
-  // May execute the program again.
-  burden::app::choose_omp_wait_policy(argv, /*long_spin_when_idle=*/false);
+  // How the DEM's OpenMP threads wait at barriers, unless the user chose
+  // (dem/app/wait_policy.hpp). Serial on an idle machine: the long spin, as `burden run`
+  // takes it. The gas solve runs on the master thread while the workers spin out their count
+  // (well under a millisecond) and sleep, so they do not take its core, and the DEM's own
+  // barriers stay cheap (the demo's DEM part 23.6 s passive against 16.7 s). With -parallel
+  // several ranks share the cores: the short spin. May execute the program again.
+  const bool parallel = std::any_of(argv + 1, argv + argc,
+                                    [](const char* a) { return std::strcmp(a, "-parallel") == 0; });
+  burden::app::choose_omp_wait_policy(argv, /*long_spin_when_idle=*/!parallel);
   burden::app::tune_mpi_transport();  // before OpenFOAM starts MPI (setRootCase)
   argList::addNote("Transient incompressible volume-averaged gas solver two-way coupled to the "
                    "burden DEM (constant/couplingProperties).");

@@ -18,8 +18,11 @@
 // is runnable it takes the long spin (kIdleSpinCount), else the short one (kShortSpinCount,
 // which on the same trough with a compute job on one core ran 2.32 s against 2.15 passive).
 // A job started beside a run later still meets the long spin: set GOMP_SPINCOUNT=300 or
-// OMP_WAIT_POLICY=PASSIVE for a run that will share its cores. burdenFoam always takes the
-// short spin (the gas solve shares the cores with the DEM's threads).
+// OMP_WAIT_POLICY=PASSIVE for a run that will share its cores. burdenFoam chooses the same
+// way when serial (its gas solve runs on the master thread while the workers spin out their
+// count and sleep: the coupled demo's DEM part 23.6 s passive, 16.7 s with the long spin, the
+// gas solve no slower, docs/performance.md "Coupling overhead") and takes the short spin with
+// -parallel, whose ranks share the cores.
 // libgomp reads these once, when it is loaded, so the program sets GOMP_SPINCOUNT and
 // executes itself again — unless the user chose: OMP_WAIT_POLICY or GOMP_SPINCOUNT in the
 // environment always win.
