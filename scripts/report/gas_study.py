@@ -271,8 +271,8 @@ def markdown(summary):
 
 
 def plot(summary, out):
-    """shifts.png: per size class the landing median, the trajectory band's median at the
-    deepest plane and each rod's median against the gas setting, with their 95 % intervals."""
+    """shifts.png: per size class the landing median, the trajectory band's median in one
+    plane and each rod's median against the gas setting, with their 95 % intervals."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -282,7 +282,10 @@ def plot(summary, out):
     depths = sorted({k.split("/")[2] for k in q if "/plane/" in k}, key=float)
     rods = sorted({k.split("/")[2] for k in q if "/rod/" in k})
     panels = [("landing median", "landing/p50")]
-    panels += [(f"band median {depths[-1]} m below tip", f"plane/{depths[-1]}/p50")] if depths else []
+    # The band's plane 0.4 m below the tip where it exists: deeper, most of the stream has
+    # reached the throat wall (the rig's r ~ 1.56 m from 0.6 m down) and the shifts flatten.
+    plane = "0.4" if "0.4" in depths else (depths[0] if depths else None)
+    panels += [(f"band median {plane} m below tip", f"plane/{plane}/p50")] if plane else []
     panels += [(f"{r} median", f"rod/{r}/p50") for r in rods]
     classes = _class_keys(summary)
     fig, axes = plt.subplots(1, len(panels), figsize=(4.2 * len(panels), 4.2), squeeze=False)
