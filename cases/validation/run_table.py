@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Markdown table of validation runs, one row per run folder (its summary.json): role, case,
-tilt, the --set overrides, the outlet numbers, the 0-degree rod band (or the first rod's), the run's wall time and
-its thread count.
+tilt, the --set overrides, the outlet numbers, the 0-degree rod band (or the first rod's), the
+run's wall time and its thread count.
 
     run_table.py ROLE=RUN [ROLE=RUN ...]      e.g. "calibration=/tmp/val/cal-a3"
 
@@ -26,13 +26,15 @@ def fmt(value, digits):
 def rod_band_mm(summary, insertion_angle_deg):
     """The band of the rod at that insertion angle; else the first rod's, with its angle
     (Nagoya's rod is at 35 degrees)."""
+    def band(rod):
+        return "–".join(f"{1000.0 * v:.0f}" for v in rod["band_m"])
+
     rods = summary.get("rods", [])
     for rod in rods:
         if abs(rod.get("insertion_angle_deg", 999.0) - insertion_angle_deg) < 1e-9:
-            return "–".join(f"{1000.0 * v:.0f}" for v in rod["band_m"])
+            return band(rod)
     if rods and rods[0].get("band_m") and None not in rods[0]["band_m"]:
-        return ("–".join(f"{1000.0 * v:.0f}" for v in rods[0]["band_m"])
-                + f" ({rods[0].get('insertion_angle_deg', float('nan')):g}° rod)")
+        return f"{band(rods[0])} ({rods[0].get('insertion_angle_deg', float('nan')):g}° rod)"
     return "–"
 
 

@@ -87,7 +87,7 @@ int main(int argc, char* argv[]) {
   // (dem/app/wait_policy.hpp). Serial on an idle machine: the long spin, as `burden run`
   // takes it. The gas solve runs on the master thread while the workers spin out their count
   // (well under a millisecond) and sleep, so they do not take its core, and the DEM's own
-  // barriers stay cheap (the demo's DEM part 23.6 s passive against 16.7 s). With -parallel
+  // barriers stay cheap (the demo's DEM part, five rounds summed: 108 s passive, 82 s). With -parallel
   // several ranks share the cores: the short spin. May execute the program again.
   const bool parallel = std::any_of(argv + 1, argv + argc,
                                     [](const char* a) { return std::strcmp(a, "-parallel") == 0; });
