@@ -87,8 +87,8 @@ int main(int argc, char* argv[]) {
   // (dem/app/wait_policy.hpp). Serial on an idle machine: the long spin, as `burden run`
   // takes it. The gas solve runs on the master thread while the workers spin out their count
   // (well under a millisecond) and sleep, so they do not take its core, and the DEM's own
-  // barriers stay cheap (the demo's DEM part, five rounds summed: 108 s passive, 82 s). With -parallel
-  // several ranks share the cores: the short spin. May execute the program again.
+  // barriers stay cheap (the demo's DEM part, five rounds summed: 108 s passive, 82 s). With
+  // -parallel several ranks share the cores: the short spin. May execute the program again.
   const bool parallel = std::any_of(argv + 1, argv + argc,
                                     [](const char* a) { return std::strcmp(a, "-parallel") == 0; });
   burden::app::choose_omp_wait_policy(argv, /*long_spin_when_idle=*/!parallel);

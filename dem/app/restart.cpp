@@ -74,6 +74,7 @@ void load_part(Part* part, const Checkpoint& c, const char* key, const std::stri
                                  source, it == c.run_state.end() ? "has no" : "has a", key,
                                  part ? "has" : "has not"));
   StateReader r(it->second, fmt::format("{} ({})", source, key));
+  r.set_format_version(c.format_version);
   part->load_state(r);
   r.finish();
 }

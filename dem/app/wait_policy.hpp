@@ -21,8 +21,8 @@
 // OMP_WAIT_POLICY=PASSIVE for a run that will share its cores. burdenFoam chooses the same
 // way when serial (its gas solve runs on the master thread while the workers spin out their
 // count and sleep: the coupled demo's DEM part, five rounds summed, 108 s passive and 82 s
-// with the long spin, the gas solve no slower, docs/performance.md "Coupling overhead") and takes the short spin with
-// -parallel, whose ranks share the cores.
+// with the long spin, the gas solve no slower, docs/performance.md "Coupling overhead") and
+// takes the short spin with -parallel, whose ranks share the cores.
 // libgomp reads these once, when it is loaded, so the program sets GOMP_SPINCOUNT and
 // executes itself again — unless the user chose: OMP_WAIT_POLICY or GOMP_SPINCOUNT in the
 // environment always win.

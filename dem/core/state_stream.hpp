@@ -91,6 +91,13 @@ class StateReader {
   StateReader(const std::string& bytes, std::string source, std::size_t end = std::string::npos)
       : bytes_(bytes), source_(std::move(source)), end_(std::min(end, bytes.size())) {}
 
+  /// The checkpoint format version the bytes were written in (dem/io/checkpoint.cpp), so that a
+  /// part whose layout changed can still read an older checkpoint's state. A reader of bytes
+  /// this program wrote itself (ranks' messages, a fresh checkpoint) keeps kCurrentFormat.
+  static constexpr std::uint32_t kCurrentFormat = 0xFFFFFFFFu;
+  void set_format_version(std::uint32_t v) { format_version_ = v; }
+  std::uint32_t format_version() const { return format_version_; }
+
   template <class T>
   T pod() {
     static_assert(kStreamable<T> && !std::is_pointer_v<T>);
@@ -167,13 +174,13 @@ class StateReader {
     return n;
   }
   void need(std::size_t n) const {
-    if (n > end_ - pos_)
-      throw InputError(source_ + ": corrupt checkpoint (state truncated)");
+    if (n > end_ - pos_) throw InputError(source_ + ": corrupt checkpoint (state truncated)");
   }
   const std::string& bytes_;
   std::string source_;
   std::size_t end_;
   std::size_t pos_ = 0;
+  std::uint32_t format_version_ = kCurrentFormat;
 };
 
 }  // namespace burden::dem

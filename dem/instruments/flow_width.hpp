@@ -14,6 +14,16 @@
 //
 // For a uniform stream of width W and particle diameter d the expected value is
 // (1 − 2f)(W − d) + d, i.e. 2f (W − d) short of W (2 % for the default f = 1 %).
+//
+// Second reading, reported beside it: the width along the section's LONG AXIS. The same slab's
+// centres, in the outlet section (lateral, normal), have a principal axis (the eigenvector of
+// the larger eigenvalue of their covariance, by count; taken again over the centres inside the
+// straggler-trimmed range along it and across it, so that a few bounced particles do not tilt
+// it); the same straggler-trimmed extent plus one mean diameter is taken along it. For a
+// stream lying on the trough's bottom the two agree; for one pressed up a side wall (the
+// report's Fig. 9) the long axis runs from the bottom up the wall, the stream's extent as a
+// camera sees it when the particles come towards it. No camera position is needed.
+// docs/instruments.md says which one the validation compares.
 #include <cstddef>
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -43,12 +53,24 @@ struct FlowWidthFrame {
   double edge_high_m = 0.0;  // centre coordinate of the high edge along w
   double mean_diameter_m = 0.0;
   double width_m = 0.0;
+  // The long axis: its angle in the section from the lateral axis towards the chute normal,
+  // in (−π/2, π/2], and the trimmed edges and width along it.
+  double long_axis_angle_rad = 0.0;
+  double long_edge_low_m = 0.0;
+  double long_edge_high_m = 0.0;
+  double long_width_m = 0.0;
 };
 
 struct FlowWidthResults {
   std::size_t frames = 0;
   double width_m = 0.0;      // mean over frames (NaN without frames)
   double width_std_m = 0.0;  // scatter between frames
+  // The long axis (see above): mean width and angle over the frames that have one (a run
+  // restarted from a checkpoint of format 4 has none for its frames before the restart).
+  std::size_t long_axis_frames = 0;
+  double long_width_m = 0.0;
+  double long_width_std_m = 0.0;
+  double long_axis_angle_deg = 0.0;
 };
 
 class FlowWidth {
@@ -57,7 +79,8 @@ class FlowWidth {
   bool sample(const ParticleStore& particles, double t_s, const ChuteFrame& frame);
   const std::vector<FlowWidthFrame>& frames() const { return frames_; }
   FlowWidthResults results() const;
-  /// {flow_width_m, flow_width_std_m, frames}
+  /// {flow_width_m, flow_width_std_m, frames, flow_width_long_axis_m,
+  ///  flow_width_long_axis_std_m, flow_width_long_axis_angle_deg, long_axis_frames}
   nlohmann::json summary() const;
   void write_csv(const std::filesystem::path& case_root) const;  // frames.csv
 

@@ -23,6 +23,9 @@ nlohmann::json outlet_summary(const OutletPIV* piv, const FlowWidth* width,
     const FlowWidthResults r = width->results();
     out["flow_width_m"] = r.width_m;
     out["flow_width_frames"] = r.frames;
+    // The section's long axis, the second reading (docs/instruments.md, FlowWidth).
+    out["flow_width_long_axis_m"] = r.long_width_m;
+    out["flow_width_long_axis_angle_deg"] = r.long_axis_angle_deg;
   }
   if (mass_flow) out["mass_flow_kg_per_s"] = mass_flow->results().mean_mass_flow_kg_per_s;
   return out;

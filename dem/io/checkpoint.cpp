@@ -17,8 +17,10 @@ namespace {
 
 constexpr char kMagic[8] = {'B', 'U', 'R', 'D', 'E', 'N', 'C', 'K'};
 // 2: rolling torque array, coupling flag; 3: time step, neighbor counters, wall history;
-// 4: skin levels (version 3 is still read: its particles restart with the base skin)
-constexpr std::uint32_t kFormatVersion = 4;
+// 4: skin levels (version 3 is still read: its particles restart with the base skin);
+// 5: the flow width's long axis in each frame (a version 4 run state is still read: its frames
+// have no long-axis width, dem/instruments/flow_width.cpp)
+constexpr std::uint32_t kFormatVersion = 5;
 constexpr std::uint32_t kOldestReadable = 3;
 static_assert(sizeof(Vec3) == 3 * sizeof(double), "Vec3 must be three packed doubles");
 
@@ -141,6 +143,7 @@ Checkpoint decode_checkpoint(const std::string& bytes, const std::string& source
     throw InputError(fmt::format("{}: checkpoint format version {}, this program reads {} to {}",
                                  source, version, kOldestReadable, kFormatVersion));
   Checkpoint c;
+  c.format_version = version;
   c.time_s = r.pod<double>();
   c.step_count = r.pod<std::uint64_t>();
   c.time_step_s = r.pod<double>();

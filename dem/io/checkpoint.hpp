@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "dem/core/state_stream.hpp"
 #include "dem/core/types.hpp"
 #include "dem/neighbor/neighbor_list.hpp"
 #include "dem/particles/particle_store.hpp"
@@ -37,6 +38,9 @@ struct Checkpoint {
   std::vector<ContactHistoryEntry> history;
   std::vector<WallContactHistory> wall_history;
   std::map<std::string, std::string> run_state;
+  /// The format version of the file it was read from (StateReader::format_version): the run
+  /// state's parts read their own older layouts with it.
+  std::uint32_t format_version = StateReader::kCurrentFormat;
 };
 
 class Simulation;

@@ -276,6 +276,79 @@ TEST(InstrumentFlowWidth, UniformStreamOfKnownWidthAndHeight) {
   EXPECT_NEAR(width.results().width_m, W, 0.025 * W);
   EXPECT_NEAR(height.results().width_m, (1 - 2 * f_strag) * (H - d) + d, tol_m);
   EXPECT_EQ(width.results().frames, 3u);
+  // A stream lying on the bottom: its long axis is the lateral one, and the two readings agree
+  // (the stragglers sit off the axis, at 1 % they tilt it by well under a degree).
+  EXPECT_NEAR(width.results().long_axis_angle_deg, 0.0, 1.0);
+  EXPECT_NEAR(width.results().long_width_m, width.results().width_m, tol_m);
+  EXPECT_EQ(width.results().long_axis_frames, 3u);
+}
+
+TEST(InstrumentFlowWidth, StreamPressedUpTheSideWallHasItsLongAxisAlongTheWall) {
+  // Centres uniform over an L × T band whose long side leans phi = −47° from the lateral axis
+  // (towards the bottom: a stream lying on the trailing wall, as in the report's Fig. 9). The
+  // long-axis width is then (1 − 2f)(L − d) + d as for a stream on the bottom; the lateral one
+  // only sees the band's projection, about L cos(phi) + T sin|phi|.
+  const double L = 0.19, T = 0.03, d = 0.01, f_strag = 0.01, phi = deg(-47.0);
+  const int n = 20000;
+  const ChuteFrame f = tilted_frame(deg(60));
+  std::mt19937 rng(777);
+  std::uniform_real_distribution<double> along_band(-0.5 * (L - d), 0.5 * (L - d));
+  std::uniform_real_distribution<double> across_band(-0.5 * (T - d), 0.5 * (T - d));
+  std::uniform_real_distribution<double> along(-1.5 * d, 1.5 * d);
+  FlowWidthSettings set;
+  set.window = {1.5 * d, 0.5, -0.3, 0.3};
+  set.straggler_fraction = f_strag;
+  FlowWidth width(set);
+  for (int frame = 0; frame < 2; ++frame) {
+    ParticleStore s;
+    for (int i = 0; i < n; ++i) {
+      const double a = along_band(rng), b = across_band(rng);
+      const double lateral = a * std::cos(phi) - b * std::sin(phi);
+      const double normal = 0.1 + a * std::sin(phi) + b * std::cos(phi);
+      add(s, at(f, along(rng), lateral, normal), f.flow_direction, 0.5 * d);
+    }
+    ASSERT_TRUE(width.sample(s, frame * 0.001, f));
+  }
+  const FlowWidthResults r = width.results();
+  EXPECT_NEAR(r.long_axis_angle_deg, -47.0, 0.5);
+  EXPECT_NEAR(r.long_width_m, (1 - 2 * f_strag) * (L - d) + d, 1e-3);
+  EXPECT_LT(r.width_m, L * std::cos(phi) + T * std::sin(std::abs(phi)) + 1e-3);
+  EXPECT_GT(r.long_width_m - r.width_m, 0.04);
+}
+
+TEST(InstrumentFlowWidth, FramesOfAFormat4CheckpointHaveNoLongAxis) {
+  // A checkpoint of format 4 holds frames without the long axis (its layout written out here).
+  struct FrameV4 {
+    double time_s, azimuth_rad;
+    std::size_t count;
+    double edge_low_m, edge_high_m, mean_diameter_m, width_m;
+  };
+  StateWriter w;
+  w.array(std::vector<FrameV4>{{0.1, 0.0, 50, -0.07, 0.06, 0.01, 0.14}});
+  w.pod(static_cast<std::uint8_t>(1));
+  w.pod(0.05);
+  const std::string bytes = w.release();
+  FlowWidthSettings set;
+  set.window = {0.015, 0.5, -0.1, 0.3};
+  FlowWidth width(set);
+  StateReader r(bytes, "test");
+  r.set_format_version(4);
+  width.load_state(r);
+  r.finish();
+  EXPECT_DOUBLE_EQ(width.results().width_m, 0.14);
+  EXPECT_EQ(width.results().long_axis_frames, 0u);
+  EXPECT_TRUE(std::isnan(width.results().long_width_m));
+  // Today's layout goes round, the (NaN) long axis included.
+  FlowWidth again(set);
+  StateWriter w5;
+  width.save_state(w5);
+  const std::string bytes5 = w5.release();
+  StateReader r5(bytes5, "test");
+  again.load_state(r5);
+  r5.finish();
+  EXPECT_EQ(again.frames().size(), 1u);
+  EXPECT_DOUBLE_EQ(again.frames()[0].width_m, 0.14);
+  EXPECT_TRUE(std::isnan(again.frames()[0].long_width_m));
 }
 
 // ---------------------------------------------------------------------------- mass flow
