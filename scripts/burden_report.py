@@ -71,7 +71,8 @@ def main(argv=None):
             print(f"wrote {path}")
             if args.validation or args.validation_md:
                 from report import reference
-                validation.write(runs, reference.load(), args.validation, args.validation_md)
+                validation.write(runs, reference.load(), args.validation, args.validation_md,
+                                 plot_dir=out)
                 print("wrote " + " and ".join(p for p in (args.validation, args.validation_md)
                                               if p))
         elif args.command == "gas-study-extract":

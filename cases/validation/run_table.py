@@ -46,13 +46,15 @@ def row(role, folder):
     wall_s = s["particle_steps"] / s["particle_steps_per_s"]
     if s.get("status") != "completed":
         role = f"{role} ({s.get('status', 'status unknown')})"
-    width = outlet.get("flow_width_m")
+    def mm(key):
+        value = outlet.get(key)
+        return fmt(None if value is None else 1000.0 * value, 0)
     name = folder.rstrip("/").rsplit("/", 1)[-1]
     return (f"| {role} `{name}` | {s.get('case_name', '?')} | {fmt(first_tilt(s), 1)} | "
             f"{'<br>'.join(overrides) or '(case file)'} | "
             f"{fmt(outlet.get('surface_velocity_m_per_s'), 3)} | "
             f"{fmt(outlet.get('mean_velocity_m_per_s'), 3)} | "
-            f"{fmt(None if width is None else 1000.0 * width, 0)} | "
+            f"{mm('flow_width_m')} | {mm('flow_width_long_axis_m')} | "
             f"{rod_band_mm(s, 0.0)} | {s['particles']['inserted']} | {s['steps']} | "
             f"{wall_s:.0f} | {s.get('openmp', {}).get('threads', '–')} |")
 
@@ -62,8 +64,9 @@ def main(argv):
         print(__doc__, file=sys.stderr)
         return 2
     print("| role, run | case | tilt [deg] | overrides | surface v [m/s] | mean v [m/s] | "
-          "flow width [mm] | 0° rod band [mm] | particles fed | steps | wall [s] | threads |")
-    print("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
+          "flow width [mm] | long axis [mm] | 0° rod band [mm] | particles fed | steps | "
+          "wall [s] | threads |")
+    print("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
     for item in argv:
         role, _, folder = item.partition("=")
         print(row(role, folder))

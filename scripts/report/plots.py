@@ -234,3 +234,39 @@ def all_plots(runs, labels, ref, out):
 
 def _safe(name):
     return "".join(c if c.isalnum() or c in "-_." else "_" for c in name)
+
+
+def validation_velocity(v, out, name="validation_velocity.png"):
+    """The validation's discharge velocities against tilt (docs/validation.md): Table 3, the
+    report's DEM, each contact model's prediction, and the primary model's assumption band as
+    a bar (every one-at-a-time band run together, the point included). `v` is what
+    validation.build returns."""
+    tilts = list(v["discharge_velocity_m_per_s"])
+    x = [float(t) for t in tilts]
+    fig, ax = plt.subplots(figsize=(6.4, 4.4))
+    ax.plot(x, [v["measured"]["discharge_velocity_m_per_s"][t] for t in tilts], "ks",
+            ms=8, label="measured (Table 3)")
+    ax.plot(x, [v["report_dem"]["discharge_velocity_m_per_s"][t] for t in tilts], "k^",
+            mfc="none", label="report's DEM")
+    models = [(v["contact_model"], v, True)] + [(m, r, False) for m, r in v["variants"].items()]
+    bands = v.get("bands", {}).get("discharge_velocity_m_per_s", {})
+    for k, (model, r, primary) in enumerate(models):
+        pts = [(float(t), r["discharge_velocity_m_per_s"].get(t)) for t in tilts]
+        pts = [(t, y) for t, y in pts if y is not None]
+        if not pts:
+            continue
+        offset = 0.08 * k  # side by side, not on top of each other
+        label = f"burden, {model}" + (" (primary; bar: assumption band)" if primary else "")
+        ax.plot([t - offset for t, _ in pts], [y for _, y in pts], "o", color=colour(k),
+                label=label)
+        if primary:
+            for t, y in pts:
+                band = bands.get(f"{t:g}")
+                if band:
+                    ax.plot([t, t], band, "-", color=colour(k), lw=2, alpha=0.5)
+    ax.set_xlabel("chute tilt angle from the vertical [°]")
+    ax.set_ylabel("surface discharge velocity at the outlet [m/s]")
+    ax.invert_xaxis()
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    return _save(fig, out, name)

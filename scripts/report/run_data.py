@@ -78,10 +78,12 @@ class Run:
         if value is not None:
             return value
         source = {"surface_velocity_m_per_s": self.piv, "mean_velocity_m_per_s": self.piv,
-                  "flow_width_m": self.width}.get(key)
+                  "flow_width_m": self.width, "flow_width_long_axis_m": self.width}.get(key)
+        column = {"flow_width_m": "width_m", "flow_width_long_axis_m": "long_width_m"}.get(key, key)
         if source:
-            column = "width_m" if key == "flow_width_m" else key
-            return _nanmean(next(iter(source.values()))[column])
+            frames = next(iter(source.values()))
+            # A run written before the long axis has no such column (None: not measured).
+            return _nanmean(frames[column]) if column in frames else None
         if key == "mass_flow_kg_per_s" and self.mass_flow:
             t = next(iter(self.mass_flow.values()))
             span = t["t_end_s"][-1] - t["t_start_s"][0] if len(t) else 0.0

@@ -103,17 +103,24 @@ def _flat(results):
     return _flat_any({key: results[key] for key in QUANTITY_NAMES})
 
 
-def _flat_any(nested):
-    """_flat for anything in the predictions' layout (bands, names, flags)."""
+def _flat_any(nested, is_value=lambda x: not isinstance(x, list)):
+    """_flat for anything in the predictions' layout (bands, names, flags): a dict is by tilt,
+    a list that is not itself one value is by percentile."""
     flat = {}
     for key, x in nested.items():
         if isinstance(x, dict):
             flat.update({(key, t, None): y for t, y in x.items()})
-        elif isinstance(x, list):
+        elif not is_value(x):
             flat.update({(key, None, k): y for k, y in enumerate(x) if y is not None})
         else:
             flat[(key, None, None)] = x
     return flat
+
+
+def _flat_bands(bands):
+    """_flat_any for the bands, whose values are [lo, hi] pairs: a scalar quantity's band (the
+    Nagoya velocity) is one pair, not a list of percentiles."""
+    return _flat_any(bands, is_value=lambda x: not any(isinstance(e, list) for e in x))
 
 
 def _nest(flat):
@@ -202,14 +209,21 @@ def _model_results(runs, ref, reference_out):
     measured["discharge_velocity_m_per_s"] = _by_tilt(v_ref, "measured")
     report_dem["discharge_velocity_m_per_s"] = _by_tilt(v_ref, "report_dem")
 
-    widths, w_errors = {}, {}
+    widths, w_errors, long_widths, long_errors = {}, {}, {}, {}
     for tilt, value in zip(w_ref["tilt_angle_deg"], w_ref["measured"]):
         run = use(RIG, tilt)
         w = _finite(run.outlet("flow_width_m")) if run else None
         widths[_key(tilt)] = w
         w_errors[_key(tilt)] = reference.error_percent(w, value)
+        # The second reading, along the section's long axis (docs/instruments.md, FlowWidth):
+        # shown beside the compared one, not judged.
+        lw = _finite(run.outlet("flow_width_long_axis_m")) if run else None
+        long_widths[_key(tilt)] = lw
+        long_errors[_key(tilt)] = reference.error_percent(lw, value)
     out["flow_width_m"] = widths
     out["flow_width_error_percent"] = w_errors
+    out["flow_width_long_axis_m"] = long_widths
+    out["flow_width_long_axis_error_percent"] = long_errors
     measured["flow_width_m"] = _by_tilt(w_ref, "measured")
     report_dem["flow_width_m"] = _by_tilt(w_ref, "report_dem")
 
@@ -269,6 +283,12 @@ def markdown(v):
             return "– (no run)"
         return f"{fmt(value, digits, scale)} ({fmt(error, 1, signed=True)} %)"
 
+    def long_axis_cell(r, t):
+        if r["flow_width_long_axis_m"].get(t) is None and r["flow_width_m"].get(t) is not None:
+            return "– (run made before the long axis)"
+        return cell(r["flow_width_long_axis_m"].get(t),
+                    r["flow_width_long_axis_error_percent"].get(t), 1, 1e3)
+
     primary = v["contact_model"]
     models = [(f"{MODEL_NAMES.get(primary, primary)} (primary)" if v["variants"]
                else MODEL_NAMES.get(primary, primary), v)]
@@ -294,12 +314,18 @@ def markdown(v):
                     for name, r in models]), ""]
     wt = list(v["flow_width_m"])
     parts += ["## Flow width at the outlet, 1/3-scale rig [mm]", "",
+              "Compared: the width across the chute (lateral). Beside it, not judged: the "
+              "width along the outlet section's long axis, the other reading of the report's "
+              "camera (docs/instruments.md, FlowWidth).", "",
               table(["tilt angle [°]", "measured", "report's DEM"] +
-                    [f"burden, {name}" if len(models) > 1 else "burden" for name, _ in models],
+                    [f"burden, {name}" if len(models) > 1 else "burden" for name, _ in models] +
+                    [f"long axis, {name}" if len(models) > 1 else "burden, long axis"
+                     for name, _ in models],
                     [[t, fmt(v["measured"]["flow_width_m"][t], 0, 1e3),
                       fmt(v["report_dem"]["flow_width_m"][t], 0, 1e3)] +
                      [cell(r["flow_width_m"][t], r["flow_width_error_percent"][t], 1, 1e3)
-                      for _, r in models]
+                      for _, r in models] +
+                     [long_axis_cell(r, t) for _, r in models]
                      for t in wt]), ""]
     parts += ["## Nagoya No. 3, mean particle velocity after discharge, tilt 51.1° [m/s]", "",
               table(["model", "measured (PIV)", "report's DEM", "burden (slab mean)",
@@ -349,7 +375,7 @@ def _band_section(v):
     if not v["bands"]:
         return head + ["No band runs were given: the predictions have no assumption band yet "
                        "(docs/cases.md, \"Plausible ranges\", lists the ranges).", ""]
-    point, bands = _flat(v), _flat_any(v["bands"])
+    point, bands = _flat(v), _flat_bands(v["bands"])
     dominant, inside = _flat_any(v["dominant_assumption"]), _flat_any(v["measured_inside_band"])
     measured, report_dem = _measured_flat(v["measured"]), _flat_any(v["report_dem"])
     rows = []
@@ -366,8 +392,13 @@ def _band_section(v):
                           "measured inside", "dominant assumption"], rows), ""]
 
 
-def write(runs, ref, json_path, md_path):
+def write(runs, ref, json_path, md_path, plot_dir=None):
+    """validation.json and validation.md; with plot_dir, the velocity plot there too."""
     v = build(runs, ref)
+    if plot_dir:
+        from . import plots  # matplotlib only where a plot is asked for
+        os.makedirs(plot_dir, exist_ok=True)
+        plots.validation_velocity(v, plot_dir)
     for path in (json_path, md_path):
         if path and os.path.dirname(path):
             os.makedirs(os.path.dirname(path), exist_ok=True)

@@ -146,6 +146,10 @@ class ValidationModels(unittest.TestCase):
         runs += [synthetic.make_run(os.path.join(d, f"hertz-{t}"), tilt=float(t), surface_v=v,
                                     case_toml=case_toml, with_vtp=False)
                  for t, v in self.HERTZ.items()]
+        return self.report(d, runs)
+
+    def report(self, d, runs):
+        """(validation.json parsed, validation.md's text) of `burden report` over runs."""
         vjson, vmd = os.path.join(d, "v.json"), os.path.join(d, "v.md")
         result = run_script("report", *runs, "--out", os.path.join(d, "report"),
                             "--validation", vjson, "--validation-md", vmd)
@@ -195,12 +199,9 @@ class ValidationModels(unittest.TestCase):
                 run("short", 51.1, 3.00, ["furnace.chute.length_m=1.2"]),
                 run("fast-feed", 51.1, 3.08, ["feed.drop_height_m=0.42",
                                               "charging.rotations=0.62533"])]
-        vjson = os.path.join(d, "v.json")
-        result = run_script("report", *runs, "--out", os.path.join(d, "report"),
-                            "--validation", vjson, "--validation-md", os.path.join(d, "v.md"))
-        self.assertEqual(result.returncode, 0, result.stderr)
-        with open(vjson) as f:
-            v = json.load(f)
+        v, _ = self.report(d, runs)
+        # The validation's own plot (Table 3, predictions, the band as a bar) is written.
+        self.assertTrue(os.path.isfile(os.path.join(d, "report", "validation_velocity.png")))
         # The band runs are not predictions: the 51.1 point is the one run without a move.
         self.assertEqual(v["discharge_velocity_m_per_s"]["51.1"], 3.05)
         self.assertEqual(v["case_set"], "full")  # though the band runs stop early
@@ -221,6 +222,58 @@ class ValidationModels(unittest.TestCase):
         self.assertEqual(sorted(v["band_runs"].values()),
                          ["chute length", "chute length", "entry speed (feeder drop)"])
 
+    def test_nagoya_band_runs_give_the_nagoya_velocity_its_band(self):
+        # Nagoya's band runs (scripts/run-validation-full, band-nagoya-*) stop at 4.0 s; each
+        # moves one assumption of the Nagoya case and widens only the Nagoya velocity's band.
+        d = os.path.join(self.tmp.name, "nagoya-bands")
+        linear = ["contact.normal=linear", "contact.normal_stiffness_N_per_m=1.1e4"]
+
+        def run(name, mean_v, moved=()):
+            return synthetic.make_run(os.path.join(d, name), case="nagoya3", tilt=51.1,
+                                      surface_v=mean_v + 0.15, mean_v=mean_v,
+                                      overrides=linear + list(moved), case_toml=self.FULL_CASE,
+                                      with_instruments=False)
+        runs = [synthetic.make_run(os.path.join(d, "lin-51.1"), tilt=51.1, surface_v=3.05,
+                                   overrides=linear, case_toml=self.FULL_CASE, with_vtp=False),
+                run("nagoya-lin-51.1", 5.00),
+                run("short", 4.66, ["furnace.chute.length_m=3.5", "simulation.end_time_s=4.0"]),
+                run("long", 5.10, ["furnace.chute.length_m=4.5", "simulation.end_time_s=4.0"]),
+                run("slow-feed", 4.98, ["feed.drop_height_m=0.55", "simulation.end_time_s=4.0"])]
+        v, _ = self.report(d, runs)
+        self.assertEqual(v["nagoya_velocity_m_per_s"], 5.00)  # the run without a move
+        self.assertEqual(v["bands"]["nagoya_velocity_m_per_s"], [4.66, 5.10])
+        self.assertEqual(v["bands_by_assumption"]["nagoya_velocity_m_per_s"],
+                         {"chute length": [4.66, 5.10],
+                          "entry speed (feeder drop)": [4.98, 5.00]})
+        self.assertEqual(v["dominant_assumption"]["nagoya_velocity_m_per_s"], "chute length")
+        self.assertTrue(v["measured_inside_band"]["nagoya_velocity_m_per_s"])  # 4.75 m/s
+        # The rig's numbers have no band run here, so no band.
+        self.assertNotIn("discharge_velocity_m_per_s", v["bands"])
+
+    def test_the_long_axis_width_is_shown_beside_the_compared_one(self):
+        d = os.path.join(self.tmp.name, "long-axis")
+        run = synthetic.make_run(os.path.join(d, "lin-51.1"), tilt=51.1, surface_v=3.1,
+                                 width_m=0.144, overrides=["contact.normal=linear"],
+                                 case_toml=self.FULL_CASE, with_vtp=False)
+        older = synthetic.make_run(os.path.join(d, "hertz-51.1"), tilt=51.1, surface_v=3.1,
+                                   width_m=0.145, case_toml=self.FULL_CASE, with_vtp=False)
+        path = os.path.join(run, "summary.json")
+        with open(path) as f:
+            summary = json.load(f)
+        summary["outlet"]["flow_width_long_axis_m"] = 0.188
+        with open(path, "w") as f:
+            json.dump(summary, f)
+        v, md = self.report(d, [run, older])
+        self.assertEqual(v["flow_width_m"]["51.1"], 0.144)          # the compared reading
+        self.assertEqual(v["flow_width_long_axis_m"]["51.1"], 0.188)
+        self.assertAlmostEqual(v["flow_width_long_axis_error_percent"]["51.1"],
+                               100 * (0.188 - 0.191) / 0.191)
+        self.assertNotIn("flow_width_long_axis_m", v["bands"])       # not judged, no band
+        # The synthetic run's frames.csv has no long-axis column: not measured, said so.
+        self.assertIsNone(v["variants"]["hertz"]["flow_width_long_axis_m"]["51.1"])
+        self.assertEqual(table_row(md, "51.1")[-2:],
+                         ["188.0 (-1.6 %)", "– (run made before the long axis)"])
+
     def test_a_band_no_assumption_widens_is_named_so(self):
         # Band rods that cross exactly where the rod does: the rod-height span is zero.
         d = os.path.join(self.tmp.name, "flat")
@@ -229,12 +282,7 @@ class ValidationModels(unittest.TestCase):
                                  with_vtp=False,
                                  extra_rods=[("rod0_band_lo", (0.30, 0.45, 0.60)),
                                              ("rod0_band_hi", (0.30, 0.45, 0.60))])
-        vmd = os.path.join(d, "v.md")
-        result = run_script("report", run, "--out", os.path.join(d, "report"),
-                            "--validation", os.path.join(d, "v.json"), "--validation-md", vmd)
-        self.assertEqual(result.returncode, 0, result.stderr)
-        with open(vmd) as f:
-            md = f.read()
+        _, md = self.report(d, [run])
         for percentile, mm in (("2.275 %", 300), ("50 %", 450), ("97.725 %", 600)):
             row = table_row(md, f"rod 0°, 47.4° {percentile} [mm]")
             self.assertEqual(row[2], f"[{mm}, {mm}]")
