@@ -45,9 +45,14 @@ worst=$(grep -o "relative error [^ ]*" log.burdenFoam | awk '{ if ($3 + 0 > m) m
 echo "exchanges: $(grep -c 'coupling balance' log.burdenFoam), worst balance error $worst"
 awk -v w="$worst" 'BEGIN { exit !(w < 1e-10) }' || { echo "FAIL balance $worst"; fail=1; }
 # Particles outside the mesh: only those still in the feeder pipe above the throat top. The
-# last CSV tells how many are above z_max; the log's last count must not exceed it.
-outside=$(grep -o "[0-9]* outside the mesh" log.burdenFoam | tail -1 | awk '{ print $1 }')
+# last CSV tells how many are above z_max; the log's count at the same time (the coupling
+# line of that time's fluid step: the step's particles, those the CSV holds) must not exceed
+# it. The run's last fluid step, cut to the DEM steps left, is not a write time.
 last_csv=$(ls -d [0-9]*/burdenParticles.csv | sort -g | tail -1)
+csv_time=${last_csv%%/*}
+outside=$(awk -v t="$csv_time" '$1 == "Time" && $2 == "=" { at = ($3 == t) }
+  at && /outside the mesh/ { for (i = 1; i < NF; ++i) if ($(i + 1) == "outside") n = $i }
+  END { print n + 0 }' log.burdenFoam)
 above=$(awk -F, 'NR > 1 && $4 > 1.8 { n++ } END { print n + 0 }' "$last_csv")
 echo "particles outside the gas mesh at the end: $outside (above the throat top z = 1.8 m: $above)"
 [ "${outside:-0}" -le "$above" ] || { echo "FAIL particles outside the mesh below its top"; fail=1; }

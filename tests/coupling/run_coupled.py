@@ -386,7 +386,9 @@ def demo_ranks(work, failures):
     """cases/demo-gas serial against burdenFoam -parallel, the DEM decomposed over the
     processors (docs/coupling.md, "Parallel exchange").
     1. To 0.2 s (the full stream, ~4600 DEM steps) on 2 processors: at every written time the
-       same particles, each within 1e-9 m of where the serial run puts it. (The first impacts
+       same particles, each within 1e-9 m of where the serial run puts it, the gas solved
+       tightly as in 2. (at the demo's tolerances the two gases differ within them, and at the
+       demo's fluid step of 8.7 ms that alone moved a particle by 1.65e-9 m). (The first impacts
        on the chute start the round-off a granular flow amplifies, as between `burden run` on
        one and two ranks: at 0.3 s the two runs are two realizations, ~1e-3 m apart.) Each
        particle goes to the processors whose part of the mesh it may touch, not to all: the
@@ -410,10 +412,10 @@ def demo_ranks(work, failures):
         serial = demo_copy(work / (name + "_serial"), end, overrides)
         ranked = demo_copy(work / ("%s_%d" % (name, processors)), end, overrides, processors)
         for case, script in ((serial, "Allrun"), (ranked, "Allrun.parallel")):
-            if name == "sparse":
-                for key, value in (("p.tolerance", "1e-13"), ("p.relTol", "0"),
-                                   ("(U|UFinal).tolerance", "1e-13")):
-                    set_entry(case, "system/fvSolution", "solvers." + key, value)
+            # Both parts with the gas solved tightly (the docstring says why).
+            for key, value in (("p.tolerance", "1e-13"), ("p.relTol", "0"),
+                               ("(U|UFinal).tolerance", "1e-13")):
+                set_entry(case, "system/fvSolution", "solvers." + key, value)
             fc.run(["bash", script], case, script)
         runs[name] = (serial, ranked, processors)
 
