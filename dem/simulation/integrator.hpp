@@ -83,65 +83,6 @@ template <bool Rolling>
   x[2] = mul_add(dt, v2, x[2]);
 }
 
-// v += h (F/m + g), with the coupling drag K (u − v) taken implicitly (v at the end of the half
-// kick), so any K is stable, and the impulse it applied recorded. ω += h T/I, then eq. (6)'s
-// rolling torque −M ω̂ (M = p.rolling_torque), limited so that it stops the spin but never
-// reverses it.
-// inv_m = 1 / m and h_over_I = h / I given (computed a block at a time: inverses, below).
-[[gnu::always_inline]] inline void half_kick_one(ParticleStore& p, std::size_t i,
-                                                 const HalfKick& k, double inv_m,
-                                                 double h_over_I) {
-  const double h = k.h;
-  Vec3& v = p.v[i];
-  const Vec3& F = p.force[i];
-  if (k.drag) {
-    // Each multiply-add written out (mul_add): left to the compiler, which of them it fused
-    // depended on the loop the function was inlined into, and a particle's bits on the path.
-    const Vec3& E = p.extra_force[i];
-    const Vec3& u = p.drag_u[i];
-    const double K = p.drag_K[i];
-    const double c = h * K * inv_m, hK = h * K;
-    Vec3& impulse = p.drag_impulse[i];
-    for (int d = 0; d < 3; ++d) {
-      const double a = mul_add(F[d] + E[d], inv_m, k.g[d]);
-      if (K > 0) {
-        const double v_new = mul_add(c, u[d], mul_add(h, a, v[d])) / (1.0 + c);
-        impulse[d] = mul_add(hK, u[d] - v_new, impulse[d]);
-        v[d] = v_new;
-      } else {
-        v[d] = mul_add(h, a, v[d]);
-      }
-    }
-  } else {
-    // Written per component: the compiler keeps it in registers (Eigen's expression here was
-    // left as an out-of-line call in the hot loops).
-    v[0] = mul_add(h, mul_add(F[0], inv_m, k.g[0]), v[0]);
-    v[1] = mul_add(h, mul_add(F[1], inv_m, k.g[1]), v[1]);
-    v[2] = mul_add(h, mul_add(F[2], inv_m, k.g[2]), v[2]);
-  }
-  Vec3& w = p.omega[i];
-  const Vec3& T = p.torque[i];
-  w[0] = mul_add(h_over_I, T[0], w[0]);
-  w[1] = mul_add(h_over_I, T[1], w[1]);
-  w[2] = mul_add(h_over_I, T[2], w[2]);
-  if (k.rolling) {
-    const double M = p.rolling_torque[i];
-    if (M > 0) {
-      const double wn = std::sqrt(mul_add(w[2], w[2], mul_add(w[1], w[1], w[0] * w[0])));
-      if (wn > 0) {
-        const double f = std::max(0.0, mul_add(-h_over_I, M, wn)) / wn;
-        w[0] *= f;
-        w[1] *= f;
-        w[2] *= f;
-      }
-    }
-  }
-}
-[[gnu::always_inline]] inline void half_kick_one(ParticleStore& p, std::size_t i,
-                                                 const HalfKick& k) {
-  half_kick_one(p, i, k, 1.0 / p.mass[i], k.h / p.inertia[i]);
-}
-
 /// 1 / mass and h / inertia of m <= 16 particles: a loop the compiler vectorises.
 inline void inverses(const double* mass, const double* inertia, double h, std::size_t m,
                      double* inv_mass, double* h_inertia) {
@@ -182,9 +123,9 @@ struct KickArrays {
 };
 
 /// The half kick of the particles [begin, end) on plain arrays, then with `dt` > 0 the drift
-/// x += dt v: half_kick_one's arithmetic without the coupling drag. Eq. (6)'s limit (Rolling)
+/// x += dt v: v += h (F/m + g), ω += h T/I, then eq. (6)'s limit (Rolling)
 /// is computed for every particle and selected where it applies (M > 0, ω ≠ 0); elsewhere the
-/// factor is exactly 1, so the bits are half_kick_one's. Particle by particle, its square root
+/// factor is exactly 1, so the bits are those of a branch around it. Particle by particle, its square root
 /// and division sat behind a branch that the contacts make unpredictable.
 /// The loop runs one particle at a time: GCC 12 does not vectorise it (a store under a
 /// condition to every third double has no vector form), and a version that does (the flags as
@@ -218,32 +159,78 @@ double half_kick_arrays(ParticleStore& p, std::size_t begin, std::size_t end, co
   return max_v2;
 }
 
-/// One particle's half kick with the coupling drag (half_kick_one), the forces cleared where
-/// `k` says so, then with `dt` > 0 the drift; returns its (|v| / m)² (half_kick_range).
+/// One particle's half kick with the coupling drag: v += h (F/m + g), the drag K (u − v)
+/// taken implicitly (v at the end of the half kick), so any K is stable, and the impulse it
+/// applied recorded; ω += h T/I, then eq. (6)'s rolling torque −M ω̂ (M = p.rolling_torque),
+/// limited so that it stops the spin but never reverses it. Then the forces cleared where `k`
+/// says so, and with `dt` > 0 the drift; returns its (|v| / m)² (half_kick_range). inv_m = 1 / m
+/// and h_over_I = h / I given (computed a block at a time: for_each_with_inverses).
+/// Each multiply-add written out (mul_add): left to the compiler, which of them it fused
+/// depended on the loop the function was inlined into, and a particle's bits on the path.
+/// No branch on the particle: K = 0 (outside the gas mesh) gives c = 0, so the implicit update
+/// is v + h a exactly (0·u + x = x, x / 1 = x) and the impulse stays as it is, and eq. (6)'s
+/// limit is selected as in half_kick_arrays — the bits of the branches it replaces (on K, on
+/// M, on |ω|), which particles in and out of the mesh and of contact made unpredictable.
+template <bool Rolling>
 [[gnu::always_inline]] inline double coupled_kick(ParticleStore& p, std::size_t i,
                                                   const HalfKick& k, double inv_m,
                                                   double h_over_I, double dt) {
-  half_kick_one(p, i, k, inv_m, h_over_I);
-  if (k.clear_forces) {
-    p.force[i].setZero();
-    p.torque[i].setZero();
-    p.rolling_torque[i] = 0.0;
+  const double h = k.h;
+  double* v = p.v[i].data();
+  double* F = p.force[i].data();
+  const double* E = p.extra_force[i].data();
+  const double* u = p.drag_u[i].data();
+  double* impulse = p.drag_impulse[i].data();
+  const double K = p.drag_K[i];
+  const double c = h * K * inv_m, hK = h * K, one_c = 1.0 + c;
+  double v_new[3];
+  for (int d = 0; d < 3; ++d) {
+    const double a = mul_add(F[d] + E[d], inv_m, k.g[d]);
+    v_new[d] = mul_add(c, u[d], mul_add(h, a, v[d])) / one_c;
+    impulse[d] = mul_add(hK, u[d] - v_new[d], impulse[d]);
   }
-  Vec3& x = p.x[i];
-  const Vec3& v = p.v[i];
-  if (dt > 0.0) {
-    x[0] = mul_add(dt, v[0], x[0]);
-    x[1] = mul_add(dt, v[1], x[1]);
-    x[2] = mul_add(dt, v[2], x[2]);
-  }
-  return mul_add(v[2], v[2], mul_add(v[1], v[1], v[0] * v[0])) *
+  double* w = p.omega[i].data();
+  double* T = p.torque[i].data();
+  double w0 = w[0], w1 = w[1], w2 = w[2];
+  spin_half_kick<Rolling>(w0, w1, w2, T, h_over_I, Rolling ? p.rolling_torque[i] : 0.0);
+  store_kicked(v, w, v_new[0], v_new[1], v_new[2], w0, w1, w2);
+  if (k.clear_forces) clear_forces_of(F, T, &p.rolling_torque[i]);
+  if (dt > 0.0) drift_by(p.x[i].data(), dt, v_new[0], v_new[1], v_new[2]);
+  return mul_add(v_new[2], v_new[2], mul_add(v_new[1], v_new[1], v_new[0] * v_new[0])) *
          kInverseSquaredSkinMultiple[p.skin_level[i]];
+}
+
+/// coupled_kick over [begin, end); returns the largest (|v| / m)².
+template <bool Rolling>
+double coupled_kick_range(ParticleStore& p, std::size_t begin, std::size_t end, const HalfKick& k,
+                          double dt) {
+  double max_v2 = 0.0;
+  for_each_with_inverses(p.mass.data(), p.inertia.data(), k.h, begin, end,
+                         [&](std::size_t i, double inv_m, double h_over_I) {
+                           max_v2 = std::max(max_v2,
+                                             coupled_kick<Rolling>(p, i, k, inv_m, h_over_I, dt));
+                         });
+  return max_v2;
+}
+
+/// Both coupled half kicks of a step boundary, particle by particle (half_kicks_across_steps).
+template <bool Rolling>
+double two_coupled_kicks_range(ParticleStore& p, std::size_t begin, std::size_t end,
+                               const HalfKick& second, const HalfKick& next, double dt) {
+  double max_v2 = 0.0;
+  for_each_with_inverses(
+      p.mass.data(), p.inertia.data(), second.h, begin, end,
+      [&](std::size_t i, double inv_m, double h_over_I) {
+        coupled_kick<Rolling>(p, i, second, inv_m, h_over_I, 0.0);
+        max_v2 = std::max(max_v2, coupled_kick<Rolling>(p, i, next, inv_m, h_over_I, dt));
+      });
+  return max_v2;
 }
 
 /// The half kick of the particles [begin, end), then with `dt` > 0 the drift x += dt v;
 /// returns the largest (|v| / m)² after the kick, m = s / s_0 the particle's skin in base
 /// skins (particle_skin.hpp): how fast a particle uses up its skin, for the rebuild test.
-/// With coupling arrays (k.drag) half_kick_one, otherwise half_kick_arrays.
+/// With coupling arrays (k.drag) coupled_kick_range, otherwise half_kick_arrays.
 inline double half_kick_range(ParticleStore& p, std::size_t begin, std::size_t end,
                               const HalfKick& k, double dt) {
   static_assert(sizeof(Vec3) == 3 * sizeof(double));
@@ -251,12 +238,8 @@ inline double half_kick_range(ParticleStore& p, std::size_t begin, std::size_t e
   if (!k.drag)
     return k.rolling ? half_kick_arrays<true>(p, begin, end, k, dt)
                      : half_kick_arrays<false>(p, begin, end, k, dt);
-  double max_v2 = 0.0;
-  for_each_with_inverses(p.mass.data(), p.inertia.data(), k.h, begin, end,
-                         [&](std::size_t i, double inv_m, double h_over_I) {
-                           max_v2 = std::max(max_v2, coupled_kick(p, i, k, inv_m, h_over_I, dt));
-                         });
-  return max_v2;
+  return k.rolling ? coupled_kick_range<true>(p, begin, end, k, dt)
+                   : coupled_kick_range<false>(p, begin, end, k, dt);
 }
 
 /// One step's second half kick of the particles [begin, end) and the next step's first half
@@ -304,7 +287,7 @@ inline double half_kicks_across_steps(ParticleStore& p, std::size_t begin, std::
     return second.rolling ? two_half_kicks_arrays<true>(p, begin, end, second, dt)
                           : two_half_kicks_arrays<false>(p, begin, end, second, dt);
   double max_v2 = 0.0;
-  if (!second.drag || !next.drag || second.h != next.h) {
+  if (!second.drag || !next.drag || second.h != next.h || second.rolling != next.rolling) {
     for (std::size_t i = begin; i < end; ++i) {
       half_kick_range(p, i, i + 1, second, 0.0);
       max_v2 = std::max(max_v2, half_kick_range(p, i, i + 1, next, dt));
@@ -313,12 +296,8 @@ inline double half_kicks_across_steps(ParticleStore& p, std::size_t begin, std::
   }
   // With the coupling drag (and one h, as the step has it): particle by particle, both kicks,
   // on the same 1/m and h/I.
-  for_each_with_inverses(p.mass.data(), p.inertia.data(), second.h, begin, end,
-                         [&](std::size_t i, double inv_m, double h_over_I) {
-                           coupled_kick(p, i, second, inv_m, h_over_I, 0.0);
-                           max_v2 = std::max(max_v2, coupled_kick(p, i, next, inv_m, h_over_I, dt));
-                         });
-  return max_v2;
+  return second.rolling ? two_coupled_kicks_range<true>(p, begin, end, second, next, dt)
+                        : two_coupled_kicks_range<false>(p, begin, end, second, next, dt);
 }
 
 }  // namespace burden::dem
