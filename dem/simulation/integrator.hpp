@@ -123,10 +123,10 @@ struct KickArrays {
 };
 
 /// The half kick of the particles [begin, end) on plain arrays, then with `dt` > 0 the drift
-/// x += dt v: v += h (F/m + g), ω += h T/I, then eq. (6)'s limit (Rolling)
-/// is computed for every particle and selected where it applies (M > 0, ω ≠ 0); elsewhere the
-/// factor is exactly 1, so the bits are those of a branch around it. Particle by particle, its square root
-/// and division sat behind a branch that the contacts make unpredictable.
+/// x += dt v: v += h (F/m + g), ω += h T/I, then eq. (6)'s limit (Rolling) is computed for
+/// every particle and selected where it applies (M > 0, ω ≠ 0); elsewhere the factor is exactly
+/// 1, so the bits are those of a branch around it. Particle by particle, its square root and
+/// division sat behind a branch that the contacts make unpredictable.
 /// The loop runs one particle at a time: GCC 12 does not vectorise it (a store under a
 /// condition to every third double has no vector form), and a version that does (the flags as
 /// template arguments, 512-bit vectors) was no faster in a microbenchmark over arrays beyond
@@ -286,8 +286,8 @@ inline double half_kicks_across_steps(ParticleStore& p, std::size_t begin, std::
   if (!second.drag && next.clear_forces && !second.clear_forces && dt > 0.0)
     return second.rolling ? two_half_kicks_arrays<true>(p, begin, end, second, dt)
                           : two_half_kicks_arrays<false>(p, begin, end, second, dt);
-  double max_v2 = 0.0;
   if (!second.drag || !next.drag || second.h != next.h || second.rolling != next.rolling) {
+    double max_v2 = 0.0;
     for (std::size_t i = begin; i < end; ++i) {
       half_kick_range(p, i, i + 1, second, 0.0);
       max_v2 = std::max(max_v2, half_kick_range(p, i, i + 1, next, dt));
