@@ -21,7 +21,12 @@ if(NOT BURDEN_OPENFOAM_FOUND)
 endif()
 
 # OpenFOAM translation units are expensive (15-25 s, 0.5 GB each): keep them few.
-add_library(burden_coupling STATIC lib/coupling_cloud.C lib/cloud_output.C)
+add_library(burden_coupling STATIC lib/coupling_cloud.C lib/cloud_output.C lib/cell_point_tets.C)
+# No fused multiply-adds in the coupling's arithmetic: it rounds as OpenFOAM's library does
+# (cell_point_tets.C needs that), and a particle's drag does not change with what the inliner
+# made of the code around it (with -march=native, which products GCC fused into adds
+# depended on unrelated edits of coupling_cloud.C).
+target_compile_options(burden_coupling PRIVATE -ffp-contract=off)
 target_include_directories(burden_coupling PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(burden_coupling PUBLIC burden_coupling_core burden::openfoam)
 

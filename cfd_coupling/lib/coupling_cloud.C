@@ -10,6 +10,7 @@
 #include "indexedOctree.H"
 #include "interpolation.H"
 #include "treeDataCell.H"
+#include "volPointInterpolation.H"
 #include "zeroGradientFvPatchFields.H"
 
 namespace burden::coupling {
@@ -100,7 +101,9 @@ namespace {
 constexpr label kMaxWalkSteps = 64;
 }  // namespace
 
-ParticleLocator::ParticleLocator(const fvMesh& mesh) : mesh_(mesh), bounds_(mesh.points(), false) {
+ParticleLocator::ParticleLocator(const fvMesh& mesh)
+    : mesh_(mesh), bounds_(mesh.points(), false),
+      unit_normals_(mesh.faceAreas() / mag(mesh.faceAreas())) {
   (void)mesh.cellTree();
   (void)mesh.tetBasePtIs();
 }
@@ -114,7 +117,7 @@ label ParticleLocator::walk(label start, const point& p) const {
     label exit_face = -1;
     scalar furthest = 0;
     for (const label f : mesh_.cells()[c]) {
-      vector n = mesh_.faceAreas()[f] / mag(mesh_.faceAreas()[f]);
+      vector n = unit_normals_[f];
       if (own[f] != c) n = -n;
       const scalar dist = (p - mesh_.faceCentres()[f]) & n;
       if (dist > furthest) {
@@ -158,6 +161,20 @@ label ParticleLocator::locate(std::uint64_t id, const point& p) {
 
 bool ParticleLocator::may_touch(const point& p, double radius) const {
   return bounds_.overlaps(p, sqr(radius));
+}
+
+bool ParticleLocator::ball_inside(label c, const point& p, double radius) const {
+  // The walk computes (x - face centre) . n for x = p + e, |e| <= radius; in exact arithmetic
+  // that is at most this distance + radius. The margin (1e-6 of the radius) covers the
+  // rounding of both, ~1e-16 of the coordinates.
+  const double reach = (1.0 + 1e-6) * radius;
+  const labelUList& own = mesh_.faceOwner();
+  for (const label f : mesh_.cells()[c]) {
+    vector n = unit_normals_[f];
+    if (own[f] != c) n = -n;
+    if (((p - mesh_.faceCentres()[f]) & n) > -reach) return false;
+  }
+  return true;
 }
 
 // ------------------------------------------------------------------------------- cloud
@@ -279,7 +296,7 @@ void to(const vector& v, double (&a)[3]) {
 }  // namespace
 
 CouplingCloud::CouplingCloud(const fvMesh& mesh, const CouplingSettings& settings, DemBridge& dem)
-    : mesh_(mesh), settings_(settings), dem_(dem), locator_(mesh),
+    : mesh_(mesh), settings_(settings), dem_(dem), locator_(mesh), tets_(mesh),
       processor_bounds_(Pstream::nProcs()),
       A_(make_scalar(mesh, "couplingImplicitCoeff", dimless / dimTime)),
       S_(make_vector(mesh, "couplingMomentumSink", dimVelocity / dimTime)),
@@ -363,8 +380,12 @@ void CouplingCloud::build_void_fraction(volScalarField& voidfraction) {
     point pts[kSatellites];
     double w[kSatellites];
     satellites(q.position, r, pts, w);
+    // Most particles are well inside their cell (15-20 mm in 137-316 mm cells): then all
+    // seven points are in it, and walking from it for each would only confirm that.
+    const bool all_in_cell =
+        q.cell >= 0 && locator_.ball_inside(q.cell, q.position, kShellRadiusFraction * r);
     for (int k = 0; k < kSatellites; ++k) {
-      const label cell = k == 0 ? q.cell : locator_.locate_from(q.cell, pts[k]);
+      const label cell = k == 0 || all_in_cell ? q.cell : locator_.locate_from(q.cell, pts[k]);
       if (cell >= 0) solid[cell] += w[k] * vol;
     }
   }
@@ -480,15 +501,25 @@ void CouplingCloud::hand_back(const volVectorField& U, const volScalarField& p, 
   tmp<volVectorField> tgas = from_flux ? superficial_velocity(*phi, U, *eps_field)
                                        : tmp<volVectorField>(U);
   // Collective (point values are summed over processors): every processor builds it.
+  // cellPoint (the default) by its point values and the cells' tets decomposed once
+  // (CellPointTets: OpenFOAM's value to the bit), the other schemes by OpenFOAM's classes.
   autoPtr<interpolation<vector>> gas_at;
-  if (settings_.coupling_on) gas_at = interpolation<vector>::New(settings_.interpolation, tgas());
+  tmp<pointVectorField> gas_points;
+  const bool cell_point = settings_.interpolation == "cellPoint";
+  if (settings_.coupling_on && cell_point)
+    gas_points = volPointInterpolation::New(mesh_).interpolate(
+        tgas(), "volPointInterpolate(" + tgas().name() + ')', true);
+  else if (settings_.coupling_on)
+    gas_at = interpolation<vector>::New(settings_.interpolation, tgas());
   std::vector<std::string> send(static_cast<std::size_t>(Pstream::nProcs()));
   for (Parcel& q : parcels_) {
     q.gas_velocity = Zero;
     q.drag_force = Zero;
     const label c = q.cell;
     if (c < 0 || !settings_.coupling_on) continue;
-    const vector u = gas_at->interpolate(q.position, c) / (from_flux ? (*eps_field)[c] : 1.0);
+    const vector u = (cell_point ? tets_.interpolate(tgas(), gas_points(), q.position, c)
+                                 : gas_at->interpolate(q.position, c)) /
+                     (from_flux ? (*eps_field)[c] : 1.0);
     const double d = 2.0 * q.radius;
     drag::DragInput in;
     in.diameter_m = d;

@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "fvCFD.H"
+#include "cfd_coupling/lib/cell_point_tets.H"
 #include "cfd_coupling/lib/coupling_settings.H"
 #include "cfd_coupling/lib/dem_side/dem_bridge.hpp"
 #include "cfd_coupling/lib/particle_locator.H"
@@ -99,6 +100,7 @@ class CouplingCloud {
   CouplingSettings settings_;
   DemBridge& dem_;
   ParticleLocator locator_;
+  CellPointTets tets_;  // the gas velocity at the particles (cellPoint)
   Foam::List<Foam::boundBox> processor_bounds_;  // every processor's part of the mesh
   std::vector<Parcel> parcels_;
   Foam::volScalarField A_;         // sum K / (rho V) of the finished sub-steps [1/s]

@@ -28,6 +28,10 @@ class ParticleLocator {
   Foam::label locate_from(Foam::label start, const Foam::point& p) const;
   /// Whether a sphere can touch this processor's cells (its box meets the mesh bounds).
   bool may_touch(const Foam::point& p, double radius) const;
+  /// Whether every point within `radius` of `p` lies inside cell `c` by the walk's test (no
+  /// face plane of `c` closer to `p` than `radius`, with a margin far above round-off): then
+  /// locate_from(c, x) is c for each such x, without walking.
+  bool ball_inside(Foam::label c, const Foam::point& p, double radius) const;
 
   /// Searches of this exchange that needed the fallback (for the log).
   Foam::label fallback_searches() const { return fallbacks_; }
@@ -36,6 +40,7 @@ class ParticleLocator {
   Foam::label walk(Foam::label start, const Foam::point& p) const;
   const Foam::fvMesh& mesh_;
   Foam::boundBox bounds_;
+  Foam::vectorField unit_normals_;  // of the faces, owner outwards (the mesh does not move)
   std::unordered_map<std::uint64_t, Foam::label> cached_;    // this exchange's
   std::unordered_map<std::uint64_t, Foam::label> previous_;  // the last exchange's
   mutable Foam::label fallbacks_ = 0;

@@ -14,7 +14,10 @@
 //              cellPointFace to the same tolerance;
 //   cell       the cell-centre value U0 + G x_c within 1e-12 (the behaviour before issue 11),
 //              which misses U0 + G x_p by more than 1e-3.
+// and CellPointTets, the cellPoint path hand_back takes, against OpenFOAM's interpolationCellPoint
+// to the bit (cell_point_tets_differ).
 // Every check is printed as PASS/FAIL; exit status 1 when one fails.
+#include <cmath>
 #include <cstdio>
 #include <exception>
 #include <fstream>
@@ -24,6 +27,9 @@
 #include "fvCFD.H"
 #include "fixedValueFvPatchFields.H"
 #include "zeroGradientFvPatchFields.H"
+#include "interpolation.H"
+#include "volPointInterpolation.H"
+#include "cfd_coupling/lib/cell_point_tets.H"
 #include "cfd_coupling/lib/coupling_cloud.H"
 
 namespace {
@@ -158,6 +164,45 @@ Errors exchange(const fvMesh& mesh, CouplingSettings settings, const word& schem
   return e;
 }
 
+// CellPointTets (what hand_back uses for cellPoint) against OpenFOAM's interpolationCellPoint,
+// to the bit, on a field that is not linear (so that a wrong tet or weight shows): near each
+// point of every cell, at the cell's face centres and points (on faces the cell's tets
+// share), and outside the cell, where no tet holds the point and OpenFOAM's nearest-tet
+// fallback answers. OpenFOAM's through its run-time table (a virtual call into the library,
+// compiled as the library is). Returns how many of `compared` differ.
+label cell_point_tets_differ(const fvMesh& mesh, label& compared) {
+  volVectorField W(IOobject("W", mesh.time().timeName(), mesh), mesh,
+                   dimensionedVector(dimVelocity, Zero), zeroGradientFvPatchVectorField::typeName);
+  forAll(W, c) {
+    const point& x = mesh.C()[c];
+    W[c] = vector(std::sin(7 * x.x()) + x.y() * x.z(), std::cos(5 * x.y()) * x.x(),
+                  std::exp(x.z()) - x.x() * x.y());
+  }
+  W.correctBoundaryConditions();
+  const autoPtr<interpolation<vector>> openfoam = interpolation<vector>::New("cellPoint", W);
+  const tmp<pointVectorField> Wp =
+      volPointInterpolation::New(mesh).interpolate(W, "volPointInterpolate(W)", true);
+  burden::coupling::CellPointTets tets(mesh);
+  label differ = 0;
+  compared = 0;
+  const auto compare = [&](const point& x, label c) {
+    ++compared;
+    if (tets.interpolate(W, Wp(), x, c) != openfoam->interpolate(x, c)) ++differ;
+  };
+  forAll(mesh.cells(), c) {
+    const point& C = mesh.C()[c];
+    for (const label pointi : mesh.cellPoints()[c]) {
+      const point& x = mesh.points()[pointi];
+      compare(C + 0.9 * (x - C), c);
+      compare(C + 0.37 * (x - C), c);
+      compare(x, c);
+      compare(C + 1.2 * (x - C), c);  // outside the cell
+    }
+    for (const label f : mesh.cells()[c]) compare(mesh.faceCentres()[f], c);
+  }
+  return differ;
+}
+
 }  // namespace
 
 int main(int argc, char* argv[]) {
@@ -230,6 +275,12 @@ int main(int argc, char* argv[]) {
                               voidfraction, p, edge_cell, at_particle(field));
   check(cpf.exact_cells < tolerance,
         "cellPointFace: U0 + G x_p off the boundary edges (" + sci(cpf.exact_cells) + ")");
+
+  label compared = 0;
+  const label differ = cell_point_tets_differ(mesh, compared);
+  check(compared > 0 && differ == 0,
+        "CellPointTets: OpenFOAM's cellPoint value to the bit at " + std::to_string(compared) +
+            " points inside, on and outside their cells (" + std::to_string(differ) + " differ)");
 
   // Not through main's return: argList's destructor ends the program with status 0.
   if (failures) FatalErrorInFunction << failures << " check(s) failed" << exit(FatalError);
