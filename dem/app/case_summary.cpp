@@ -23,6 +23,13 @@ void fill_case_summary(RunSummary& s, AssembledCase& a, const std::string& statu
   s.set("end_time_s", a.end_time_s());
   s.set("time_step_s", sim.time_step());
   s.set("shortest_contact_duration_s", sim.initialised() ? sim.shortest_contact_duration() : 0.0);
+  // The DEM's wall time by stage (this rank's), in burdenFoam's summary as in burden run's:
+  // there the DEM part of the coupled step split the same way as the gas-off run's.
+  nlohmann::json stages = nlohmann::json::object();
+  for (int k = 0; k < static_cast<int>(dem::Stage::count); ++k)
+    stages[std::string(dem::kStageNames[k])] =
+        sim.stage_times().seconds(static_cast<dem::Stage>(k));
+  s.set("wall_time_by_stage_s", stages);
   // The contact law the run used (what a comparison of runs must tell apart).
   const dem::ContactSettings& contact = sim.settings().contact;
   s.set("contact", {{"normal", contact.normal},

@@ -120,11 +120,6 @@ void fill_summary(RunSummary& s, AssembledCase& a, const Progress& progress,
   s.set("particle_steps", progress.particle_steps());
   s.set("particle_steps_per_s",
         progress.wall_s() > 0 ? progress.particle_steps() / progress.wall_s() : 0.0);
-  nlohmann::json stages = nlohmann::json::object();
-  for (int k = 0; k < static_cast<int>(dem::Stage::count); ++k)
-    stages[std::string(dem::kStageNames[k])] =
-        a.sim->stage_times().seconds(static_cast<dem::Stage>(k));
-  s.set("wall_time_by_stage_s", stages);
   s.set("snapshots", snapshots);
   // How the threads waited (dem/app/wait_policy.hpp): a slow run on a busy machine starts here.
   const char* policy = std::getenv("OMP_WAIT_POLICY");
