@@ -307,6 +307,8 @@ CouplingCloud::CouplingCloud(const fvMesh& mesh, const CouplingSettings& setting
                          << "MPI for the DEM (dem/parallel/mpi, CMake found no MPI); rebuild "
                          << "with Open MPI's development files (scripts/setup)"
                          << exit(FatalError);
+  // Model B gives the particles no pressure-gradient force (hand_back sends zero).
+  dem_.apply_extra_forces(settings_.model == ModelType::A);
   processor_bounds_[Pstream::myProcNo()] = locator_.bounds();
   Pstream::gatherList(processor_bounds_);
   Pstream::scatterList(processor_bounds_);

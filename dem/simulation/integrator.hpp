@@ -15,6 +15,10 @@ struct HalfKick {
   double h = 0.0;
   Vec3 g = Vec3::Zero();
   bool drag = false;
+  /// With drag: whether the coupling's explicit extra force (p.extra_force) is applied. Off
+  /// where the coupling never sets one (model B: no pressure-gradient force on the particles),
+  /// so that the kick does not stream an array of zeros (0 added to F changes no bit).
+  bool extra_force = true;
   bool rolling = false;
   /// Zero the forces, torques and rolling magnitudes once read (the step's first half kick:
   /// the force loop that follows then needs no pass of its own to clear them).
@@ -171,21 +175,21 @@ double half_kick_arrays(ParticleStore& p, std::size_t begin, std::size_t end, co
 /// is v + h a exactly (0·u + x = x, x / 1 = x) and the impulse stays as it is, and eq. (6)'s
 /// limit is selected as in half_kick_arrays — the bits of the branches it replaces (on K, on
 /// M, on |ω|), which particles in and out of the mesh and of contact made unpredictable.
-template <bool Rolling>
+template <bool Rolling, bool Extra>
 [[gnu::always_inline]] inline double coupled_kick(ParticleStore& p, std::size_t i,
                                                   const HalfKick& k, double inv_m,
                                                   double h_over_I, double dt) {
   const double h = k.h;
   double* v = p.v[i].data();
   double* F = p.force[i].data();
-  const double* E = p.extra_force[i].data();
+  const double* E = Extra ? p.extra_force[i].data() : nullptr;
   const double* u = p.drag_u[i].data();
   double* impulse = p.drag_impulse[i].data();
   const double K = p.drag_K[i];
   const double c = h * K * inv_m, hK = h * K, one_c = 1.0 + c;
   double v_new[3];
   for (int d = 0; d < 3; ++d) {
-    const double a = mul_add(F[d] + E[d], inv_m, k.g[d]);
+    const double a = mul_add(Extra ? F[d] + E[d] : F[d], inv_m, k.g[d]);
     v_new[d] = mul_add(c, u[d], mul_add(h, a, v[d])) / one_c;
     impulse[d] = mul_add(hK, u[d] - v_new[d], impulse[d]);
   }
@@ -201,31 +205,54 @@ template <bool Rolling>
 }
 
 /// coupled_kick over [begin, end); returns the largest (|v| / m)².
-template <bool Rolling>
+template <bool Rolling, bool Extra>
 double coupled_kick_range(ParticleStore& p, std::size_t begin, std::size_t end, const HalfKick& k,
                           double dt) {
   double max_v2 = 0.0;
   for_each_with_inverses(p.mass.data(), p.inertia.data(), k.h, begin, end,
                          [&](std::size_t i, double inv_m, double h_over_I) {
-                           max_v2 = std::max(max_v2,
-                                             coupled_kick<Rolling>(p, i, k, inv_m, h_over_I, dt));
+                           max_v2 = std::max(max_v2, coupled_kick<Rolling, Extra>(
+                                                         p, i, k, inv_m, h_over_I, dt));
                          });
   return max_v2;
 }
 
 /// Both coupled half kicks of a step boundary, particle by particle (half_kicks_across_steps).
-template <bool Rolling>
+template <bool Rolling, bool Extra>
 double two_coupled_kicks_range(ParticleStore& p, std::size_t begin, std::size_t end,
                                const HalfKick& second, const HalfKick& next, double dt) {
   double max_v2 = 0.0;
   for_each_with_inverses(
       p.mass.data(), p.inertia.data(), second.h, begin, end,
       [&](std::size_t i, double inv_m, double h_over_I) {
-        coupled_kick<Rolling>(p, i, second, inv_m, h_over_I, 0.0);
-        max_v2 = std::max(max_v2, coupled_kick<Rolling>(p, i, next, inv_m, h_over_I, dt));
+        coupled_kick<Rolling, Extra>(p, i, second, inv_m, h_over_I, 0.0);
+        max_v2 =
+            std::max(max_v2, coupled_kick<Rolling, Extra>(p, i, next, inv_m, h_over_I, dt));
       });
   return max_v2;
 }
+
+/// The coupled pass `Range<Rolling, Extra>` for the kick's flags.
+template <template <bool, bool> class Range, class... Args>
+double with_coupled_flags(const HalfKick& k, Args&&... args) {
+  if (k.rolling)
+    return k.extra_force ? Range<true, true>::run(args...) : Range<true, false>::run(args...);
+  return k.extra_force ? Range<false, true>::run(args...) : Range<false, false>::run(args...);
+}
+template <bool Rolling, bool Extra>
+struct CoupledKickRange {
+  static double run(ParticleStore& p, std::size_t begin, std::size_t end, const HalfKick& k,
+                    double dt) {
+    return coupled_kick_range<Rolling, Extra>(p, begin, end, k, dt);
+  }
+};
+template <bool Rolling, bool Extra>
+struct TwoCoupledKicksRange {
+  static double run(ParticleStore& p, std::size_t begin, std::size_t end, const HalfKick& second,
+                    const HalfKick& next, double dt) {
+    return two_coupled_kicks_range<Rolling, Extra>(p, begin, end, second, next, dt);
+  }
+};
 
 /// The half kick of the particles [begin, end), then with `dt` > 0 the drift x += dt v;
 /// returns the largest (|v| / m)² after the kick, m = s / s_0 the particle's skin in base
@@ -238,8 +265,7 @@ inline double half_kick_range(ParticleStore& p, std::size_t begin, std::size_t e
   if (!k.drag)
     return k.rolling ? half_kick_arrays<true>(p, begin, end, k, dt)
                      : half_kick_arrays<false>(p, begin, end, k, dt);
-  return k.rolling ? coupled_kick_range<true>(p, begin, end, k, dt)
-                   : coupled_kick_range<false>(p, begin, end, k, dt);
+  return with_coupled_flags<CoupledKickRange>(k, p, begin, end, k, dt);
 }
 
 /// One step's second half kick of the particles [begin, end) and the next step's first half
@@ -286,7 +312,8 @@ inline double half_kicks_across_steps(ParticleStore& p, std::size_t begin, std::
   if (!second.drag && next.clear_forces && !second.clear_forces && dt > 0.0)
     return second.rolling ? two_half_kicks_arrays<true>(p, begin, end, second, dt)
                           : two_half_kicks_arrays<false>(p, begin, end, second, dt);
-  if (!second.drag || !next.drag || second.h != next.h || second.rolling != next.rolling) {
+  if (!second.drag || !next.drag || second.h != next.h || second.rolling != next.rolling ||
+      second.extra_force != next.extra_force) {
     double max_v2 = 0.0;
     for (std::size_t i = begin; i < end; ++i) {
       half_kick_range(p, i, i + 1, second, 0.0);
@@ -296,8 +323,7 @@ inline double half_kicks_across_steps(ParticleStore& p, std::size_t begin, std::
   }
   // With the coupling drag (and one h, as the step has it): particle by particle, both kicks,
   // on the same 1/m and h/I.
-  return second.rolling ? two_coupled_kicks_range<true>(p, begin, end, second, next, dt)
-                        : two_coupled_kicks_range<false>(p, begin, end, second, next, dt);
+  return with_coupled_flags<TwoCoupledKicksRange>(second, p, begin, end, second, next, dt);
 }
 
 }  // namespace burden::dem

@@ -235,6 +235,7 @@ HalfKick Simulation::half_kick() const {
   k.h = 0.5 * dt_;
   k.g = settings_.gravity_m_per_s2;
   k.drag = particles_.coupled();
+  k.extra_force = coupling_extra_force_;
   k.rolling = settings_.contact.rolling != "none";
   return k;
 }

@@ -123,6 +123,10 @@ class Simulation {
   using HookSchedule = std::function<std::uint64_t(const Simulation&)>;
   /// Called at the start of every step (insertion) and at its end (sampling); with a schedule,
   /// only where it says (advance()).
+  /// Whether the coupled kicks apply the particles' extra force (ParticleStore::extra_force;
+  /// default yes). The coupling turns it off where it never sets one (model B).
+  void set_coupling_extra_force(bool applied) { coupling_extra_force_ = applied; }
+
   void add_pre_step(Hook h, HookSchedule every = nullptr) {
     pre_step_.push_back({std::move(h), std::move(every)});
   }
@@ -216,6 +220,7 @@ class Simulation {
   /// first half kick has zeroed the accumulators (otherwise the force loop does).
   void compute_forces(bool kick, bool cleared);
   bool initialised_ = false;
+  bool coupling_extra_force_ = true;
   MaterialTable materials_;
   SimulationSettings settings_;
   ParticleStore particles_;

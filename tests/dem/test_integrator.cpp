@@ -96,3 +96,35 @@ TEST(Integrator, FusedKicksAcrossStepsGiveTheBitsOfTwoPasses) { check_fused_kick
 TEST(Integrator, FusedKicksAcrossStepsWithRollingLimit) { check_fused_kicks(true, false); }
 
 TEST(Integrator, FusedKicksAcrossStepsWithCouplingDrag) { check_fused_kicks(false, true); }
+
+// The coupled kick's explicit extra force (model A's pressure-gradient force): applied, it
+// adds h E / m to each velocity (K = 0 here, so nothing else but gravity acts); with
+// `extra_force` off (model B, where the coupling never sets one) the kick gives the bits of
+// the applied kick on a store whose extra forces are zero, whatever they hold.
+TEST(Integrator, CoupledKickAppliesTheExtraForceOnlyWhereAsked) {
+  ParticleStore with = random_store(true), zeroed = random_store(true);
+  ParticleStore ignored = random_store(true);
+  const std::size_t n = with.size();
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (std::size_t i = 0; i < n; ++i) {
+    with.drag_K[i] = zeroed.drag_K[i] = ignored.drag_K[i] = 0.0;
+    with.extra_force[i] = ignored.extra_force[i] = 0.02 * Vec3(u(rng), u(rng), u(rng));
+  }
+  const ParticleStore before = random_store(true);
+  HalfKick k;
+  k.h = 0.5e-4;
+  k.g = Vec3(0, 0, -9.81);
+  k.drag = true;
+  half_kick_range(with, 0, n, k, 0.0);
+  half_kick_range(zeroed, 0, n, k, 0.0);
+  k.extra_force = false;
+  half_kick_range(ignored, 0, n, k, 0.0);
+  expect_same_bits(zeroed, ignored);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec3 expected =
+        before.v[i] + k.h * (before.force[i] + with.extra_force[i]) / with.mass[i] + k.h * k.g;
+    ASSERT_LT((with.v[i] - expected).norm(), 1e-12 * (1 + expected.norm())) << "particle " << i;
+    ASSERT_GT((with.v[i] - zeroed.v[i]).norm(), 0.0) << "particle " << i;
+  }
+}

@@ -149,6 +149,10 @@ void DemBridge::set_coupling(std::size_t i, double drag_K_kg_per_s, const Vector
   p.extra_force[i] = to_vec(extra_force_N);
 }
 
+void DemBridge::apply_extra_forces(bool applied) {
+  impl_->sim().set_coupling_extra_force(applied);
+}
+
 double DemBridge::drag_K(std::size_t i) const { return impl_->sim().particles().drag_K[i]; }
 
 Vector3 DemBridge::take_drag_impulse(std::size_t i) {

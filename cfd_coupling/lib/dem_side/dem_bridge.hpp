@@ -57,6 +57,9 @@ class DemBridge {
   /// Implicit drag F = K (u - v) for the next sub-steps, and an explicit extra force [N].
   void set_coupling(std::size_t i, double drag_K_kg_per_s, const Vector3& gas_velocity,
                     const Vector3& extra_force_N);
+  /// Whether set_coupling's extra forces are applied at all (default yes): off where the
+  /// coupling never sets one (model B), so the DEM's kicks do not stream them.
+  void apply_extra_forces(bool applied);
   /// The K of the drag particle i feels (set_coupling; 0 for one never given one) [kg/s].
   double drag_K(std::size_t i) const;
   /// The drag impulse of particle i since the last call [N s], and resets it to zero.
