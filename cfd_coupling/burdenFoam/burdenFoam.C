@@ -95,6 +95,9 @@ int main(int argc, char* argv[]) {
   burden::app::tune_mpi_transport();  // before OpenFOAM starts MPI (setRootCase)
   argList::addNote("Transient incompressible volume-averaged gas solver two-way coupled to the "
                    "burden DEM (constant/couplingProperties).");
+  argList::addOption("demThreads", "N",
+                     "the DEM's OpenMP threads on each rank, instead of demCase's "
+                     "simulation.threads (Allrun.parallel: the cores over the ranks)");
 #include "setRootCase.H"
 #ifdef BURDEN_WITH_MPI
   // burdenFoam -parallel: the DEM is decomposed over the same ranks as the mesh, on a

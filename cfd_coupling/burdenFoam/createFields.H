@@ -43,8 +43,11 @@ std::unique_ptr<burden::coupling::DemBridge> dem;
     return f.empty() || f.isAbsolute() ? f : runTime.globalPath() / f;
   };
   const fileName demPath = in_case(coupling.dem_case);
+  std::vector<std::string> overrides = coupling.dem_overrides;
+  if (args.found("demThreads"))
+    overrides.push_back("simulation.threads=" + std::to_string(args.get<label>("demThreads")));
   try {
-    dem = burden::coupling::DemBridge::from_case_file(demPath, coupling.dem_overrides,
+    dem = burden::coupling::DemBridge::from_case_file(demPath, overrides,
                                                       in_case(coupling.dem_particles));
   } catch (const std::exception& e) {
     FatalErrorInFunction << "DEM case " << demPath << ": " << e.what() << exit(FatalError);
