@@ -5,7 +5,6 @@
 #include "cfd_coupling/lib/cell_point_tets.H"
 
 #include "cellPointWeight.H"
-#include "interpolationCellPoint.H"
 #include "polyMeshTetDecomposition.H"
 
 namespace burden::coupling {
