@@ -108,6 +108,12 @@ ParticleLocator::ParticleLocator(const fvMesh& mesh)
   (void)mesh.tetBasePtIs();
 }
 
+scalar ParticleLocator::beyond_face(label c, label f, const point& p) const {
+  vector n = unit_normals_[f];
+  if (mesh_.faceOwner()[f] != c) n = -n;
+  return (p - mesh_.faceCentres()[f]) & n;
+}
+
 label ParticleLocator::walk(label start, const point& p) const {
   label c = start;
   const labelUList& own = mesh_.faceOwner();
@@ -117,9 +123,7 @@ label ParticleLocator::walk(label start, const point& p) const {
     label exit_face = -1;
     scalar furthest = 0;
     for (const label f : mesh_.cells()[c]) {
-      vector n = unit_normals_[f];
-      if (own[f] != c) n = -n;
-      const scalar dist = (p - mesh_.faceCentres()[f]) & n;
+      const scalar dist = beyond_face(c, f, p);
       if (dist > furthest) {
         furthest = dist;
         exit_face = f;
@@ -168,12 +172,8 @@ bool ParticleLocator::ball_inside(label c, const point& p, double radius) const 
   // that is at most this distance + radius. The margin (1e-6 of the radius) covers the
   // rounding of both, ~1e-16 of the coordinates.
   const double reach = (1.0 + 1e-6) * radius;
-  const labelUList& own = mesh_.faceOwner();
-  for (const label f : mesh_.cells()[c]) {
-    vector n = unit_normals_[f];
-    if (own[f] != c) n = -n;
-    if (((p - mesh_.faceCentres()[f]) & n) > -reach) return false;
-  }
+  for (const label f : mesh_.cells()[c])
+    if (beyond_face(c, f, p) > -reach) return false;
   return true;
 }
 

@@ -38,6 +38,8 @@ class ParticleLocator {
 
  private:
   Foam::label walk(Foam::label start, const Foam::point& p) const;
+  /// How far `p` lies beyond face `f` of cell `c`, along the face's normal out of `c`.
+  Foam::scalar beyond_face(Foam::label c, Foam::label f, const Foam::point& p) const;
   const Foam::fvMesh& mesh_;
   Foam::boundBox bounds_;
   Foam::vectorField unit_normals_;  // of the faces, owner outwards (the mesh does not move)

@@ -3,6 +3,7 @@
 // force loop's last pass (reduction + second kick).
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 
 #include "dem/particles/particle_skin.hpp"
 #include "dem/particles/particle_store.hpp"
@@ -232,27 +233,15 @@ double two_coupled_kicks_range(ParticleStore& p, std::size_t begin, std::size_t 
   return max_v2;
 }
 
-/// The coupled pass `Range<Rolling, Extra>` for the kick's flags.
-template <template <bool, bool> class Range, class... Args>
-double with_coupled_flags(const HalfKick& k, Args&&... args) {
-  if (k.rolling)
-    return k.extra_force ? Range<true, true>::run(args...) : Range<true, false>::run(args...);
-  return k.extra_force ? Range<false, true>::run(args...) : Range<false, false>::run(args...);
+/// `pass(rolling, extra)` with the kick's flags as std::bool_constant arguments, so that the
+/// pass can name its template instance: decltype(rolling)::value.
+template <class Pass>
+double with_coupled_flags(const HalfKick& k, Pass&& pass) {
+  using Yes = std::true_type;
+  using No = std::false_type;
+  if (k.rolling) return k.extra_force ? pass(Yes{}, Yes{}) : pass(Yes{}, No{});
+  return k.extra_force ? pass(No{}, Yes{}) : pass(No{}, No{});
 }
-template <bool Rolling, bool Extra>
-struct CoupledKickRange {
-  static double run(ParticleStore& p, std::size_t begin, std::size_t end, const HalfKick& k,
-                    double dt) {
-    return coupled_kick_range<Rolling, Extra>(p, begin, end, k, dt);
-  }
-};
-template <bool Rolling, bool Extra>
-struct TwoCoupledKicksRange {
-  static double run(ParticleStore& p, std::size_t begin, std::size_t end, const HalfKick& second,
-                    const HalfKick& next, double dt) {
-    return two_coupled_kicks_range<Rolling, Extra>(p, begin, end, second, next, dt);
-  }
-};
 
 /// The half kick of the particles [begin, end), then with `dt` > 0 the drift x += dt v;
 /// returns the largest (|v| / m)² after the kick, m = s / s_0 the particle's skin in base
@@ -265,7 +254,10 @@ inline double half_kick_range(ParticleStore& p, std::size_t begin, std::size_t e
   if (!k.drag)
     return k.rolling ? half_kick_arrays<true>(p, begin, end, k, dt)
                      : half_kick_arrays<false>(p, begin, end, k, dt);
-  return with_coupled_flags<CoupledKickRange>(k, p, begin, end, k, dt);
+  return with_coupled_flags(k, [&](auto rolling, auto extra) {
+    return coupled_kick_range<decltype(rolling)::value, decltype(extra)::value>(p, begin, end, k,
+                                                                                 dt);
+  });
 }
 
 /// One step's second half kick of the particles [begin, end) and the next step's first half
@@ -323,7 +315,10 @@ inline double half_kicks_across_steps(ParticleStore& p, std::size_t begin, std::
   }
   // With the coupling drag (and one h, as the step has it): particle by particle, both kicks,
   // on the same 1/m and h/I.
-  return with_coupled_flags<TwoCoupledKicksRange>(second, p, begin, end, second, next, dt);
+  return with_coupled_flags(second, [&](auto rolling, auto extra) {
+    return two_coupled_kicks_range<decltype(rolling)::value, decltype(extra)::value>(
+        p, begin, end, second, next, dt);
+  });
 }
 
 }  // namespace burden::dem

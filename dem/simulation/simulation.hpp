@@ -117,16 +117,16 @@ class Simulation {
   StageTimes& stage_times() { return stage_times_; }
   const StageTimes& stage_times() const { return stage_times_; }
 
+  /// Whether the coupled kicks apply the particles' extra force (ParticleStore::extra_force;
+  /// default yes). The coupling turns it off where it never sets one (model B).
+  void set_coupling_extra_force(bool applied) { coupling_extra_force_ = applied; }
+
   /// How many steps, from the next one, may run before a hook must be called again (>= 1): a
   /// pre-step hook is called before the first of them, a post-step hook after the last. A
   /// hook's schedule only lets advance() skip calls where the hook would do nothing.
   using HookSchedule = std::function<std::uint64_t(const Simulation&)>;
   /// Called at the start of every step (insertion) and at its end (sampling); with a schedule,
   /// only where it says (advance()).
-  /// Whether the coupled kicks apply the particles' extra force (ParticleStore::extra_force;
-  /// default yes). The coupling turns it off where it never sets one (model B).
-  void set_coupling_extra_force(bool applied) { coupling_extra_force_ = applied; }
-
   void add_pre_step(Hook h, HookSchedule every = nullptr) {
     pre_step_.push_back({std::move(h), std::move(every)});
   }
